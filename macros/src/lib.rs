@@ -1,0 +1,167 @@
+//! `ssgi::variants!`: the compile-time generator of ssgi's shader variants.
+//!
+//! The WGSL templates in `shader_templates/` are baked into this crate
+//! (`include_str!`, so editing one rebuilds every user), specialised once per
+//! variant the grid asks for, and validated by naga during expansion. A
+//! variant that fails is a `compile_error!` naming the template line, the
+//! variant key and naga's message. The expansion is a static
+//! `ssgi::registry::Registry`.
+
+mod grid;
+#[path = "../../src/halton.rs"]
+#[allow(dead_code)]
+mod halton;
+mod passes;
+mod reflect;
+mod template;
+#[path = "../../src/variant_key.rs"]
+#[allow(dead_code)]
+mod variant_key;
+
+use proc_macro2::{Span, TokenStream};
+use quote::quote;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+macro_rules! bundled {
+    ($($name:literal),* $(,)?) => {
+        &[$(($name, include_str!(concat!("../../shader_templates/", $name)))),*]
+    };
+}
+
+/// The templates that travel inside this crate.
+const BUNDLED: &[(&str, &str)] = bundled!(
+    "common.wgsl",
+    "ssao.wgsl",
+    "ssdo.wgsl",
+    "bilateral.wgsl",
+    "upsample.wgsl",
+    "downsample.wgsl",
+    "composite.wgsl",
+    "importance.wgsl",
+    "classify.wgsl",
+    "gbuffer.wgsl",
+);
+
+/// Bundled templates, with those of `template_dir` taking precedence.
+struct TemplateSet {
+    overrides: BTreeMap<String, String>,
+}
+
+impl template::Templates for TemplateSet {
+    fn get(&self, name: &str) -> Option<String> {
+        self.overrides
+            .get(name)
+            .cloned()
+            .or_else(|| BUNDLED.iter().find(|(n, _)| *n == name).map(|(_, t)| t.to_string()))
+    }
+}
+
+/// Generates the shader variants of a grid. See the `ssgi` crate's
+/// documentation of `variants!` for the grid syntax.
+#[proc_macro]
+pub fn variants(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
+    let grid = syn::parse_macro_input!(input as grid::Grid);
+    match expand(&grid) {
+        Ok(tokens) => tokens.into(),
+        Err(e) => e.to_compile_error().into(),
+    }
+}
+
+fn read_overrides(grid: &grid::Grid) -> syn::Result<(BTreeMap<String, String>, Vec<PathBuf>)> {
+    let mut overrides = BTreeMap::new();
+    let mut tracked = Vec::new();
+    let Some((dir, span)) = &grid.template_dir else {
+        return Ok((overrides, tracked));
+    };
+    // Relative to the invoking source file, as include_str! is.
+    let base = proc_macro::Span::call_site()
+        .local_file()
+        .and_then(|f| f.parent().map(|p| p.to_path_buf()))
+        .unwrap_or_default();
+    let dir = base.join(dir);
+    let entries = std::fs::read_dir(&dir)
+        .map_err(|e| syn::Error::new(*span, format!("template_dir {}: {e}", dir.display())))?;
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.extension().is_some_and(|e| e == "wgsl") {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| syn::Error::new(*span, format!("{}: {e}", path.display())))?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            overrides.insert(name, text);
+            tracked.push(std::fs::canonicalize(&path).unwrap_or(path));
+        }
+    }
+    Ok((overrides, tracked))
+}
+
+fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
+    let (overrides, tracked) = read_overrides(grid)?;
+    let templates = TemplateSet { overrides };
+    let mut variants = Vec::new();
+    for spec in passes::specs(grid) {
+        let subs = template::Substitutions { flags: &spec.flags, params: &spec.params, samples: &spec.samples };
+        let fail = |msg: String| syn::Error::new(Span::call_site(), msg);
+        let expanded = template::expand(&templates, spec.template, &subs)
+            .map_err(|e| fail(format!("{e} (variant `{}`)", spec.key)))?;
+        let r = reflect::validate(&expanded, &spec.key, spec.entry_point, spec.stage).map_err(fail)?;
+
+        let key = &spec.key;
+        let pass = syn::Ident::new(spec.pass, Span::call_site());
+        let template = spec.template;
+        let wgsl = &expanded.source;
+        let entry = spec.entry_point;
+        let stage = syn::Ident::new(
+            match spec.stage {
+                naga::ShaderStage::Vertex => "Vertex",
+                naga::ShaderStage::Fragment => "Fragment",
+                _ => "Compute",
+            },
+            Span::call_site(),
+        );
+        let [wx, wy, wz] = r.workgroup_size;
+        let bindings = &r.bindings;
+        variants.push(quote! {
+            ::ssgi::registry::Variant {
+                key: #key,
+                pass: ::ssgi::registry::PassKind::#pass,
+                template: #template,
+                wgsl: #wgsl,
+                entry_point: #entry,
+                stage: ::ssgi::registry::Stage::#stage,
+                workgroup_size: [#wx, #wy, #wz],
+                bindings: &[#(#bindings),*],
+            }
+        });
+    }
+
+    let methods = grid.methods.iter().map(|m| {
+        let ident = syn::Ident::new(if m == "ssao" { "Ssao" } else { "Ssdo" }, Span::call_site());
+        quote! { ::ssgi::Method::#ident }
+    });
+    let samples = &grid.samples;
+    let filters = &grid.filter_kernels;
+    let upsamples = &grid.upsample_kernels;
+    let scales = &grid.scales;
+    let adaptive = grid.adaptive;
+    let gbuffer = grid.gbuffer;
+    let tracked = tracked.iter().map(|p| p.to_string_lossy().into_owned());
+    Ok(quote! {
+        {
+            // Rebuild when an overriding template changes.
+            #(const _: &[u8] = include_bytes!(#tracked);)*
+            ::ssgi::registry::Registry {
+                grid: ::ssgi::registry::Grid {
+                    methods: &[#(#methods),*],
+                    samples: &[#(#samples),*],
+                    filter_kernels: &[#(#filters),*],
+                    upsample_kernels: &[#(#upsamples),*],
+                    scales: &[#(#scales),*],
+                    adaptive: #adaptive,
+                    gbuffer: #gbuffer,
+                },
+                variants: &[#(#variants),*],
+            }
+        }
+    })
+}

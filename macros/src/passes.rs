@@ -1,0 +1,113 @@
+//! Which variants a grid makes: each pass is specialised only on the
+//! parameters it depends on, so the count is a sum over passes, not a
+//! Cartesian product of the grid.
+
+use crate::grid::Grid;
+use crate::halton;
+use crate::variant_key as key;
+use std::collections::BTreeMap;
+
+pub struct Spec {
+    pub key: String,
+    /// `ssgi::registry::PassKind` variant name.
+    pub pass: &'static str,
+    pub template: &'static str,
+    pub entry_point: &'static str,
+    pub stage: naga::ShaderStage,
+    pub flags: Vec<&'static str>,
+    pub params: BTreeMap<&'static str, String>,
+    /// Sample literals for `//#unroll`.
+    pub samples: Vec<String>,
+}
+
+fn spec(key: String, pass: &'static str, template: &'static str) -> Spec {
+    Spec {
+        key,
+        pass,
+        template,
+        entry_point: "main",
+        stage: naga::ShaderStage::Compute,
+        flags: Vec::new(),
+        params: BTreeMap::from([("TILE_SIZE", format!("{}u", key::TILE_SIZE))]),
+        samples: Vec::new(),
+    }
+}
+
+/// The Halton sample set of `count` as WGSL literals: direction xyz, radius w.
+fn sample_literals(count: u32) -> Vec<String> {
+    halton::hemisphere_samples(count)
+        .iter()
+        .map(|s| format!("vec4<f32>({:e}, {:e}, {:e}, {:e})", s.dir[0], s.dir[1], s.dir[2], s.radius))
+        .collect()
+}
+
+pub fn specs(grid: &Grid) -> Vec<Spec> {
+    let mut out = Vec::new();
+    if grid.gbuffer {
+        for (k, pass, entry, stage) in [
+            (key::SHADOW_VERTEX, "Shadow", "vs_shadow", naga::ShaderStage::Vertex),
+            (key::GBUFFER_VERTEX, "Gbuffer", "vs_main", naga::ShaderStage::Vertex),
+            (key::GBUFFER_FRAGMENT, "Gbuffer", "fs_main", naga::ShaderStage::Fragment),
+        ] {
+            let mut s = spec(k.to_string(), pass, "gbuffer.wgsl");
+            s.params.clear();
+            s.entry_point = entry;
+            s.stage = stage;
+            out.push(s);
+        }
+    }
+    for &scale in grid.scales.iter().filter(|&&s| s > 1) {
+        let mut s = spec(key::downsample(scale), "Downsample", "downsample.wgsl");
+        s.params.insert("SCALE", format!("{scale}u"));
+        out.push(s);
+    }
+    if grid.adaptive {
+        out.push(spec(key::IMPORTANCE.to_string(), "Importance", "importance.wgsl"));
+        for (k, entry) in [(key::CLASSIFY, "main"), (key::CLASSIFY_ARGS, "write_args")] {
+            let mut s = spec(k.to_string(), "Classify", "classify.wgsl");
+            s.params = BTreeMap::from([("LEVELS", format!("{}u", grid.samples.len()))]);
+            s.entry_point = entry;
+            out.push(s);
+        }
+    }
+    for method in &grid.methods {
+        let flag = method_flag(method);
+        let (pass, template) = if flag == "ssao" { ("Ssao", "ssao.wgsl") } else { ("Ssdo", "ssdo.wgsl") };
+        for &n in &grid.samples {
+            let mut s = spec(key::occlusion(method, n), pass, template);
+            s.params.insert("SAMPLE_COUNT", format!("{n}u"));
+            s.samples = sample_literals(n);
+            out.push(s);
+        }
+        for &k in &grid.filter_kernels {
+            let mut s = spec(key::filter(method, k), "Filter", "bilateral.wgsl");
+            s.params.insert("KERNEL", k.to_string());
+            s.flags.push(flag);
+            out.push(s);
+        }
+        for &scale in grid.scales.iter().filter(|&&s| s > 1) {
+            for &k in &grid.upsample_kernels {
+                let mut s = spec(key::upsample(method, k, scale), "Upsample", "upsample.wgsl");
+                s.params.insert("KERNEL", k.to_string());
+                s.params.insert("SCALE", format!("{scale}u"));
+                s.flags.push(flag);
+                out.push(s);
+            }
+        }
+    }
+    // Composite for each method, and without GI ("none") for comparison.
+    for flag in std::iter::once("none").chain(grid.methods.iter().map(|m| method_flag(m))) {
+        let mut s = spec(key::composite(flag), "Composite", "composite.wgsl");
+        s.flags.push(flag);
+        out.push(s);
+    }
+    out
+}
+
+fn method_flag(method: &str) -> &'static str {
+    match method {
+        "ssao" => "ssao",
+        "ssdo" => "ssdo",
+        _ => "none",
+    }
+}

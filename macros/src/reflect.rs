@@ -1,0 +1,100 @@
+//! naga validation of a generated variant, and what the runtime needs to
+//! know about it: its bindings and workgroup size.
+
+use crate::template::Expanded;
+use proc_macro2::TokenStream;
+use quote::quote;
+
+pub struct Reflection {
+    pub workgroup_size: [u32; 3],
+    /// `ssgi::registry::Binding` expressions, sorted by (group, binding).
+    pub bindings: Vec<TokenStream>,
+}
+
+/// The template line of generated line `line` (1-based), as `file:line`.
+fn template_line(expanded: &Expanded, line: Option<u32>) -> String {
+    match line.and_then(|l| expanded.origins.get(l as usize - 1)) {
+        Some(o) => format!("shader_templates/{}:{}", o.file, o.line),
+        None => "shader_templates (unknown line)".to_string(),
+    }
+}
+
+/// Parses and fully validates `expanded`, then reflects entry point `entry`.
+pub fn validate(expanded: &Expanded, key: &str, entry: &str, stage: naga::ShaderStage) -> Result<Reflection, String> {
+    let src = &expanded.source;
+    let module = naga::front::wgsl::parse_str(src).map_err(|e| {
+        format!(
+            "{}: variant `{key}` does not parse: {}",
+            template_line(expanded, e.location(src).map(|l| l.line_number)),
+            e.emit_to_string(src)
+        )
+    })?;
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
+        .validate(&module)
+        .map_err(|e| {
+            format!(
+                "{}: variant `{key}` fails naga validation: {}",
+                template_line(expanded, e.location(src).map(|l| l.line_number)),
+                e.emit_to_string(src)
+            )
+        })?;
+    let (index, ep) = module
+        .entry_points
+        .iter()
+        .enumerate()
+        .find(|(_, ep)| ep.name == entry && ep.stage == stage)
+        .ok_or_else(|| format!("variant `{key}`: the template has no {stage:?} entry point `{entry}`"))?;
+    let uses = info.get_entry_point(index);
+
+    let mut bindings = Vec::new();
+    for (handle, var) in module.global_variables.iter() {
+        let (Some(binding), false) = (&var.binding, uses[handle].is_empty()) else {
+            continue;
+        };
+        let name = var.name.clone().unwrap_or_default();
+        let ty = binding_type(&module, var).map_err(|e| format!("variant `{key}`, binding `{name}`: {e}"))?;
+        bindings.push(((binding.group, binding.binding), name, ty));
+    }
+    bindings.sort_by_key(|b| b.0);
+    Ok(Reflection {
+        workgroup_size: ep.workgroup_size,
+        bindings: bindings
+            .into_iter()
+            .map(|((group, binding), name, ty)| {
+                quote! { ::ssgi::registry::Binding { group: #group, binding: #binding, name: #name, ty: #ty } }
+            })
+            .collect(),
+    })
+}
+
+fn binding_type(module: &naga::Module, var: &naga::GlobalVariable) -> Result<TokenStream, String> {
+    use naga::{AddressSpace, ImageClass, ImageDimension, StorageAccess, TypeInner};
+    let bt = quote! { ::ssgi::registry::BindingType };
+    Ok(match var.space {
+        AddressSpace::Uniform => quote! { #bt::Uniform },
+        AddressSpace::Storage { access } => {
+            let read_only = !access.contains(StorageAccess::STORE);
+            quote! { #bt::Storage { read_only: #read_only } }
+        }
+        AddressSpace::Handle => match module.types[var.ty].inner {
+            TypeInner::Image { dim: ImageDimension::D2, arrayed: false, class } => match class {
+                ImageClass::Sampled { kind: naga::ScalarKind::Float, multi: false } => quote! { #bt::Texture },
+                ImageClass::Depth { multi: false } => quote! { #bt::DepthTexture },
+                ImageClass::Storage { format, access } if !access.contains(StorageAccess::LOAD) => {
+                    let format = match format {
+                        naga::StorageFormat::R32Float => quote! { R32Float },
+                        naga::StorageFormat::Rgba16Float => quote! { Rgba16Float },
+                        naga::StorageFormat::Rgba8Unorm => quote! { Rgba8Unorm },
+                        other => return Err(format!("storage format {other:?} is not one ssgi allocates")),
+                    };
+                    quote! { #bt::StorageTexture { format: ::ssgi::wgpu::TextureFormat::#format } }
+                }
+                other => return Err(format!("image class {other:?} is not supported")),
+            },
+            TypeInner::Sampler { comparison: false } => quote! { #bt::Sampler },
+            TypeInner::Sampler { comparison: true } => quote! { #bt::ComparisonSampler },
+            _ => return Err("only 2D textures and samplers are supported as handles".to_string()),
+        },
+        other => return Err(format!("address space {other:?} is not supported")),
+    })
+}

@@ -1,0 +1,82 @@
+// Geometry-aware bilateral filter (Reinbothe et al. 2009): a KERNEL × KERNEL
+// Gaussian whose weights are cut by depth and normal differences, so the
+// noise of few samples is removed without blurring across geometry edges.
+// The centre always has weight 1, so the sum never divides 0 by 0.
+//#include common.wgsl
+
+const KERNEL: i32 = 7; //#param
+const TILE_SIZE: u32 = 8u; //#param
+
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
+@group(0) @binding(1) var depth_tex: texture_2d<f32>;
+@group(0) @binding(2) var normal_tex: texture_2d<f32>;
+@group(0) @binding(3) var point_sampler: sampler;
+@group(0) @binding(4) var signal_in: texture_2d<f32>;
+//#if ssao
+@group(0) @binding(5) var signal_out: texture_storage_2d<r32float, write>;
+//#else
+@group(0) @binding(5) var signal_out: texture_storage_2d<rgba16float, write>;
+@group(0) @binding(6) var bounce_in: texture_2d<f32>;
+@group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
+//#endif
+
+@compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<i32>(frame.sizes.zw);
+    let pixel = vec2<i32>(id.xy);
+    if (pixel.x >= size.x || pixel.y >= size.y) {
+        return;
+    }
+    let texel = 1.0 / frame.sizes.zw;
+    let uv = (vec2<f32>(pixel) + 0.5) * texel;
+    let center_signal = textureSampleLevel(signal_in, point_sampler, uv, 0.0);
+    //#if ssdo
+    let center_bounce = textureSampleLevel(bounce_in, point_sampler, uv, 0.0);
+    //#endif
+    let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
+    if (is_background(frame, depth)) {
+        textureStore(signal_out, pixel, center_signal);
+        //#if ssdo
+        textureStore(bounce_out, pixel, center_bounce);
+        //#endif
+        return;
+    }
+    let d0 = view_distance(frame, depth);
+    let n0 = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
+
+    let half_kernel = KERNEL / 2;
+    let sigma = 0.5 * f32(half_kernel) + 0.5;
+    let inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
+    var sum = vec4<f32>(0.0);
+    //#if ssdo
+    var bounce_sum = vec4<f32>(0.0);
+    //#endif
+    var weight_sum = 0.0;
+    for (var dy = -half_kernel; dy <= half_kernel; dy++) {
+        for (var dx = -half_kernel; dx <= half_kernel; dx++) {
+            let q = pixel + vec2<i32>(dx, dy);
+            if (q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y) {
+                continue;
+            }
+            let quv = (vec2<f32>(q) + 0.5) * texel;
+            let qd = textureSampleLevel(depth_tex, point_sampler, quv, 0.0).r;
+            if (is_background(frame, qd)) {
+                continue;
+            }
+            let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
+            let spatial = exp(-f32(dx * dx + dy * dy) * inv_two_sigma2);
+            let w = spatial * geometry_weight(frame, d0, n0, view_distance(frame, qd), qn);
+            sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
+            //#if ssdo
+            bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
+            //#endif
+            weight_sum += w;
+        }
+    }
+    // weight_sum >= 1: the centre is always accepted with weight 1.
+    let inv = 1.0 / max(weight_sum, 1.0);
+    textureStore(signal_out, pixel, sum * inv);
+    //#if ssdo
+    textureStore(bounce_out, pixel, bounce_sum * inv);
+    //#endif
+}

@@ -1,0 +1,112 @@
+// Shared by every screen-space pass. Mirrors `ssgi::passes::FrameUniforms`
+// (src/passes/uniforms.rs) field for field: change both together.
+
+struct FrameUniforms {
+    view_proj: mat4x4<f32>,
+    inv_view_proj: mat4x4<f32>,
+    // Environment light: radiance of the sky (above) and of the ground (below).
+    sky: vec4<f32>,
+    ground: vec4<f32>,
+    // World-space up direction of the environment light (xyz).
+    up: vec4<f32>,
+    // x: radius (world units), y: bias (fraction of radius),
+    // z: depth sigma (relative view distance), w: normal power.
+    params: vec4<f32>,
+    // xy: full resolution, zw: compute resolution (pixels).
+    sizes: vec4<f32>,
+    // View distance from hardware depth: 1 / (x * depth + y).
+    // z: depth value of the background (far plane, 1 or 0 for reversed Z).
+    // w: bounce strength.
+    depth_params: vec4<f32>,
+}
+
+// Linear view distance from a hardware depth value (perspective projections).
+fn view_distance(frame: FrameUniforms, depth: f32) -> f32 {
+    return 1.0 / (frame.depth_params.x * depth + frame.depth_params.y);
+}
+
+// A pixel belongs to the background when its depth is the far-plane value,
+// or is not a number the passes can use.
+fn is_background(frame: FrameUniforms, depth: f32) -> bool {
+    let d = view_distance(frame, depth);
+    return depth == frame.depth_params.z || !(d > 0.0) || !(d < 3.0e38);
+}
+
+// World position of the pixel centre `uv` (0..1, y down) at hardware `depth`.
+fn world_position(frame: FrameUniforms, uv: vec2<f32>, depth: f32) -> vec3<f32> {
+    let ndc = vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth, 1.0);
+    let p = frame.inv_view_proj * ndc;
+    return p.xyz / p.w;
+}
+
+// Normals arrive in [-1, 1] world space; zero or non-finite ones become the
+// direction back to the camera's axis so that every later step stays defined.
+fn decode_normal(raw: vec3<f32>) -> vec3<f32> {
+    let len2 = dot(raw, raw);
+    if (!(len2 > 1.0e-12) || !(len2 < 1.0e30)) {
+        return vec3<f32>(0.0, 1.0, 0.0);
+    }
+    return raw * inverseSqrt(len2);
+}
+
+// Irradiance of the sky/ground environment on a surface of normal n,
+// unoccluded: the closed form of ∫ L(ω) max(n·ω, 0) dω for
+// L(ω) = a + b (ω·up), a = (sky + ground) / 2, b = (sky − ground) / 2.
+fn environment_irradiance(frame: FrameUniforms, n: vec3<f32>) -> vec3<f32> {
+    let a = 0.5 * (frame.sky.rgb + frame.ground.rgb);
+    let b = 0.5 * (frame.sky.rgb - frame.ground.rgb);
+    return 3.14159265 * a + 2.09439510 * b * dot(n, frame.up.xyz);
+}
+
+// Radiance of the environment seen along direction w.
+fn environment_radiance(frame: FrameUniforms, w: vec3<f32>) -> vec3<f32> {
+    let t = clamp(0.5 + 0.5 * dot(w, frame.up.xyz), 0.0, 1.0);
+    return mix(frame.ground.rgb, frame.sky.rgb, t);
+}
+
+// Integer hash (PCG output permutation); the CPU reference uses the same one.
+fn hash_u32(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// Per-pixel rotation angle about the normal, in [0, 2π).
+fn pixel_rotation(pixel: vec2<u32>) -> f32 {
+    let h = hash_u32(pixel.x ^ hash_u32(pixel.y));
+    return f32(h >> 8u) * (6.28318531 / 16777216.0);
+}
+
+// Orthonormal basis around n (Duff et al. 2017, branchless).
+fn tangent_frame(n: vec3<f32>) -> mat3x3<f32> {
+    let s = select(-1.0, 1.0, n.z >= 0.0);
+    let a = -1.0 / (s + n.z);
+    let b = n.x * n.y * a;
+    let t = vec3<f32>(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
+    let bt = vec3<f32>(b, s + n.y * n.y * a, -n.y);
+    return mat3x3<f32>(t, bt, n);
+}
+
+// Bilateral weight of a neighbour: depth similarity relative to the view
+// distance (so it does not depend on scene units) times normal similarity.
+fn geometry_weight(frame: FrameUniforms, d_center: f32, n_center: vec3<f32>, d: f32, n: vec3<f32>) -> f32 {
+    let rel = abs(d - d_center) / (frame.params.z * d_center);
+    let wd = exp(-rel * rel);
+    let wn = pow(max(dot(n, n_center), 0.0), frame.params.w);
+    let w = wd * wn;
+    return select(0.0, w, w == w);
+}
+
+// A tile list: its length, then one entry per tile, x in the low 16 bits and
+// y in the high 16 bits, in tiles. The occlusion passes run one workgroup per
+// entry; a uniform frame binds the list of every tile, the adaptive path one
+// list per sample count.
+struct TileList {
+    count: u32,
+    tiles: array<u32>,
+}
+
+// First pixel of an encoded tile-list entry.
+fn tile_origin(tile: u32, tile_size: u32) -> vec2<u32> {
+    return vec2<u32>(tile & 0xffffu, tile >> 16u) * tile_size;
+}

@@ -1,0 +1,47 @@
+// Depth and normal downsampling to the compute resolution. Each low-resolution
+// texel takes one representative full-resolution sample of its SCALE × SCALE
+// block (the depth medoid: the sample with the least total depth difference
+// to the others) with that sample's normal, so depth is never averaged across
+// a geometry edge.
+//#include common.wgsl
+
+const SCALE: u32 = 2u; //#param
+const TILE_SIZE: u32 = 8u; //#param
+
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
+@group(0) @binding(8) var full_depth_tex: texture_2d<f32>;
+@group(0) @binding(9) var full_normal_tex: texture_2d<f32>;
+@group(0) @binding(10) var depth_out: texture_storage_2d<r32float, write>;
+@group(0) @binding(11) var normal_out: texture_storage_2d<rgba16float, write>;
+
+@compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let low_size = vec2<u32>(frame.sizes.zw);
+    if (id.x >= low_size.x || id.y >= low_size.y) {
+        return;
+    }
+    let full_max = vec2<u32>(frame.sizes.xy) - 1u;
+    let origin = id.xy * SCALE;
+    var depths: array<f32, SCALE * SCALE>;
+    for (var i = 0u; i < SCALE * SCALE; i++) {
+        let q = min(origin + vec2<u32>(i % SCALE, i / SCALE), full_max);
+        let d = textureLoad(full_depth_tex, q, 0).r;
+        // Unusable depth counts as background, so it is never chosen over geometry.
+        depths[i] = select(frame.depth_params.z, d, d >= 0.0 && d <= 1.0);
+    }
+    var best = 0u;
+    var best_cost = 3.0e38;
+    for (var i = 0u; i < SCALE * SCALE; i++) {
+        var cost = 0.0;
+        for (var j = 0u; j < SCALE * SCALE; j++) {
+            cost += abs(depths[i] - depths[j]);
+        }
+        if (cost < best_cost) {
+            best_cost = cost;
+            best = i;
+        }
+    }
+    let q = min(origin + vec2<u32>(best % SCALE, best / SCALE), full_max);
+    textureStore(depth_out, id.xy, vec4<f32>(depths[best], 0.0, 0.0, 1.0));
+    textureStore(normal_out, id.xy, textureLoad(full_normal_tex, q, 0));
+}

@@ -1,0 +1,110 @@
+// Screen-space directional occlusion (Ritschel et al. 2009) with one indirect
+// bounce. Per sample direction: when open, the environment light along it
+// reaches the pixel; when blocked, the occluder's direct light comes back as
+// one colour bounce. Following the paper, the pass stores per-pixel
+// irradiance (modulation) terms that are filtered afterwards, not shading.
+//#include common.wgsl
+
+const SAMPLE_COUNT: u32 = 10u; //#param
+const TILE_SIZE: u32 = 8u; //#param
+// One sample of the unrolled loop (see ssao.wgsl).
+const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
+
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
+@group(0) @binding(1) var depth_tex: texture_2d<f32>;
+@group(0) @binding(2) var normal_tex: texture_2d<f32>;
+@group(0) @binding(3) var point_sampler: sampler;
+@group(0) @binding(4) var<storage, read> tile_list: TileList;
+// rgb: environment irradiance through open directions, a: open fraction.
+@group(0) @binding(5) var visibility_out: texture_storage_2d<rgba16float, write>;
+@group(0) @binding(6) var direct_tex: texture_2d<f32>;
+// rgb: irradiance of the one-bounce indirect light.
+@group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
+
+// The sample's screen position (xy), occlusion weight (z, as in ssao.wgsl)
+// and the hardware depth of the visible surface there (w).
+fn sample_occluder(s: vec3<f32>, radius: f32, bias: f32) -> vec4<f32> {
+    let clip = frame.view_proj * vec4<f32>(s, 1.0);
+    if (!(clip.w > 0.0)) {
+        return vec4<f32>(0.0);
+    }
+    let ndc = clip.xy / clip.w;
+    let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
+    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)))) {
+        return vec4<f32>(0.0);
+    }
+    let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
+    let delta = clip.w - view_distance(frame, depth);
+    if (!(delta > bias)) {
+        return vec4<f32>(uv, 0.0, depth);
+    }
+    return vec4<f32>(uv, smoothstep(0.0, 1.0, radius / delta), depth);
+}
+
+// Irradiance at p (normal n) from the occluder seen at `uv`: its direct
+// radiance times the form factor of a disc of the sample's share of the
+// hemisphere area, capped at that share's projected solid angle (π / N) so
+// that a close occluder cannot blow up.
+fn occluder_bounce(p: vec3<f32>, n: vec3<f32>, uv: vec2<f32>, depth: f32, area: f32) -> vec3<f32> {
+    let q = world_position(frame, uv, depth);
+    let nq = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
+    let radiance = max(textureSampleLevel(direct_tex, point_sampler, uv, 0.0).rgb, vec3<f32>(0.0));
+    let v = p - q;
+    let d2 = max(dot(v, v), 1.0e-12);
+    let dir = v * inverseSqrt(d2);
+    let ff = area * max(dot(nq, dir), 0.0) * max(dot(n, -dir), 0.0) / d2;
+    let bounded = min(ff, 3.14159265 / f32(SAMPLE_COUNT));
+    return radiance * select(0.0, bounded, bounded == bounded);
+}
+
+@compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
+fn main(
+    @builtin(workgroup_id) wg: vec3<u32>,
+    @builtin(num_workgroups) groups: vec3<u32>,
+    @builtin(local_invocation_id) local: vec3<u32>,
+) {
+    let slot = wg.y * groups.x + wg.x;
+    if (slot >= tile_list.count) {
+        return;
+    }
+    let pixel = tile_origin(tile_list.tiles[slot], TILE_SIZE) + local.xy;
+    let size = vec2<u32>(frame.sizes.zw);
+    if (pixel.x >= size.x || pixel.y >= size.y) {
+        return;
+    }
+    let uv = (vec2<f32>(pixel) + 0.5) / frame.sizes.zw;
+    let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
+    if (is_background(frame, depth)) {
+        textureStore(visibility_out, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
+        textureStore(bounce_out, pixel, vec4<f32>(0.0));
+        return;
+    }
+    let p = world_position(frame, uv, depth);
+    let n = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
+    let basis = tangent_frame(n);
+    let angle = pixel_rotation(pixel);
+    let c = cos(angle);
+    let s = sin(angle);
+    let radius = frame.params.x;
+    let bias = frame.params.y * radius;
+    let area = 3.14159265 * radius * radius / f32(SAMPLE_COUNT);
+
+    var environment = vec3<f32>(0.0);
+    var bounce = vec3<f32>(0.0);
+    var open = 0.0;
+    //#unroll SAMPLE_COUNT
+    {
+        let w = basis * vec3<f32>(c * SAMPLE.x - s * SAMPLE.y, s * SAMPLE.x + c * SAMPLE.y, SAMPLE.z);
+        let hit = sample_occluder(p + w * (SAMPLE.w * radius), radius, bias);
+        environment += environment_radiance(frame, w) * (1.0 - hit.z);
+        open += 1.0 - hit.z;
+        if (hit.z > 0.0) {
+            bounce += hit.z * occluder_bounce(p, n, hit.xy, hit.w, area);
+        }
+    }
+    //#endunroll
+    let inv_n = 1.0 / f32(SAMPLE_COUNT);
+    let visibility = vec4<f32>(environment * (3.14159265 * inv_n), clamp(open * inv_n, 0.0, 1.0));
+    textureStore(visibility_out, pixel, visibility);
+    textureStore(bounce_out, pixel, vec4<f32>(bounce * frame.depth_params.w, 1.0));
+}

@@ -1,0 +1,35 @@
+//! ssgi: screen-space global illumination (SSAO, and SSDO with one indirect
+//! bounce) on wgpu, after Szentandrás, "Modern methods of realistic lighting
+//! in real time": Halton sampling, reduced-resolution computation,
+//! geometry-aware bilateral filtering and joint bilateral upsampling.
+//!
+//! Every shader is a variant generated at compile time by [`variants!`] and
+//! validated by naga; the runtime runs the variants a [`Config`] selects.
+
+extern crate self as ssgi;
+
+pub mod config;
+pub mod emit;
+pub mod error;
+pub mod halton;
+pub mod registry;
+pub mod variant_key;
+
+pub use config::{Config, EnvironmentLight, Method};
+pub use error::{Error, Result};
+pub use registry::Registry;
+/// Generates shader variants for a grid; see the crate README.
+pub use ssgi_macros::variants;
+pub use wgpu;
+
+/// The default grid: both methods, every sample count, every kernel and
+/// scale, the adaptive passes and the scene renderer's raster passes.
+pub static DEFAULT_VARIANTS: Registry = variants! {
+    method: [ssao, ssdo],
+    samples: [10, 20, 30, 40, 50],
+    filter_kernel: [3, 5, 7, 9],
+    upsample_kernel: [3, 5],
+    scale: [1, 2, 4],
+    adaptive: true,
+    gbuffer: true,
+};
