@@ -11,6 +11,9 @@ pub enum Method {
     Ssao,
     /// Directional occlusion of the environment light plus one indirect bounce.
     Ssdo,
+    /// No GI: the composite lights with the unoccluded environment (the
+    /// baseline the paper's Figure 2 compares against).
+    None,
 }
 
 impl Method {
@@ -19,6 +22,7 @@ impl Method {
         match self {
             Method::Ssao => "ssao",
             Method::Ssdo => "ssdo",
+            Method::None => "none",
         }
     }
 }
@@ -71,6 +75,9 @@ pub struct Config {
     /// The environment light (SSDO samples it per direction; SSAO and the
     /// composite use its irradiance).
     pub environment: EnvironmentLight,
+    /// Whether to run the composite into [`Pipeline::lighting`](crate::Pipeline::lighting);
+    /// it needs the albedo and direct-light inputs. Default true.
+    pub composite: bool,
 }
 
 impl Default for Config {
@@ -87,6 +94,7 @@ impl Default for Config {
             normal_power: 16.0,
             bounce_strength: 1.0,
             environment: EnvironmentLight::default(),
+            composite: true,
         }
     }
 }
@@ -146,7 +154,7 @@ impl Config {
 
         let grid = &registry.grid;
         let not_in_grid = |field, value: u32, generated: String| Error::NotInGrid { field, value: value.to_string(), generated };
-        if !grid.methods.contains(&self.method) {
+        if self.method != Method::None && !grid.methods.contains(&self.method) {
             return Err(Error::NotInGrid {
                 field: "method",
                 value: self.method.name().to_string(),

@@ -11,12 +11,20 @@ extern crate self as ssgi;
 pub mod config;
 pub mod emit;
 pub mod error;
+pub mod gpu;
+pub mod frame;
 pub mod halton;
+pub mod output;
+pub mod passes;
 pub mod registry;
+pub mod scenes;
+pub mod timing;
 pub mod variant_key;
 
 pub use config::{Config, EnvironmentLight, Method};
 pub use error::{Error, Result};
+pub use gpu::Gpu;
+pub use passes::{Camera, Inputs, Pipeline, Target};
 pub use registry::Registry;
 /// Generates shader variants for a grid; see the crate README.
 pub use ssgi_macros::variants;

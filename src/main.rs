@@ -1,11 +1,267 @@
-fn main() {
-    for v in ssgi::DEFAULT_VARIANTS.variants {
-        for f in ssgi::emit::Format::ALL {
-            match ssgi::emit::translate(v, f) {
-                Ok(b) => print!("{} {}={} ", v.key, f.ext(), b.len()),
-                Err(e) => println!("\nERR {e}"),
-            }
-        }
-        println!();
+//! The `ssgi` command: render the paper's scenes (or any OBJ) through the
+//! public API, and list or emit the generated shader variants.
+
+use clap::{Args, Parser, Subcommand};
+use ssgi::emit::Format;
+use ssgi::frame::SceneFrame;
+use ssgi::output::{self, Stats};
+use ssgi::scenes::Scene;
+use ssgi::{Config, Error, Gpu, Method, DEFAULT_VARIANTS};
+use std::path::{Path, PathBuf};
+
+#[derive(Parser)]
+#[command(name = "ssgi", about = "Screen-space global illumination (SSAO, SSDO) on wgpu", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene with GI and write the buffers, images and a summary.
+    Render(RenderArgs),
+    /// List or emit the generated shader variants.
+    #[command(subcommand)]
+    Variants(VariantsCommand),
+}
+
+#[derive(Subcommand)]
+enum VariantsCommand {
+    /// Print key, pass and WGSL size of every variant.
+    List,
+    /// Write every variant through naga's back ends as <key>.<ext>.
+    Emit {
+        #[arg(long)]
+        out: PathBuf,
+        /// Comma-separated: wgsl, spv, msl, hlsl, glsl.
+        #[arg(long, default_value = "wgsl,spv,msl,hlsl,glsl", value_delimiter = ',')]
+        format: Vec<Format>,
+    },
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// dragon, buddha, cornell, boxes, or a path to an .obj / .obj.gz file.
+    #[arg(long, default_value = "dragon")]
+    scene: String,
+    /// ssao, ssdo, or none (no GI).
+    #[arg(long, default_value = "ssdo", value_parser = parse_method)]
+    method: Method,
+    /// Samples per pixel: 10, 20, 30, 40 or 50.
+    #[arg(long, default_value_t = 10)]
+    samples: u32,
+    /// Resolution divisor of the GI passes: 1, 2 or 4.
+    #[arg(long, default_value_t = 2)]
+    scale: u32,
+    /// Bilateral filter kernel: 1 (off), 3, 5, 7 or 9.
+    #[arg(long, default_value_t = 7)]
+    filter: u32,
+    /// Joint bilateral upsampling kernel: 3 or 5.
+    #[arg(long, default_value_t = 3)]
+    upsample: u32,
+    /// World-space GI radius (default: the scene's).
+    #[arg(long)]
+    radius: Option<f32>,
+    /// Frame size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1024x768", value_parser = parse_size)]
+    size: (u32, u32),
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Print per-pass wall times (median of 20 frames after warm-up; the
+    /// first, compiling dispatch separately).
+    #[arg(long)]
+    timings: bool,
+}
+
+fn parse_method(s: &str) -> Result<Method, String> {
+    match s {
+        "ssao" => Ok(Method::Ssao),
+        "ssdo" => Ok(Method::Ssdo),
+        "none" => Ok(Method::None),
+        _ => Err(format!("unknown method `{s}`: expected ssao, ssdo or none")),
     }
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once('x').ok_or_else(|| format!("size `{s}` is not WIDTHxHEIGHT"))?;
+    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("size `{s}`: `{v}` is not a whole number"));
+    Ok((parse(w)?, parse(h)?))
+}
+
+fn main() {
+    // With no arguments: `ssgi render` at the paper's settings.
+    let command = Cli::parse().command.or_else(|| Cli::parse_from(["ssgi", "render"]).command);
+    let result = match command {
+        None => Ok(()),
+        Some(Command::Render(args)) => render(&args),
+        Some(Command::Variants(VariantsCommand::List)) => {
+            list_variants();
+            Ok(())
+        }
+        Some(Command::Variants(VariantsCommand::Emit { out, format })) => emit_variants(&out, &format),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn list_variants() {
+    println!("{:<24} {:<11} {:>10}", "key", "pass", "wgsl bytes");
+    for v in DEFAULT_VARIANTS.variants {
+        println!("{:<24} {:<11} {:>10}", v.key, v.pass.name(), v.wgsl.len());
+    }
+    println!("{} variants", DEFAULT_VARIANTS.variants.len());
+}
+
+fn emit_variants(out: &Path, formats: &[Format]) -> Result<(), Error> {
+    std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.to_path_buf(), source })?;
+    let mut written = 0;
+    for v in DEFAULT_VARIANTS.variants {
+        for &f in formats {
+            let bytes = ssgi::emit::translate(v, f)?;
+            let path = out.join(format!("{}.{}", v.key, f.ext()));
+            output::write_atomic(&path, |tmp| std::fs::write(tmp, &bytes).map_err(|e| e.to_string()))?;
+            written += 1;
+        }
+    }
+    println!("wrote {written} files ({} variants x {} formats) to {}", DEFAULT_VARIANTS.variants.len(), formats.len(), out.display());
+    Ok(())
+}
+
+#[derive(serde::Serialize)]
+struct Summary<'a> {
+    scene: &'a str,
+    faces: usize,
+    object_faces: usize,
+    mesh: &'a ssgi::scenes::LoadReport,
+    size: [u32; 2],
+    compute_size: [u32; 2],
+    device: String,
+    config: &'a Config,
+    passes: Vec<&'static str>,
+    variants: Vec<&'static str>,
+    gpu_bytes_allocated: u64,
+    buffers: Vec<(&'static str, Stats)>,
+    timings: Option<ssgi::timing::PassTimes>,
+}
+
+fn render(args: &RenderArgs) -> Result<(), Error> {
+    let (width, height) = args.size;
+    let config = Config {
+        method: args.method,
+        samples: args.samples,
+        radius: args.radius.unwrap_or(1.0),
+        scale: args.scale,
+        filter_kernel: args.filter,
+        upsample_kernel: args.upsample,
+        ..Config::default()
+    };
+    let gpu = Gpu::new()?;
+    let scene = Scene::load(&args.scene)?;
+    let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.radius.is_none(), width, height)?;
+    frame.render(&gpu)?;
+
+    let timings = if args.timings {
+        let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
+        let t = ssgi::timing::time_passes(&gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), 3, 20)?;
+        print_timings(&t);
+        Some(t)
+    } else {
+        None
+    };
+
+    let out = &args.out;
+    std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.clone(), source })?;
+    let g = &frame.renderer.gbuffer;
+    let pipeline = &frame.pipeline;
+    let n = (width * height) as usize;
+    let mut buffers = Vec::new();
+
+    let depth = gpu.read_texture(&g.depth)?;
+    let normals = gpu.read_texture(&g.normals)?;
+    let direct = gpu.read_texture(&g.direct)?;
+    buffers.push(("depth", Stats::of(&depth)));
+    buffers.push(("normals", Stats::of(&normals)));
+    buffers.push(("direct", Stats::of(&direct)));
+
+    let far = frame.camera.far_depth();
+    let (lx, ly) = frame.camera.depth_linearization();
+    let dist: Vec<f32> = depth.iter().map(|&d| if d == far { f32::NAN } else { 1.0 / (lx * d + ly) }).collect();
+    let covered = Stats::of(&dist);
+    let range = (covered.max - covered.min).max(1e-12);
+    output::write_png_gray(&out.join("depth.png"), width, height, |i| {
+        if dist[i].is_nan() {
+            1.0
+        } else {
+            (dist[i] - covered.min) / range
+        }
+    })?;
+    output::write_png_rgb(&out.join("normals.png"), width, height, |i| {
+        std::array::from_fn(|c| normals[4 * i + c] * 0.5 + 0.5)
+    })?;
+    output::write_png_rgb(&out.join("direct.png"), width, height, |i| {
+        std::array::from_fn(|c| output::tonemap(direct[4 * i + c], 1.5))
+    })?;
+
+    if let Some(occlusion) = pipeline.occlusion() {
+        let data = gpu.read_texture(occlusion)?;
+        buffers.push(("occlusion", Stats::of(&data)));
+        let channels = data.len() / n;
+        // SSAO: the visibility; SSDO: the open fraction of directions (alpha).
+        let visibility = |i: usize| if channels == 1 { data[i] } else { data[4 * i + 3] };
+        output::write_png_gray(&out.join("occlusion.png"), width, height, visibility)?;
+        let rgba: Vec<f32> = if channels == 1 { data.iter().flat_map(|&v| [v, v, v, 1.0]).collect() } else { data.clone() };
+        output::write_exr(&out.join("occlusion.exr"), width, height, rgba)?;
+    }
+    if let Some(bounce) = pipeline.bounce() {
+        let data = gpu.read_texture(bounce)?;
+        buffers.push(("bounce", Stats::of(&data)));
+        output::write_png_rgb(&out.join("bounce.png"), width, height, |i| {
+            std::array::from_fn(|c| output::tonemap(data[4 * i + c], 4.0))
+        })?;
+    }
+    if let Some(lighting) = pipeline.lighting() {
+        let data = gpu.read_texture(lighting)?;
+        buffers.push(("lighting", Stats::of(&data)));
+        output::write_png_rgb(&out.join("final.png"), width, height, |i| {
+            std::array::from_fn(|c| output::tonemap(data[4 * i + c], 1.5))
+        })?;
+    }
+
+    let summary = Summary {
+        scene: &frame.scene.name,
+        faces: frame.scene.mesh.triangle_count(),
+        object_faces: frame.scene.object_faces,
+        mesh: &frame.scene.mesh.report,
+        size: [width, height],
+        compute_size: pipeline.compute_size().into(),
+        device: gpu.describe(),
+        config: pipeline.config(),
+        passes: pipeline.pass_names(),
+        variants: pipeline.variants().iter().map(|v| v.key).collect(),
+        gpu_bytes_allocated: pipeline.allocated_bytes(),
+        buffers,
+        timings,
+    };
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| Error::Output { path: out.join("summary.json"), message: e.to_string() })?;
+    output::write_atomic(&out.join("summary.json"), |tmp| std::fs::write(tmp, json).map_err(|e| e.to_string()))?;
+    println!(
+        "rendered {} ({} faces) with {} at {}x{} into {}",
+        frame.scene.name,
+        summary.faces,
+        pipeline.variants().iter().map(|v| v.key).collect::<Vec<_>>().join(" + "),
+        width,
+        height,
+        out.display()
+    );
+    Ok(())
+}
+
+fn print_timings(t: &ssgi::timing::PassTimes) {
+    println!("{:<12} {:>12} {:>14}", "pass", "median ms", "first run ms");
+    for ((p, m), f) in t.passes.iter().zip(&t.median_ms).zip(&t.first_ms) {
+        println!("{p:<12} {m:>12.2} {f:>14.2}");
+    }
+    println!("{:<12} {:>12.2}   (GI passes, median of {} frames)", "total GI", t.total_ms(&["gbuffer"]), t.frames);
 }

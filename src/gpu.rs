@@ -1,0 +1,121 @@
+//! Device set-up and read-back helpers for headless use (the CLI, the tests
+//! and the benches). Apps that embed ssgi bring their own device.
+
+use crate::Error;
+use std::sync::{Arc, Mutex};
+
+/// A headless device, with wgpu errors collected rather than panicking.
+pub struct Gpu {
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    errors: Arc<Mutex<Vec<String>>>,
+}
+
+impl Gpu {
+    /// Opens the first adapter of the backends in `WGPU_BACKEND` (default:
+    /// Vulkan, then GL), with the adapter's full limits.
+    pub fn new() -> Result<Self, Error> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = wgpu::Backends::VULKAN | wgpu::Backends::GL;
+        let desc = desc.with_env();
+        let backends = format!("{:?}", desc.backends);
+        let instance = wgpu::Instance::new(desc);
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            ..Default::default()
+        }))
+        .map_err(|_| Error::NoAdapter { backends })?;
+        let wanted = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("ssgi"),
+            required_features: adapter.features() & wanted,
+            required_limits: adapter.limits(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            ..Default::default()
+        }))
+        .map_err(|e| Error::RequestDevice(e.to_string()))?;
+        let errors = Arc::new(Mutex::new(Vec::new()));
+        let sink = errors.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(e.to_string());
+            }
+        }));
+        Ok(Self { adapter, device, queue, errors })
+    }
+
+    /// "name (backend, driver)" of the adapter.
+    pub fn describe(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} ({:?}, {} {})", info.name, info.backend, info.driver, info.driver_info)
+    }
+
+    /// Waits for the queue, then fails if wgpu reported any error so far.
+    pub fn finish(&self) -> Result<(), Error> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))?;
+        let errors = self.errors.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default();
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::Gpu(errors.join("; ")))
+        }
+    }
+
+    /// Reads a 2D texture back as f32 channels (`channels` per texel):
+    /// R32Float, Rgba16Float, Rgba8Unorm and Depth32Float are supported.
+    pub fn read_texture(&self, texture: &wgpu::Texture) -> Result<Vec<f32>, Error> {
+        let format = texture.format();
+        let (bytes_per_texel, aspect) = match format {
+            wgpu::TextureFormat::R32Float | wgpu::TextureFormat::Rgba8Unorm => (4, wgpu::TextureAspect::All),
+            wgpu::TextureFormat::Depth32Float => (4, wgpu::TextureAspect::DepthOnly),
+            wgpu::TextureFormat::Rgba16Float => (8, wgpu::TextureAspect::All),
+            other => return Err(Error::Gpu(format!("read-back of {other:?} is not supported"))),
+        };
+        let (w, h) = (texture.width(), texture.height());
+        let row = w * bytes_per_texel;
+        let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: u64::from(padded) * u64::from(h),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo { texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(h) },
+            },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        );
+        self.queue.submit([encoder.finish()]);
+        let (tx, rx) = std::sync::mpsc::channel();
+        buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+            let _ = tx.send(r);
+        });
+        self.finish()?;
+        rx.recv()
+            .map_err(|e| Error::Gpu(e.to_string()))?
+            .map_err(|e| Error::Gpu(format!("mapping the read-back buffer: {e}")))?;
+        let data = buffer.get_mapped_range(..).map_err(|e| Error::Gpu(e.to_string()))?.to_vec();
+        buffer.unmap();
+        let mut out = Vec::new();
+        for y in 0..h as usize {
+            let line = &data[y * padded as usize..][..row as usize];
+            match format {
+                wgpu::TextureFormat::Rgba16Float => {
+                    out.extend(line.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32()))
+                }
+                wgpu::TextureFormat::Rgba8Unorm => out.extend(line.iter().map(|&b| f32::from(b) / 255.0)),
+                _ => out.extend(line.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))),
+            }
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,209 @@
+//! The paper's four scenes (and any OBJ file), each with a fixed camera and
+//! lighting: one shadowed directional light plus a sky/ground environment.
+
+mod mesh;
+mod render;
+
+pub use mesh::{compute_normals, load_obj, parse_obj, LoadReport, Mesh};
+pub use render::{GBuffer, Renderer};
+
+use crate::{Camera, EnvironmentLight, Error};
+use glam::{Mat4, Vec3};
+use std::path::{Path, PathBuf};
+
+/// The named scenes, in the order of the paper's Table 1.
+pub const NAMES: [&str; 4] = ["dragon", "buddha", "cornell", "boxes"];
+
+/// A scene ready to render: mesh, camera, light and the GI radius that suits it.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub name: String,
+    pub mesh: Mesh,
+    /// Faces of the scanned or modelled object alone (without the floor a
+    /// scene may add).
+    pub object_faces: usize,
+    pub eye: Vec3,
+    pub target: Vec3,
+    /// Vertical field of view, radians.
+    pub fov_y: f32,
+    /// Direction towards the directional light.
+    pub light_dir: Vec3,
+    /// Irradiance of the light on a surface facing it.
+    pub light_color: Vec3,
+    pub environment: EnvironmentLight,
+    /// World-space GI radius.
+    pub radius: f32,
+}
+
+/// Directory of the bundled meshes: `SSGI_ASSETS`, else `assets/` of this crate.
+pub fn assets_dir() -> PathBuf {
+    std::env::var_os("SSGI_ASSETS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("assets"))
+}
+
+impl Scene {
+    /// A named scene (`dragon`, `buddha`, `cornell`, `boxes`) or a path to an
+    /// `.obj` / `.obj.gz` file, framed by its bounds.
+    pub fn load(name_or_path: &str) -> Result<Scene, Error> {
+        let assets = assets_dir();
+        match name_or_path {
+            "dragon" => Ok(Scene::on_floor("dragon", load_obj(&assets.join("dragon_vrip_res2_dedup.obj.gz"))?, Vec3::new(0.25, 0.15, 1.0))),
+            "buddha" => Ok(Scene::on_floor("buddha", load_obj(&assets.join("happy_buddha_100k.obj.gz"))?, Vec3::new(0.3, 0.1, 1.0))),
+            "cornell" => Ok(Scene::cornell(load_obj(&assets.join("cornell_box.obj"))?)),
+            "boxes" => Ok(Scene::boxes()),
+            path if path.ends_with(".obj") || path.ends_with(".obj.gz") => {
+                let p = Path::new(path);
+                let name = p.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| path.to_string());
+                Ok(Scene::framed(&name, load_obj(p)?))
+            }
+            other => Err(Error::UnknownScene(other.to_string())),
+        }
+    }
+
+    /// The camera for a `width` × `height` frame.
+    pub fn camera(&self, width: u32, height: u32) -> Camera {
+        let diag = {
+            let (lo, hi) = self.mesh.bounds();
+            (hi - lo).length()
+        };
+        let dist = (self.eye - self.target).length();
+        let near = (dist - diag).max(dist * 0.01).max(1e-4);
+        let far = dist + diag;
+        Camera {
+            view: Mat4::look_at_rh(self.eye, self.target, Vec3::Y),
+            proj: Mat4::perspective_rh(self.fov_y, width as f32 / height as f32, near, far),
+        }
+    }
+
+    /// Any mesh, seen from the front-right and above, at a distance that fits its bounds.
+    fn framed(name: &str, mesh: Mesh) -> Scene {
+        let (lo, hi) = mesh.bounds();
+        let center = (lo + hi) * 0.5;
+        let diag = (hi - lo).length();
+        let fov_y = 40f32.to_radians();
+        let dir = Vec3::new(0.35, 0.3, 1.0).normalize();
+        Scene {
+            name: name.to_string(),
+            object_faces: mesh.triangle_count(),
+            eye: center + dir * (0.5 * diag / (0.5 * fov_y).tan()),
+            target: center,
+            fov_y,
+            light_dir: Vec3::new(-0.4, 0.8, 0.45).normalize(),
+            light_color: Vec3::splat(2.5),
+            environment: EnvironmentLight::default(),
+            radius: 0.05 * diag,
+            mesh,
+        }
+    }
+
+    /// A scanned object standing on a floor, seen along `view` (towards the eye).
+    fn on_floor(name: &str, object: Mesh, view: Vec3) -> Scene {
+        let (lo, hi) = object.bounds();
+        let size = hi - lo;
+        let extent = size.x.max(size.z) * 1.6;
+        let center = Vec3::new((lo.x + hi.x) * 0.5, lo.y, (lo.z + hi.z) * 0.5);
+        let floor = quad(center, extent, [0.7, 0.68, 0.62]);
+        let object_faces = object.triangle_count();
+        let mut mesh = object;
+        for a in mesh.albedo.iter_mut() {
+            *a = [0.78, 0.74, 0.68];
+        }
+        mesh.append(&floor);
+        let mut scene = Scene::framed(name, mesh);
+        scene.object_faces = object_faces;
+        let target = (lo + hi) * 0.5;
+        let fov_y = 35f32.to_radians();
+        scene.eye = target + view.normalize() * (0.62 * size.length() / (0.5 * fov_y).tan());
+        scene.target = target;
+        scene.fov_y = fov_y;
+        scene.radius = 0.06 * size.length();
+        scene
+    }
+
+    fn cornell(mesh: Mesh) -> Scene {
+        let object_faces = mesh.triangle_count();
+        Scene {
+            name: "cornell".into(),
+            object_faces,
+            // The measured Cornell camera.
+            eye: Vec3::new(278.0, 273.0, -800.0),
+            target: Vec3::new(278.0, 273.0, 0.0),
+            fov_y: 39.3f32.to_radians(),
+            // From the open front, high and from the green (x = 0) side, so
+            // the red wall is lit and bleeds onto the floor and blocks.
+            light_dir: Vec3::new(-0.45, 0.35, -0.82).normalize(),
+            light_color: Vec3::splat(3.0),
+            environment: EnvironmentLight { sky: [0.5, 0.55, 0.65], ground: [0.2, 0.18, 0.15], up: [0.0, 1.0, 0.0] },
+            radius: 60.0,
+            mesh,
+        }
+    }
+
+    /// The paper's "Boxes": 191 boxes of 12 triangles on a ground of 2
+    /// (2,294 faces), placed by a fixed pseudo-random sequence.
+    pub fn boxes() -> Scene {
+        let mut mesh = quad(Vec3::ZERO, 24.0, [0.72, 0.7, 0.66]);
+        let mut seed = 0x2545_f491_u32;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32
+        };
+        let palette = [[0.8, 0.25, 0.2], [0.25, 0.6, 0.3], [0.3, 0.4, 0.8], [0.85, 0.75, 0.3], [0.75, 0.75, 0.75]];
+        for i in 0..191 {
+            let (gx, gz) = ((i % 14) as f32, (i / 14) as f32);
+            let size = Vec3::new(0.5 + 0.6 * next(), 0.4 + 2.2 * next() * next(), 0.5 + 0.6 * next());
+            let c = Vec3::new((gx - 6.5) * 1.45 + 0.3 * next(), size.y * 0.5, (gz - 6.5) * 1.45 + 0.3 * next());
+            mesh.append(&cuboid(c, size, palette[i % palette.len()]));
+        }
+        let object_faces = mesh.triangle_count();
+        Scene {
+            name: "boxes".into(),
+            object_faces,
+            eye: Vec3::new(9.0, 9.5, 15.0),
+            target: Vec3::new(0.0, 0.0, 0.5),
+            fov_y: 45f32.to_radians(),
+            light_dir: Vec3::new(-0.5, 0.75, 0.35).normalize(),
+            light_color: Vec3::splat(2.5),
+            environment: EnvironmentLight::default(),
+            radius: 0.8,
+            mesh,
+        }
+    }
+}
+
+/// A horizontal square of side `size` centred on `center`, facing +y.
+fn quad(center: Vec3, size: f32, albedo: [f32; 3]) -> Mesh {
+    let h = size * 0.5;
+    let corners = [(-h, -h), (h, -h), (h, h), (-h, h)];
+    Mesh {
+        positions: corners.iter().map(|&(x, z)| (center + Vec3::new(x, 0.0, z)).to_array()).collect(),
+        normals: vec![[0.0, 1.0, 0.0]; 4],
+        albedo: vec![albedo; 4],
+        indices: vec![0, 2, 1, 0, 3, 2],
+        report: LoadReport::default(),
+    }
+}
+
+/// An axis-aligned box: 6 faces of 2 triangles, each face with its own vertices.
+fn cuboid(center: Vec3, size: Vec3, albedo: [f32; 3]) -> Mesh {
+    let mut mesh = Mesh::default();
+    for axis in 0..3 {
+        for sign in [-1.0f32, 1.0] {
+            let n = Vec3::from_array(std::array::from_fn(|i| if i == axis { sign } else { 0.0 }));
+            let u = Vec3::from_array(std::array::from_fn(|i| if i == (axis + 1) % 3 { 1.0 } else { 0.0 }));
+            let v = n.cross(u);
+            let base = mesh.positions.len() as u32;
+            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                let p = center + 0.5 * size * (n + a * u + b * v);
+                mesh.positions.push(p.to_array());
+                mesh.normals.push(n.to_array());
+                mesh.albedo.push(albedo);
+            }
+            mesh.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        }
+    }
+    mesh
+}
