@@ -3,8 +3,8 @@
 //! same points). This file is compiled into both `ssgi` and `ssgi-macros`.
 //!
 //! # Bases and mapping
-//! Sample `k` (for k = 0, 1, …) uses Halton index `i = k + 1` (index 0 is the
-//! degenerate origin of every base) and three radical inverses:
+//! Sample `k` (for k = 0, 1, …) uses Halton index `i = k + FIRST_INDEX` and
+//! three radical inverses:
 //! - `u = φ₂(i)` picks the elevation by a **cosine-weighted** mapping:
 //!   `sin θ = √u`, `cos θ = √(1 − u)`, so each sample carries the same weight
 //!   in the AO integral `1/π ∫ V cos θ dω`;
@@ -23,6 +23,12 @@
 
 /// The Halton period of the hemisphere mapping (product of the two direction bases).
 pub const PERIOD: u32 = 10;
+
+/// Halton index of sample 0. Index 0 is the degenerate origin of every base,
+/// and indices 1 to 4 lie exactly on cell boundaries (u = 1/2, v = j/5),
+/// where any rounding of a rotation moves them across. From index 5 on, up
+/// to sample 50, every point is at least 1/128 from a cell boundary.
+pub const FIRST_INDEX: u32 = 5;
 
 /// Largest `f32` below 1.0: radical inverses are clamped to it so that an
 /// `f32` result never rounds up to 1.0.
@@ -62,7 +68,7 @@ pub struct HemisphereSample {
 
 /// Sample `k` of the sequence (k = 0 is the first).
 pub fn hemisphere_sample(k: u32) -> HemisphereSample {
-    let i = k.wrapping_add(1);
+    let i = k.wrapping_add(FIRST_INDEX);
     let u = radical_inverse(2, i);
     let v = radical_inverse(5, i);
     let w = radical_inverse(3, i);

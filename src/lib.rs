@@ -16,6 +16,7 @@ pub mod frame;
 pub mod halton;
 pub mod output;
 pub mod passes;
+pub mod reference;
 pub mod registry;
 pub mod scenes;
 pub mod timing;

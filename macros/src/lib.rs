@@ -45,15 +45,15 @@ const BUNDLED: &[(&str, &str)] = bundled!(
 
 /// Bundled templates, with those of `template_dir` taking precedence.
 struct TemplateSet {
-    overrides: BTreeMap<String, String>,
+    /// File name → (text, path to show in messages).
+    overrides: BTreeMap<String, (String, String)>,
 }
 
 impl template::Templates for TemplateSet {
-    fn get(&self, name: &str) -> Option<String> {
-        self.overrides
-            .get(name)
-            .cloned()
-            .or_else(|| BUNDLED.iter().find(|(n, _)| *n == name).map(|(_, t)| t.to_string()))
+    fn get(&self, name: &str) -> Option<(String, String)> {
+        self.overrides.get(name).cloned().or_else(|| {
+            BUNDLED.iter().find(|(n, _)| *n == name).map(|(n, t)| (t.to_string(), format!("shader_templates/{n}")))
+        })
     }
 }
 
@@ -68,7 +68,9 @@ pub fn variants(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     }
 }
 
-fn read_overrides(grid: &grid::Grid) -> syn::Result<(BTreeMap<String, String>, Vec<PathBuf>)> {
+type Overrides = BTreeMap<String, (String, String)>;
+
+fn read_overrides(grid: &grid::Grid) -> syn::Result<(Overrides, Vec<PathBuf>)> {
     let mut overrides = BTreeMap::new();
     let mut tracked = Vec::new();
     let Some((dir, span)) = &grid.template_dir else {
@@ -79,6 +81,7 @@ fn read_overrides(grid: &grid::Grid) -> syn::Result<(BTreeMap<String, String>, V
         .local_file()
         .and_then(|f| f.parent().map(|p| p.to_path_buf()))
         .unwrap_or_default();
+    let given = PathBuf::from(dir);
     let dir = base.join(dir);
     let entries = std::fs::read_dir(&dir)
         .map_err(|e| syn::Error::new(*span, format!("template_dir {}: {e}", dir.display())))?;
@@ -88,7 +91,8 @@ fn read_overrides(grid: &grid::Grid) -> syn::Result<(BTreeMap<String, String>, V
             let text = std::fs::read_to_string(&path)
                 .map_err(|e| syn::Error::new(*span, format!("{}: {e}", path.display())))?;
             let name = entry.file_name().to_string_lossy().into_owned();
-            overrides.insert(name, text);
+            let shown = given.join(&name).display().to_string();
+            overrides.insert(name, (text, shown));
             tracked.push(std::fs::canonicalize(&path).unwrap_or(path));
         }
     }

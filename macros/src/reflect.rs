@@ -14,7 +14,7 @@ pub struct Reflection {
 /// The template line of generated line `line` (1-based), as `file:line`.
 fn template_line(expanded: &Expanded, line: Option<u32>) -> String {
     match line.and_then(|l| expanded.origins.get(l as usize - 1)) {
-        Some(o) => format!("shader_templates/{}:{}", o.file, o.line),
+        Some(o) => format!("{}:{}", o.file, o.line),
         None => "shader_templates (unknown line)".to_string(),
     }
 }

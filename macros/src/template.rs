@@ -32,20 +32,19 @@ pub struct Substitutions<'a> {
 
 /// Template sources by file name.
 pub trait Templates {
-    fn get(&self, name: &str) -> Option<String>;
+    /// The template's text and the path to name in messages.
+    fn get(&self, name: &str) -> Option<(String, String)>;
 }
 
 fn error(origin: &Origin, msg: impl std::fmt::Display) -> String {
-    format!("shader_templates/{}:{}: {}", origin.file, origin.line, msg)
+    format!("{}:{}: {}", origin.file, origin.line, msg)
 }
 
 /// Reads `file` with its includes, as lines with their origins.
 fn read_lines(templates: &dyn Templates, file: &str, depth: usize, out: &mut Vec<(String, Origin)>) -> Result<(), String> {
-    let text = templates
-        .get(file)
-        .ok_or_else(|| format!("shader_templates/{file}: no such template"))?;
+    let (text, path) = templates.get(file).ok_or_else(|| format!("shader_templates/{file}: no such template"))?;
     for (i, line) in text.lines().enumerate() {
-        let origin = Origin { file: file.to_string(), line: i + 1 };
+        let origin = Origin { file: path.clone(), line: i + 1 };
         if let Some(rest) = line.trim().strip_prefix("//#include ") {
             if depth > 8 {
                 return Err(error(&origin, "includes nest more than 8 deep"));

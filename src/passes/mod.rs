@@ -398,6 +398,11 @@ impl Pipeline {
         textures + self.tile_list.size() + self.frame.size()
     }
 
+    /// The uniforms every pass reads for a frame seen by `camera`.
+    pub fn frame_uniforms(&self, camera: &Camera) -> FrameUniforms {
+        FrameUniforms::new(&self.config, camera, self.full, self.compute)
+    }
+
     /// Writes the frame's uniforms and encodes every pass.
     pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, inputs: &Inputs) -> Result<(), Error> {
         self.prepare(inputs)?;
@@ -436,7 +441,7 @@ impl Pipeline {
                 None => {}
             }
         }
-        let uniforms = FrameUniforms::new(&self.config, &inputs.camera, self.full, self.compute);
+        let uniforms = self.frame_uniforms(&inputs.camera);
         self.queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
         Ok(())
     }

@@ -1,0 +1,416 @@
+//! CPU reference of the screen-space passes: the same algorithms as the WGSL
+//! templates, in Rust with glam and the same Halton points, run on a
+//! G-buffer read back from the GPU. Tests compare the two pass by pass.
+//!
+//! Textures are read as the GPU's nearest, clamped sampler reads them.
+
+use crate::halton;
+use crate::passes::FrameUniforms;
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+
+/// A float image, `channels` values per texel, rows top to bottom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub channels: usize,
+    pub data: Vec<f32>,
+}
+
+impl Image {
+    pub fn new(width: u32, height: u32, channels: usize) -> Self {
+        Image { width, height, channels, data: vec![0.0; width as usize * height as usize * channels] }
+    }
+
+    fn index(&self, x: u32, y: u32) -> usize {
+        (y as usize * self.width as usize + x as usize) * self.channels
+    }
+
+    /// Texel (x, y) as a Vec4 (missing channels are 0, alpha 1 for one channel).
+    pub fn load(&self, x: u32, y: u32) -> Vec4 {
+        let i = self.index(x, y);
+        match self.channels {
+            1 => Vec4::new(self.data[i], 0.0, 0.0, 1.0),
+            _ => Vec4::new(self.data[i], self.data[i + 1], self.data[i + 2], self.data[i + 3]),
+        }
+    }
+
+    fn store(&mut self, x: u32, y: u32, v: Vec4) {
+        let i = self.index(x, y);
+        let c = self.channels;
+        self.data[i..i + c].copy_from_slice(&v.to_array()[..c]);
+    }
+
+    /// What `textureSampleLevel` with a nearest, clamp-to-edge sampler returns.
+    pub fn sample(&self, uv: Vec2) -> Vec4 {
+        let size = Vec2::new(self.width as f32, self.height as f32);
+        let t = (uv * size).floor();
+        let x = t.x.clamp(0.0, size.x - 1.0) as u32;
+        let y = t.y.clamp(0.0, size.y - 1.0) as u32;
+        self.load(x, y)
+    }
+}
+
+/// The frame's uniforms in glam types (mirrors `FrameUniforms` in common.wgsl).
+pub struct Frame {
+    view_proj: Mat4,
+    inv_view_proj: Mat4,
+    sky: Vec3,
+    ground: Vec3,
+    up: Vec3,
+    radius: f32,
+    bias: f32,
+    depth_sigma: f32,
+    normal_power: f32,
+    full: Vec2,
+    compute: Vec2,
+    lin: Vec2,
+    far_depth: f32,
+    bounce_strength: f32,
+}
+
+impl Frame {
+    pub fn new(u: &FrameUniforms) -> Frame {
+        Frame {
+            view_proj: Mat4::from_cols_array_2d(&u.view_proj),
+            inv_view_proj: Mat4::from_cols_array_2d(&u.inv_view_proj),
+            sky: Vec4::from(u.sky).truncate(),
+            ground: Vec4::from(u.ground).truncate(),
+            up: Vec4::from(u.up).truncate(),
+            radius: u.params[0],
+            bias: u.params[1],
+            depth_sigma: u.params[2],
+            normal_power: u.params[3],
+            full: Vec2::new(u.sizes[0], u.sizes[1]),
+            compute: Vec2::new(u.sizes[2], u.sizes[3]),
+            lin: Vec2::new(u.depth_params[0], u.depth_params[1]),
+            far_depth: u.depth_params[2],
+            bounce_strength: u.depth_params[3],
+        }
+    }
+
+    fn view_distance(&self, depth: f32) -> f32 {
+        1.0 / (self.lin.x * depth + self.lin.y)
+    }
+
+    fn is_background(&self, depth: f32) -> bool {
+        let d = self.view_distance(depth);
+        depth == self.far_depth || !(d > 0.0) || !(d < 3.0e38)
+    }
+
+    fn world_position(&self, uv: Vec2, depth: f32) -> Vec3 {
+        let p = self.inv_view_proj * Vec4::new(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth, 1.0);
+        p.truncate() / p.w
+    }
+
+    fn environment_radiance(&self, w: Vec3) -> Vec3 {
+        let t = (0.5 + 0.5 * w.dot(self.up)).clamp(0.0, 1.0);
+        self.ground.lerp(self.sky, t)
+    }
+
+    fn geometry_weight(&self, d_center: f32, n_center: Vec3, d: f32, n: Vec3) -> f32 {
+        let rel = (d - d_center).abs() / (self.depth_sigma * d_center);
+        let w = (-rel * rel).exp() * n.dot(n_center).max(0.0).powf(self.normal_power);
+        if w.is_nan() {
+            0.0
+        } else {
+            w
+        }
+    }
+}
+
+fn decode_normal(raw: Vec3) -> Vec3 {
+    let len2 = raw.dot(raw);
+    if !(len2 > 1.0e-12) || !(len2 < 1.0e30) {
+        return Vec3::Y;
+    }
+    raw / len2.sqrt()
+}
+
+fn hash_u32(v: u32) -> u32 {
+    let state = v.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
+    (word >> 22) ^ word
+}
+
+fn pixel_rotation(x: u32, y: u32) -> f32 {
+    let h = hash_u32(x ^ hash_u32(y));
+    (h >> 8) as f32 * (6.283_185_3 / 16_777_216.0)
+}
+
+fn tangent_frame(n: Vec3) -> Mat3 {
+    let s = if n.z >= 0.0 { 1.0 } else { -1.0 };
+    let a = -1.0 / (s + n.z);
+    let b = n.x * n.y * a;
+    Mat3::from_cols(Vec3::new(1.0 + s * n.x * n.x * a, s * b, -s * n.x), Vec3::new(b, s + n.y * n.y * a, -n.y), n)
+}
+
+fn smoothstep(x: f32) -> f32 {
+    let t = x.clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+fn uv_of(x: u32, y: u32, size: Vec2) -> Vec2 {
+    (Vec2::new(x as f32, y as f32) + 0.5) / size
+}
+
+/// Screen position, occlusion weight and hardware depth of one sample point
+/// (`sample_occlusion` / `sample_occluder` in the templates).
+fn sample_occluder(f: &Frame, depth: &Image, s: Vec3) -> (Vec2, f32, f32) {
+    let clip = f.view_proj * s.extend(1.0);
+    if !(clip.w > 0.0) {
+        return (Vec2::ZERO, 0.0, 0.0);
+    }
+    let ndc = clip.truncate().truncate() / clip.w;
+    let uv = Vec2::new(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
+    if !(uv.cmpge(Vec2::ZERO).all() && uv.cmple(Vec2::ONE).all()) {
+        return (Vec2::ZERO, 0.0, 0.0);
+    }
+    let d = depth.sample(uv).x;
+    let delta = clip.w - f.view_distance(d);
+    if !(delta > f.bias * f.radius) {
+        return (uv, 0.0, d);
+    }
+    (uv, smoothstep(f.radius / delta), d)
+}
+
+/// Pixel setup shared by SSAO and SSDO: position, normal, basis, rotation.
+struct Pixel {
+    p: Vec3,
+    n: Vec3,
+    basis: Mat3,
+    cos: f32,
+    sin: f32,
+}
+
+fn pixel_setup(f: &Frame, depth: &Image, normals: &Image, x: u32, y: u32) -> Option<Pixel> {
+    let uv = uv_of(x, y, f.compute);
+    let d = depth.sample(uv).x;
+    if f.is_background(d) {
+        return None;
+    }
+    let n = decode_normal(normals.sample(uv).truncate());
+    let angle = pixel_rotation(x, y);
+    Some(Pixel { p: f.world_position(uv, d), n, basis: tangent_frame(n), cos: angle.cos(), sin: angle.sin() })
+}
+
+fn sample_direction(px: &Pixel, s: &halton::HemisphereSample) -> Vec3 {
+    let [x, y, z] = s.dir;
+    px.basis * Vec3::new(px.cos * x - px.sin * y, px.sin * x + px.cos * y, z)
+}
+
+/// SSAO visibility at the compute resolution (one channel).
+pub fn ssao(f: &Frame, depth: &Image, normals: &Image, samples: u32) -> Image {
+    let set = halton::hemisphere_samples(samples);
+    let mut out = Image::new(depth.width, depth.height, 1);
+    for y in 0..depth.height {
+        for x in 0..depth.width {
+            let Some(px) = pixel_setup(f, depth, normals, x, y) else {
+                out.store(x, y, Vec4::ONE);
+                continue;
+            };
+            let occlusion: f32 = set
+                .iter()
+                .map(|s| sample_occluder(f, depth, px.p + sample_direction(&px, s) * (s.radius * f.radius)).1)
+                .sum();
+            out.store(x, y, Vec4::splat((1.0 - occlusion / samples as f32).clamp(0.0, 1.0)));
+        }
+    }
+    out
+}
+
+/// SSDO at the compute resolution: (visibility: rgb environment irradiance,
+/// a open fraction; bounce: rgb irradiance).
+pub fn ssdo(f: &Frame, depth: &Image, normals: &Image, direct: &Image, samples: u32) -> (Image, Image) {
+    let set = halton::hemisphere_samples(samples);
+    let n_f = samples as f32;
+    let area = std::f32::consts::PI * f.radius * f.radius / n_f;
+    let mut vis = Image::new(depth.width, depth.height, 4);
+    let mut bounce_out = Image::new(depth.width, depth.height, 4);
+    for y in 0..depth.height {
+        for x in 0..depth.width {
+            let Some(px) = pixel_setup(f, depth, normals, x, y) else {
+                vis.store(x, y, Vec4::new(0.0, 0.0, 0.0, 1.0));
+                bounce_out.store(x, y, Vec4::ZERO);
+                continue;
+            };
+            let (mut env, mut bounce, mut open) = (Vec3::ZERO, Vec3::ZERO, 0.0);
+            for s in &set {
+                let w = sample_direction(&px, s);
+                let (uv, occ, d) = sample_occluder(f, depth, px.p + w * (s.radius * f.radius));
+                env += f.environment_radiance(w) * (1.0 - occ);
+                open += 1.0 - occ;
+                if occ > 0.0 {
+                    let q = f.world_position(uv, d);
+                    let nq = decode_normal(normals.sample(uv).truncate());
+                    let radiance = direct.sample(uv).truncate().max(Vec3::ZERO);
+                    let v = px.p - q;
+                    let d2 = v.dot(v).max(1.0e-12);
+                    let dir = v / d2.sqrt();
+                    let ff = area * nq.dot(dir).max(0.0) * px.n.dot(-dir).max(0.0) / d2;
+                    let bounded = ff.min(std::f32::consts::PI / n_f);
+                    bounce += occ * radiance * if bounded.is_nan() { 0.0 } else { bounded };
+                }
+            }
+            vis.store(x, y, (env * (std::f32::consts::PI / n_f)).extend((open / n_f).clamp(0.0, 1.0)));
+            bounce_out.store(x, y, (bounce * f.bounce_strength).extend(1.0));
+        }
+    }
+    (vis, bounce_out)
+}
+
+/// The geometry-aware bilateral filter of `signals` (one or two images) at
+/// the compute resolution.
+pub fn bilateral(f: &Frame, depth: &Image, normals: &Image, signals: &[&Image], kernel: u32) -> Vec<Image> {
+    let mut out: Vec<Image> = signals.iter().map(|s| Image::new(s.width, s.height, s.channels)).collect();
+    let half = kernel as i32 / 2;
+    let sigma = 0.5 * half as f32 + 0.5;
+    let inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
+    let (w, h) = (depth.width as i32, depth.height as i32);
+    for y in 0..h {
+        for x in 0..w {
+            let uv = uv_of(x as u32, y as u32, f.compute);
+            let d = depth.sample(uv).x;
+            if f.is_background(d) {
+                for (o, s) in out.iter_mut().zip(signals) {
+                    o.store(x as u32, y as u32, s.sample(uv));
+                }
+                continue;
+            }
+            let d0 = f.view_distance(d);
+            let n0 = decode_normal(normals.sample(uv).truncate());
+            let mut sums = vec![Vec4::ZERO; signals.len()];
+            let mut weight_sum = 0.0;
+            for dy in -half..=half {
+                for dx in -half..=half {
+                    let (qx, qy) = (x + dx, y + dy);
+                    if qx < 0 || qy < 0 || qx >= w || qy >= h {
+                        continue;
+                    }
+                    let quv = uv_of(qx as u32, qy as u32, f.compute);
+                    let qd = depth.sample(quv).x;
+                    if f.is_background(qd) {
+                        continue;
+                    }
+                    let qn = decode_normal(normals.sample(quv).truncate());
+                    let spatial = (-((dx * dx + dy * dy) as f32) * inv_two_sigma2).exp();
+                    let wgt = spatial * f.geometry_weight(d0, n0, f.view_distance(qd), qn);
+                    for (sum, s) in sums.iter_mut().zip(signals) {
+                        *sum += wgt * s.sample(quv);
+                    }
+                    weight_sum += wgt;
+                }
+            }
+            let inv = 1.0 / weight_sum.max(1.0);
+            for (o, sum) in out.iter_mut().zip(sums) {
+                o.store(x as u32, y as u32, sum * inv);
+            }
+        }
+    }
+    out
+}
+
+/// Joint bilateral upsampling of `signals` from the compute resolution to
+/// full resolution, by `scale`. `background` is what background pixels get.
+#[allow(clippy::too_many_arguments)]
+pub fn upsample(
+    f: &Frame,
+    low_depth: &Image,
+    low_normals: &Image,
+    full_depth: &Image,
+    full_normals: &Image,
+    signals: &[&Image],
+    background: &[Vec4],
+    kernel: u32,
+    scale: u32,
+) -> Vec<Image> {
+    let (fw, fh) = (full_depth.width, full_depth.height);
+    let mut out: Vec<Image> = signals.iter().map(|s| Image::new(fw, fh, s.channels)).collect();
+    let low_size = (low_depth.width as i32, low_depth.height as i32);
+    let half = kernel as i32 / 2;
+    let inv_two_sigma2 = 1.0 / (2.0 * 0.5 * 0.5 * (half * half + 1) as f32);
+    for y in 0..fh {
+        for x in 0..fw {
+            let full_uv = uv_of(x, y, f.full);
+            let d = full_depth.sample(full_uv).x;
+            if f.is_background(d) {
+                for (o, b) in out.iter_mut().zip(background) {
+                    o.store(x, y, *b);
+                }
+                continue;
+            }
+            let d0 = f.view_distance(d);
+            let n0 = decode_normal(full_normals.sample(full_uv).truncate());
+            let low = (Vec2::new(x as f32, y as f32) + 0.5) / scale as f32 - 0.5;
+            let nearest = (low + 0.5).floor();
+            let nearest = (
+                (nearest.x as i32).clamp(0, low_size.0 - 1),
+                (nearest.y as i32).clamp(0, low_size.1 - 1),
+            );
+            let mut sums = vec![Vec4::ZERO; signals.len()];
+            let mut weight_sum = 0.0;
+            for dy in -half..=half {
+                for dx in -half..=half {
+                    let (qx, qy) = (nearest.0 + dx, nearest.1 + dy);
+                    if qx < 0 || qy < 0 || qx >= low_size.0 || qy >= low_size.1 {
+                        continue;
+                    }
+                    let quv = uv_of(qx as u32, qy as u32, f.compute);
+                    let qd = low_depth.sample(quv).x;
+                    if f.is_background(qd) {
+                        continue;
+                    }
+                    let qn = decode_normal(low_normals.sample(quv).truncate());
+                    let offset = Vec2::new(qx as f32, qy as f32) - low;
+                    let spatial = (-offset.dot(offset) * inv_two_sigma2).exp();
+                    let wgt = spatial * f.geometry_weight(d0, n0, f.view_distance(qd), qn);
+                    for (sum, s) in sums.iter_mut().zip(signals) {
+                        *sum += wgt * s.sample(quv);
+                    }
+                    weight_sum += wgt;
+                }
+            }
+            let nearest_uv = uv_of(nearest.0 as u32, nearest.1 as u32, f.compute);
+            for ((o, sum), s) in out.iter_mut().zip(sums).zip(signals) {
+                let v = if weight_sum > 1.0e-6 { sum / weight_sum } else { s.sample(nearest_uv) };
+                o.store(x, y, v);
+            }
+        }
+    }
+    out
+}
+
+/// Depth (one channel) and normals at 1/`scale`: each block's depth medoid.
+pub fn downsample(f: &Frame, full_depth: &Image, full_normals: &Image, scale: u32) -> (Image, Image) {
+    let (lw, lh) = (f.compute.x as u32, f.compute.y as u32);
+    let mut depth = Image::new(lw, lh, 1);
+    let mut normals = Image::new(lw, lh, 4);
+    let max = (full_depth.width - 1, full_depth.height - 1);
+    for y in 0..lh {
+        for x in 0..lw {
+            let texel = |i: u32| ((x * scale + i % scale).min(max.0), (y * scale + i / scale).min(max.1));
+            let depths: Vec<f32> = (0..scale * scale)
+                .map(|i| {
+                    let (qx, qy) = texel(i);
+                    let d = full_depth.load(qx, qy).x;
+                    if (0.0..=1.0).contains(&d) {
+                        d
+                    } else {
+                        f.far_depth
+                    }
+                })
+                .collect();
+            let mut best = (0usize, f32::MAX);
+            for (i, &di) in depths.iter().enumerate() {
+                let cost: f32 = depths.iter().map(|&dj| (di - dj).abs()).sum();
+                if cost < best.1 {
+                    best = (i, cost);
+                }
+            }
+            let (qx, qy) = texel(best.0 as u32);
+            depth.store(x, y, Vec4::splat(depths[best.0]));
+            normals.store(x, y, full_normals.load(qx, qy));
+        }
+    }
+    (depth, normals)
+}

@@ -1,0 +1,51 @@
+//! Shared test helpers. Every GPU test opens its own device and fails (never
+//! skips) when no adapter is found: CI installs lavapipe.
+
+#![allow(dead_code)]
+
+use ssgi::reference::Image;
+use ssgi::Gpu;
+
+pub fn gpu() -> Gpu {
+    match Gpu::new() {
+        Ok(g) => g,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// Reads `texture` back as an [`Image`].
+pub fn read(gpu: &Gpu, texture: &wgpu::Texture) -> Image {
+    let data = match gpu.read_texture(texture) {
+        Ok(d) => d,
+        Err(e) => panic!("read-back of {:?}: {e}", texture.format()),
+    };
+    let channels = data.len() / (texture.width() * texture.height()) as usize;
+    Image { width: texture.width(), height: texture.height(), channels, data }
+}
+
+/// Per-value absolute differences of two images of the same shape.
+pub struct Diff {
+    pub max: f32,
+    pub mean: f32,
+    /// Fraction of texels whose largest channel difference exceeds `threshold`.
+    pub above: f32,
+}
+
+pub fn diff(a: &Image, b: &Image, threshold: f32) -> Diff {
+    assert_eq!((a.width, a.height, a.channels), (b.width, b.height, b.channels), "image shapes differ");
+    let texels = (a.width * a.height) as usize;
+    let (mut max, mut sum, mut above) = (0.0f32, 0.0f64, 0usize);
+    for t in 0..texels {
+        let mut worst = 0.0f32;
+        for c in 0..a.channels {
+            let (x, y) = (a.data[t * a.channels + c], b.data[t * b.channels + c]);
+            assert!(x.is_finite() && y.is_finite(), "non-finite value at texel {t}: {x} vs {y}");
+            let d = (x - y).abs();
+            worst = worst.max(d);
+            sum += f64::from(d);
+        }
+        max = max.max(worst);
+        above += usize::from(worst > threshold);
+    }
+    Diff { max, mean: (sum / (texels * a.channels) as f64) as f32, above: above as f32 / texels as f32 }
+}

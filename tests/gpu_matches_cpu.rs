@@ -1,0 +1,120 @@
+//! The GPU passes against the CPU reference (src/reference.rs) on 64×48
+//! frames of every scene. Each pass is checked in isolation: the CPU runs on
+//! the GPU's own input to that pass, read back.
+
+mod common;
+
+use common::{diff, read};
+use glam::Vec4;
+use ssgi::frame::SceneFrame;
+use ssgi::reference::{self, Frame};
+use ssgi::scenes::Scene;
+use ssgi::{Config, Method, Target, DEFAULT_VARIANTS};
+
+const W: u32 = 64;
+const H: u32 = 48;
+
+fn check_scene(name: &str, method: Method) {
+    let gpu = common::gpu();
+    let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
+    let config = Config { method, samples: 20, scale: 2, filter_kernel: 5, upsample_kernel: 3, ..Config::default() };
+    let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
+    frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    let p = &frame.pipeline;
+    let f = Frame::new(&p.frame_uniforms(&frame.camera));
+    let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
+    let g = &frame.renderer.gbuffer;
+    let (depth, normals, direct) = (read(&gpu, &g.depth), read(&gpu, &g.normals), read(&gpu, &g.direct));
+    let (low_depth, low_normals) = (t(Target::LowDepth), t(Target::LowNormals));
+    let covered = low_depth.data.iter().filter(|&&d| d < 1.0).count();
+    assert!(covered > 100, "{name}: only {covered} covered texels");
+
+    // Downsampling picks texels: exact.
+    let (cpu_depth, cpu_normals) = reference::downsample(&f, &depth, &normals, 2);
+    assert_eq!(cpu_depth, low_depth, "{name}: downsampled depth");
+    assert_eq!(cpu_normals, low_normals, "{name}: downsampled normals");
+
+    // Occlusion: a sample whose projection lands on a texel boundary may read
+    // a neighbouring depth on one side and not the other; one such flip moves
+    // a pixel by at most 1/N (0.05 at 20 samples). Tolerance: mean |Δ| ≤ 2e-3
+    // and ≤ 2 % of texels off by more than 1e-2 (f16 storage and transcendental
+    // rounding stay below 1e-3).
+    let (raw, signals, background): (Vec<_>, _, Vec<Vec4>) = match method {
+        Method::Ssao => {
+            let cpu = reference::ssao(&f, &low_depth, &low_normals, 20);
+            (vec![(cpu, t(Target::Raw))], vec![t(Target::Raw)], vec![Vec4::new(1.0, 0.0, 0.0, 1.0)])
+        }
+        _ => {
+            let (vis, bounce) = reference::ssdo(&f, &low_depth, &low_normals, &direct, 20);
+            let gpu_raw = vec![t(Target::Raw), t(Target::RawBounce)];
+            (
+                vec![(vis, gpu_raw[0].clone()), (bounce, gpu_raw[1].clone())],
+                gpu_raw,
+                vec![Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::ZERO],
+            )
+        }
+    };
+    for (i, (cpu, gpu_img)) in raw.iter().enumerate() {
+        let d = diff(cpu, gpu_img, 1e-2);
+        eprintln!("{name} {method:?} occlusion {i}: mean {:.2e} max {:.2e} above {:.4}", d.mean, d.max, d.above);
+        assert!(d.mean <= 2e-3 && d.above <= 0.02, "{name} {method:?} occlusion output {i}: mean {} max {} above {}", d.mean, d.max, d.above);
+    }
+
+    // Filter and upsampling are continuous in their inputs: 2e-3 everywhere
+    // (f16 outputs for SSDO: 1e-3 relative at values up to ~2).
+    let filtered_gpu: Vec<_> = match method {
+        Method::Ssao => vec![t(Target::Filtered)],
+        _ => vec![t(Target::Filtered), t(Target::FilteredBounce)],
+    };
+    let refs: Vec<_> = signals.iter().collect();
+    let filtered_cpu = reference::bilateral(&f, &low_depth, &low_normals, &refs, 5);
+    for (c, g) in filtered_cpu.iter().zip(&filtered_gpu) {
+        let d = diff(c, g, 4e-3);
+        eprintln!("{name} {method:?} filter/upsample: mean {:.2e} max {:.2e}", d.mean, d.max);
+        assert!(d.above == 0.0, "{name} {method:?} filter: max {} mean {}", d.max, d.mean);
+    }
+    let out_gpu: Vec<_> = match method {
+        Method::Ssao => vec![t(Target::Occlusion)],
+        _ => vec![t(Target::Occlusion), t(Target::Bounce)],
+    };
+    let frefs: Vec<_> = filtered_gpu.iter().collect();
+    let out_cpu = reference::upsample(&f, &low_depth, &low_normals, &depth, &normals, &frefs, &background, 3, 2);
+    for (c, g) in out_cpu.iter().zip(&out_gpu) {
+        let d = diff(c, g, 4e-3);
+        eprintln!("{name} {method:?} filter/upsample: mean {:.2e} max {:.2e}", d.mean, d.max);
+        assert!(d.above == 0.0, "{name} {method:?} upsample: max {} mean {}", d.max, d.mean);
+    }
+}
+
+#[test]
+fn dragon_ssao() {
+    check_scene("dragon", Method::Ssao);
+}
+#[test]
+fn dragon_ssdo() {
+    check_scene("dragon", Method::Ssdo);
+}
+#[test]
+fn buddha_ssao() {
+    check_scene("buddha", Method::Ssao);
+}
+#[test]
+fn buddha_ssdo() {
+    check_scene("buddha", Method::Ssdo);
+}
+#[test]
+fn cornell_ssao() {
+    check_scene("cornell", Method::Ssao);
+}
+#[test]
+fn cornell_ssdo() {
+    check_scene("cornell", Method::Ssdo);
+}
+#[test]
+fn boxes_ssao() {
+    check_scene("boxes", Method::Ssao);
+}
+#[test]
+fn boxes_ssdo() {
+    check_scene("boxes", Method::Ssdo);
+}
