@@ -31,9 +31,9 @@ impl Method {
 /// linearly in the cosine to `up`.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnvironmentLight {
-    /// Radiance seen looking straight up (linear RGB, ≥ 0). Default (0.55, 0.65, 0.85).
+    /// Radiance seen looking straight up (linear RGB, ≥ 0). Default (0.7, 0.78, 0.95).
     pub sky: [f32; 3],
-    /// Radiance seen looking straight down (linear RGB, ≥ 0). Default (0.25, 0.2, 0.15).
+    /// Radiance seen looking straight down (linear RGB, ≥ 0). Default (0.3, 0.26, 0.2).
     pub ground: [f32; 3],
     /// World-space up direction (any length > 0). Default +y.
     pub up: [f32; 3],
@@ -41,7 +41,7 @@ pub struct EnvironmentLight {
 
 impl Default for EnvironmentLight {
     fn default() -> Self {
-        Self { sky: [0.55, 0.65, 0.85], ground: [0.25, 0.2, 0.15], up: [0.0, 1.0, 0.0] }
+        Self { sky: [0.7, 0.78, 0.95], ground: [0.3, 0.26, 0.2], up: [0.0, 1.0, 0.0] }
     }
 }
 
@@ -128,7 +128,7 @@ impl Config {
         if ![1, 2, 4].contains(&self.scale) {
             return Err(invalid("scale", self.scale, "1, 2 or 4"));
         }
-        if !(self.filter_kernel == 1 || (3..=9).contains(&self.filter_kernel)) || self.filter_kernel % 2 == 0 {
+        if !(self.filter_kernel == 1 || (3..=9).contains(&self.filter_kernel)) || self.filter_kernel.is_multiple_of(2) {
             return Err(invalid("filter_kernel", self.filter_kernel, "1 (off) or an odd kernel from 3 to 9"));
         }
         if ![3, 5].contains(&self.upsample_kernel) {
@@ -153,7 +153,8 @@ impl Config {
         }
 
         let grid = &registry.grid;
-        let not_in_grid = |field, value: u32, generated: String| Error::NotInGrid { field, value: value.to_string(), generated };
+        let not_in_grid =
+            |field, value: u32, generated: String| Error::NotInGrid { field, value: value.to_string(), generated };
         if self.method != Method::None && !grid.methods.contains(&self.method) {
             return Err(Error::NotInGrid {
                 field: "method",
@@ -168,7 +169,11 @@ impl Config {
             return Err(not_in_grid("scale", self.scale, list(grid.scales)));
         }
         if self.filter_kernel > 1 && !grid.filter_kernels.contains(&self.filter_kernel) {
-            return Err(not_in_grid("filter_kernel", self.filter_kernel, format!("{} and 1 (off)", list(grid.filter_kernels))));
+            return Err(not_in_grid(
+                "filter_kernel",
+                self.filter_kernel,
+                format!("{} and 1 (off)", list(grid.filter_kernels)),
+            ));
         }
         if self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
             return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(grid.upsample_kernels)));

@@ -53,7 +53,8 @@ pub fn module(variant: &Variant) -> Result<(naga::Module, naga::valid::ModuleInf
 /// The variant's entry point written in `format`: text, or SPIR-V words as bytes.
 pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
     let (module, info) = module(variant)?;
-    let fail = |message: String| Error::Translate { key: variant.key.to_string(), format: format.ext().into(), message };
+    let fail =
+        |message: String| Error::Translate { key: variant.key.to_string(), format: format.ext().into(), message };
     let stage = variant.stage.naga();
     let entry = variant.entry_point.to_string();
     Ok(match format {
@@ -61,17 +62,20 @@ pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
         Format::Spv => {
             let options = naga::back::spv::Options { lang_version: (1, 3), ..Default::default() };
             let pipeline = naga::back::spv::PipelineOptions { shader_stage: stage, entry_point: entry };
-            let words = naga::back::spv::write_vec(&module, &info, &options, Some(&pipeline)).map_err(|e| fail(e.to_string()))?;
+            let words = naga::back::spv::write_vec(&module, &info, &options, Some(&pipeline))
+                .map_err(|e| fail(e.to_string()))?;
             bytemuck::cast_slice(&words).to_vec()
         }
         Format::Msl => {
             let options = naga::back::msl::Options { lang_version: (2, 1), ..Default::default() };
             let pipeline = naga::back::msl::PipelineOptions { entry_point: Some((stage, entry)), ..Default::default() };
-            let (text, _) = naga::back::msl::write_string(&module, &info, &options, &pipeline).map_err(|e| fail(e.to_string()))?;
+            let (text, _) =
+                naga::back::msl::write_string(&module, &info, &options, &pipeline).map_err(|e| fail(e.to_string()))?;
             text.into_bytes()
         }
         Format::Hlsl => {
-            let options = naga::back::hlsl::Options { shader_model: naga::back::hlsl::ShaderModel::V6_0, ..Default::default() };
+            let options =
+                naga::back::hlsl::Options { shader_model: naga::back::hlsl::ShaderModel::V6_0, ..Default::default() };
             let pipeline = naga::back::hlsl::PipelineOptions { entry_point: Some((stage, entry)) };
             let mut text = String::new();
             naga::back::hlsl::Writer::new(&mut text, &options, &pipeline)
@@ -80,13 +84,22 @@ pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
             text.into_bytes()
         }
         Format::Glsl => {
-            let options = naga::back::glsl::Options { version: naga::back::glsl::Version::Desktop(450), ..Default::default() };
-            let pipeline = naga::back::glsl::PipelineOptions { shader_stage: stage, entry_point: entry, multiview: None };
+            let options =
+                naga::back::glsl::Options { version: naga::back::glsl::Version::Desktop(450), ..Default::default() };
+            let pipeline =
+                naga::back::glsl::PipelineOptions { shader_stage: stage, entry_point: entry, multiview: None };
             let mut text = String::new();
-            naga::back::glsl::Writer::new(&mut text, &module, &info, &options, &pipeline, naga::proc::BoundsCheckPolicies::default())
-                .map_err(|e| fail(e.to_string()))?
-                .write()
-                .map_err(|e| fail(e.to_string()))?;
+            naga::back::glsl::Writer::new(
+                &mut text,
+                &module,
+                &info,
+                &options,
+                &pipeline,
+                naga::proc::BoundsCheckPolicies::default(),
+            )
+            .map_err(|e| fail(e.to_string()))?
+            .write()
+            .map_err(|e| fail(e.to_string()))?;
             text.into_bytes()
         }
     })

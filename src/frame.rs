@@ -18,7 +18,15 @@ pub struct SceneFrame {
 
 impl SceneFrame {
     /// `config.radius` is replaced by the scene's radius when `use_scene_radius`.
-    pub fn new(gpu: &Gpu, registry: &Registry, scene: Scene, mut config: Config, use_scene_radius: bool, width: u32, height: u32) -> Result<Self, Error> {
+    pub fn new(
+        gpu: &Gpu,
+        registry: &Registry,
+        scene: Scene,
+        mut config: Config,
+        use_scene_radius: bool,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, Error> {
         if use_scene_radius {
             config.radius = scene.radius;
         }

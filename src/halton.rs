@@ -75,10 +75,7 @@ pub fn hemisphere_sample(k: u32) -> HemisphereSample {
     let sin_theta = u.sqrt();
     let cos_theta = (1.0 - u).sqrt();
     let phi = std::f32::consts::TAU * v;
-    HemisphereSample {
-        dir: [sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta],
-        radius: 0.1 + 0.9 * w,
-    }
+    HemisphereSample { dir: [sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta], radius: 0.1 + 0.9 * w }
 }
 
 /// The first `count` samples: the set a `count`-sample variant bakes in.

@@ -125,7 +125,12 @@ fn emit_variants(out: &Path, formats: &[Format]) -> Result<(), Error> {
             written += 1;
         }
     }
-    println!("wrote {written} files ({} variants x {} formats) to {}", DEFAULT_VARIANTS.variants.len(), formats.len(), out.display());
+    println!(
+        "wrote {written} files ({} variants x {} formats) to {}",
+        DEFAULT_VARIANTS.variants.len(),
+        formats.len(),
+        out.display()
+    );
     Ok(())
 }
 
@@ -146,6 +151,9 @@ struct Summary<'a> {
     timings: Option<ssgi::timing::PassTimes>,
 }
 
+/// Exposure of the PNG previews (the EXR and the summary hold linear values).
+const EXPOSURE: f32 = 0.6;
+
 fn render(args: &RenderArgs) -> Result<(), Error> {
     let (width, height) = args.size;
     let config = Config {
@@ -160,14 +168,14 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     let gpu = Gpu::new()?;
     let scene = Scene::load(&args.scene)?;
     let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.radius.is_none(), width, height)?;
-    frame.render(&gpu)?;
-
+    // Timing renders the frame too; its first run is the cold one (pipeline compiles).
     let timings = if args.timings {
         let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
         let t = ssgi::timing::time_passes(&gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), 3, 20)?;
         print_timings(&t);
         Some(t)
     } else {
+        frame.render(&gpu)?;
         None
     };
 
@@ -201,7 +209,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         std::array::from_fn(|c| normals[4 * i + c] * 0.5 + 0.5)
     })?;
     output::write_png_rgb(&out.join("direct.png"), width, height, |i| {
-        std::array::from_fn(|c| output::tonemap(direct[4 * i + c], 1.5))
+        std::array::from_fn(|c| output::tonemap(direct[4 * i + c], EXPOSURE))
     })?;
 
     if let Some(occlusion) = pipeline.occlusion() {
@@ -211,21 +219,22 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         // SSAO: the visibility; SSDO: the open fraction of directions (alpha).
         let visibility = |i: usize| if channels == 1 { data[i] } else { data[4 * i + 3] };
         output::write_png_gray(&out.join("occlusion.png"), width, height, visibility)?;
-        let rgba: Vec<f32> = if channels == 1 { data.iter().flat_map(|&v| [v, v, v, 1.0]).collect() } else { data.clone() };
+        let rgba: Vec<f32> =
+            if channels == 1 { data.iter().flat_map(|&v| [v, v, v, 1.0]).collect() } else { data.clone() };
         output::write_exr(&out.join("occlusion.exr"), width, height, rgba)?;
     }
     if let Some(bounce) = pipeline.bounce() {
         let data = gpu.read_texture(bounce)?;
         buffers.push(("bounce", Stats::of(&data)));
         output::write_png_rgb(&out.join("bounce.png"), width, height, |i| {
-            std::array::from_fn(|c| output::tonemap(data[4 * i + c], 4.0))
+            std::array::from_fn(|c| output::tonemap(data[4 * i + c], 4.0 * EXPOSURE))
         })?;
     }
     if let Some(lighting) = pipeline.lighting() {
         let data = gpu.read_texture(lighting)?;
         buffers.push(("lighting", Stats::of(&data)));
         output::write_png_rgb(&out.join("final.png"), width, height, |i| {
-            std::array::from_fn(|c| output::tonemap(data[4 * i + c], 1.5))
+            std::array::from_fn(|c| output::tonemap(data[4 * i + c], EXPOSURE))
         })?;
     }
 
@@ -244,7 +253,8 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         buffers,
         timings,
     };
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| Error::Output { path: out.join("summary.json"), message: e.to_string() })?;
+    let json = serde_json::to_string_pretty(&summary)
+        .map_err(|e| Error::Output { path: out.join("summary.json"), message: e.to_string() })?;
     output::write_atomic(&out.join("summary.json"), |tmp| std::fs::write(tmp, json).map_err(|e| e.to_string()))?;
     println!(
         "rendered {} ({} faces) with {} at {}x{} into {}",
@@ -263,5 +273,11 @@ fn print_timings(t: &ssgi::timing::PassTimes) {
     for ((p, m), f) in t.passes.iter().zip(&t.median_ms).zip(&t.first_ms) {
         println!("{p:<12} {m:>12.2} {f:>14.2}");
     }
-    println!("{:<12} {:>12.2}   (GI passes, median of {} frames)", "total GI", t.total_ms(&["gbuffer"]), t.frames);
+    println!(
+        "{:<12} {:>12.2}   (GI passes; median of {} frames, {} clock)",
+        "total GI",
+        t.total_ms(&["gbuffer"]),
+        t.frames,
+        t.clock
+    );
 }

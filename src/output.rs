@@ -17,7 +17,8 @@ pub struct Stats {
 
 impl Stats {
     pub fn of(values: &[f32]) -> Stats {
-        let mut s = Stats { min: f32::INFINITY, max: f32::NEG_INFINITY, mean: 0.0, non_finite: 0, values: values.len() };
+        let mut s =
+            Stats { min: f32::INFINITY, max: f32::NEG_INFINITY, mean: 0.0, non_finite: 0, values: values.len() };
         let mut sum = 0.0f64;
         for &v in values {
             if v.is_finite() {
@@ -69,10 +70,10 @@ pub fn srgb(v: f32) -> f32 {
     }
 }
 
-/// Reinhard tone mapping of linear radiance, then sRGB.
+/// Filmic tone mapping of linear radiance (Narkowicz's ACES fit), then sRGB.
 pub fn tonemap(v: f32, exposure: f32) -> f32 {
     let x = (v * exposure).max(0.0);
-    srgb(x / (1.0 + x))
+    srgb((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14))
 }
 
 /// An RGB PNG of `width` × `height` from `rgb(texel) -> [0, 1]³` (already encoded).
@@ -96,9 +97,13 @@ pub fn write_png_gray(path: &Path, width: u32, height: u32, value: impl Fn(usize
 
 /// A 32-bit float RGBA OpenEXR file from `rgba` (4 floats per texel).
 pub fn write_exr(path: &Path, width: u32, height: u32, rgba: Vec<f32>) -> Result<(), Error> {
-    let img = image::Rgba32FImage::from_raw(width, height, rgba)
-        .ok_or_else(|| Error::Output { path: path.to_path_buf(), message: "buffer size does not match the image".into() })?;
+    let img = image::Rgba32FImage::from_raw(width, height, rgba).ok_or_else(|| Error::Output {
+        path: path.to_path_buf(),
+        message: "buffer size does not match the image".into(),
+    })?;
     write_atomic(path, |tmp| {
-        image::DynamicImage::ImageRgba32F(img).save_with_format(tmp, image::ImageFormat::OpenExr).map_err(|e| e.to_string())
+        image::DynamicImage::ImageRgba32F(img)
+            .save_with_format(tmp, image::ImageFormat::OpenExr)
+            .map_err(|e| e.to_string())
     })
 }

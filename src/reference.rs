@@ -3,6 +3,10 @@
 //! G-buffer read back from the GPU. Tests compare the two pass by pass.
 //!
 //! Textures are read as the GPU's nearest, clamped sampler reads them.
+//! Comparisons are written as in the shaders (`!(x > 0.0)`), so that NaN
+//! takes the same branch on both sides.
+
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::halton;
 use crate::passes::FrameUniforms;
@@ -135,7 +139,7 @@ fn hash_u32(v: u32) -> u32 {
 
 fn pixel_rotation(x: u32, y: u32) -> f32 {
     let h = hash_u32(x ^ hash_u32(y));
-    (h >> 8) as f32 * (6.283_185_3 / 16_777_216.0)
+    (h >> 8) as f32 * (std::f32::consts::TAU / 16_777_216.0)
 }
 
 fn tangent_frame(n: Vec3) -> Mat3 {
@@ -343,10 +347,7 @@ pub fn upsample(
             let n0 = decode_normal(full_normals.sample(full_uv).truncate());
             let low = (Vec2::new(x as f32, y as f32) + 0.5) / scale as f32 - 0.5;
             let nearest = (low + 0.5).floor();
-            let nearest = (
-                (nearest.x as i32).clamp(0, low_size.0 - 1),
-                (nearest.y as i32).clamp(0, low_size.1 - 1),
-            );
+            let nearest = ((nearest.x as i32).clamp(0, low_size.0 - 1), (nearest.y as i32).clamp(0, low_size.1 - 1));
             let mut sums = vec![Vec4::ZERO; signals.len()];
             let mut weight_sum = 0.0;
             for dy in -half..=half {

@@ -68,13 +68,17 @@ impl Stage {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BindingType {
     Uniform,
-    Storage { read_only: bool },
+    Storage {
+        read_only: bool,
+    },
     /// `texture_2d<f32>`, bound as unfilterable float (depth included).
     Texture,
     /// `texture_depth_2d`.
     DepthTexture,
     /// Write-only storage texture.
-    StorageTexture { format: wgpu::TextureFormat },
+    StorageTexture {
+        format: wgpu::TextureFormat,
+    },
     /// Non-filtering sampler.
     Sampler,
     ComparisonSampler,

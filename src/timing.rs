@@ -1,6 +1,8 @@
-//! Wall-clock timing of passes: one submission per pass, then a wait. On
-//! lavapipe, compute timestamps are wrong for passes that write only buffers,
-//! so wall time (overhead 0.03 to 0.1 ms per submission) is the honest clock.
+//! Per-pass timing. On a CPU adapter (lavapipe), compute timestamps are wrong
+//! for passes that write only buffers, so each pass runs as one submission
+//! timed by the wall clock (overhead 0.03 to 0.1 ms). Other adapters with
+//! timestamp queries are timed by timestamps between the passes of one
+//! submission.
 
 use crate::{Error, Gpu, Inputs, Pipeline};
 use std::time::Instant;
@@ -16,6 +18,8 @@ pub struct PassTimes {
     /// Median over `frames` runs after warm-up.
     pub median_ms: Vec<f64>,
     pub frames: usize,
+    /// "wall" or "timestamp".
+    pub clock: &'static str,
 }
 
 impl PassTimes {
@@ -38,7 +42,10 @@ pub fn median(values: &mut [f64]) -> f64 {
 }
 
 /// Times `encode` (a unit of GPU work) as one submission, in milliseconds.
-pub fn time_submission(gpu: &Gpu, encode: impl FnOnce(&mut wgpu::CommandEncoder) -> Result<(), Error>) -> Result<f64, Error> {
+pub fn time_submission(
+    gpu: &Gpu,
+    encode: impl FnOnce(&mut wgpu::CommandEncoder) -> Result<(), Error>,
+) -> Result<f64, Error> {
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     encode(&mut encoder)?;
     let command = encoder.finish();
@@ -62,18 +69,24 @@ pub fn time_passes(
     let count = names.len() + usize::from(raster.is_some());
     let mut samples: Vec<Vec<f64>> = vec![Vec::new(); count];
     let mut first = vec![0.0; count];
+    let timestamps = use_timestamps(gpu);
     for run in 0..1 + warmup + frames {
         pipeline.prepare(inputs)?;
-        let mut times = Vec::with_capacity(count);
-        if let Some(r) = raster.as_mut() {
-            times.push(time_submission(gpu, |e| {
-                r(e);
-                Ok(())
-            })?);
-        }
-        for i in 0..names.len() {
-            times.push(time_submission(gpu, |e| pipeline.encode_pass(e, inputs, i))?);
-        }
+        let times = if timestamps {
+            time_by_timestamps(gpu, pipeline, inputs, &mut raster)?
+        } else {
+            let mut times = Vec::with_capacity(count);
+            if let Some(r) = raster.as_mut() {
+                times.push(time_submission(gpu, |e| {
+                    r(e);
+                    Ok(())
+                })?);
+            }
+            for i in 0..names.len() {
+                times.push(time_submission(gpu, |e| pipeline.encode_pass(e, inputs, i))?);
+            }
+            times
+        };
         if run == 0 {
             first = times;
         } else if run > warmup {
@@ -87,5 +100,71 @@ pub fn time_passes(
         passes.push("gbuffer".into());
     }
     passes.extend(names.iter().map(|n| n.to_string()));
-    Ok(PassTimes { passes, first_ms: first, median_ms: samples.iter_mut().map(|s| median(s)).collect(), frames })
+    Ok(PassTimes {
+        passes,
+        first_ms: first,
+        median_ms: samples.iter_mut().map(|s| median(s)).collect(),
+        frames,
+        clock: if timestamps { "timestamp" } else { "wall" },
+    })
+}
+
+/// Timestamps are trusted on GPUs that have them inside encoders, never on a CPU adapter.
+fn use_timestamps(gpu: &Gpu) -> bool {
+    let wanted = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS;
+    gpu.adapter.get_info().device_type != wgpu::DeviceType::Cpu && gpu.device.features().contains(wanted)
+}
+
+/// One submission with a timestamp before and after every pass.
+fn time_by_timestamps(
+    gpu: &Gpu,
+    pipeline: &Pipeline,
+    inputs: &Inputs,
+    raster: &mut Option<&mut dyn FnMut(&mut wgpu::CommandEncoder)>,
+) -> Result<Vec<f64>, Error> {
+    let count = pipeline.pass_names().len() + usize::from(raster.is_some());
+    let queries = (count + 1) as u32;
+    let set = gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+        label: Some("pass timestamps"),
+        ty: wgpu::QueryType::Timestamp,
+        count: queries,
+    });
+    let size = u64::from(queries) * 8;
+    let resolve = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("timestamps"),
+        size,
+        usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let read = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("timestamps read-back"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.write_timestamp(&set, 0);
+    let mut q = 1;
+    if let Some(r) = raster.as_mut() {
+        r(&mut encoder);
+        encoder.write_timestamp(&set, q);
+        q += 1;
+    }
+    for i in 0..pipeline.pass_names().len() {
+        pipeline.encode_pass(&mut encoder, inputs, i)?;
+        encoder.write_timestamp(&set, q);
+        q += 1;
+    }
+    encoder.resolve_query_set(&set, 0..queries, &resolve, 0);
+    encoder.copy_buffer_to_buffer(&resolve, 0, &read, 0, size);
+    gpu.queue.submit([encoder.finish()]);
+    read.map_async(wgpu::MapMode::Read, .., |_| {});
+    gpu.finish()?;
+    let ticks: Vec<u64> = {
+        let view = read.get_mapped_range(..).map_err(|e| Error::Gpu(e.to_string()))?;
+        bytemuck::cast_slice(&view).to_vec()
+    };
+    read.unmap();
+    let period = f64::from(gpu.queue.get_timestamp_period());
+    Ok(ticks.windows(2).map(|w| w[1].saturating_sub(w[0]) as f64 * period * 1e-6).collect())
 }

@@ -57,7 +57,13 @@ fn check_scene(name: &str, method: Method) {
     for (i, (cpu, gpu_img)) in raw.iter().enumerate() {
         let d = diff(cpu, gpu_img, 1e-2);
         eprintln!("{name} {method:?} occlusion {i}: mean {:.2e} max {:.2e} above {:.4}", d.mean, d.max, d.above);
-        assert!(d.mean <= 2e-3 && d.above <= 0.02, "{name} {method:?} occlusion output {i}: mean {} max {} above {}", d.mean, d.max, d.above);
+        assert!(
+            d.mean <= 2e-3 && d.above <= 0.02,
+            "{name} {method:?} occlusion output {i}: mean {} max {} above {}",
+            d.mean,
+            d.max,
+            d.above
+        );
     }
 
     // Filter and upsampling are continuous in their inputs: 2e-3 everywhere

@@ -161,7 +161,10 @@ impl Parse for Grid {
             return Err(syn::Error::new(Span::call_site(), "the grid needs `method: [ssao, ssdo]` (one or both)"));
         }
         if grid.samples.is_empty() {
-            return Err(syn::Error::new(Span::call_site(), "the grid needs `samples: [...]` (10 to 50, multiples of 10)"));
+            return Err(syn::Error::new(
+                Span::call_site(),
+                "the grid needs `samples: [...]` (10 to 50, multiples of 10)",
+            ));
         }
         if grid.scales.iter().any(|&s| s > 1) && grid.upsample_kernels.is_empty() {
             return Err(syn::Error::new(

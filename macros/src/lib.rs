@@ -83,8 +83,8 @@ fn read_overrides(grid: &grid::Grid) -> syn::Result<(Overrides, Vec<PathBuf>)> {
         .unwrap_or_default();
     let given = PathBuf::from(dir);
     let dir = base.join(dir);
-    let entries = std::fs::read_dir(&dir)
-        .map_err(|e| syn::Error::new(*span, format!("template_dir {}: {e}", dir.display())))?;
+    let entries =
+        std::fs::read_dir(&dir).map_err(|e| syn::Error::new(*span, format!("template_dir {}: {e}", dir.display())))?;
     for entry in entries.flatten() {
         let path = entry.path();
         if path.extension().is_some_and(|e| e == "wgsl") {

@@ -41,7 +41,12 @@ fn error(origin: &Origin, msg: impl std::fmt::Display) -> String {
 }
 
 /// Reads `file` with its includes, as lines with their origins.
-fn read_lines(templates: &dyn Templates, file: &str, depth: usize, out: &mut Vec<(String, Origin)>) -> Result<(), String> {
+fn read_lines(
+    templates: &dyn Templates,
+    file: &str,
+    depth: usize,
+    out: &mut Vec<(String, Origin)>,
+) -> Result<(), String> {
     let (text, path) = templates.get(file).ok_or_else(|| format!("shader_templates/{file}: no such template"))?;
     for (i, line) in text.lines().enumerate() {
         let origin = Origin { file: path.clone(), line: i + 1 };

@@ -152,12 +152,13 @@ impl Pipeline {
 
         let mut passes = Vec::new();
         let mut specs: Vec<(Target, wgpu::TextureFormat, Extent)> = Vec::new();
-        let mut add = |name: &'static str, key: String, wiring: Vec<(&'static str, Slot)>, extent, tiled| -> Result<(), Error> {
-            let variant = registry.get(&key)?;
-            let (pipeline, layout) = compute_pipeline(device, variant);
-            passes.push(Pass { name, variant, pipeline, layout, wiring, extent, tiled });
-            Ok(())
-        };
+        let mut add =
+            |name: &'static str, key: String, wiring: Vec<(&'static str, Slot)>, extent, tiled| -> Result<(), Error> {
+                let variant = registry.get(&key)?;
+                let (pipeline, layout) = compute_pipeline(device, variant);
+                passes.push(Pass { name, variant, pipeline, layout, wiring, extent, tiled });
+                Ok(())
+            };
         use Slot::{Depth, DirectLight, Frame, Normals, Sampler, Target as T, TileList};
         let common = [("frame", Frame), ("point_sampler", Sampler)];
 
@@ -209,14 +210,15 @@ impl Pipeline {
             add(method, key::occlusion(method, config.samples), wiring, Extent::Compute, true)?;
 
             // Filter and upsampling read the previous stage and write the next.
-            let stage_wiring = |from: (Target, Target, Extent), to: (Target, Target, Extent), extra: &[(&'static str, Slot)]| {
-                let mut wiring: Vec<_> = common.iter().chain(&geometry).chain(extra).copied().collect();
-                wiring.extend([("signal_in", T(from.0)), ("signal_out", T(to.0))]);
-                if ssdo {
-                    wiring.extend([("bounce_in", T(from.1)), ("bounce_out", T(to.1))]);
-                }
-                wiring
-            };
+            let stage_wiring =
+                |from: (Target, Target, Extent), to: (Target, Target, Extent), extra: &[(&'static str, Slot)]| {
+                    let mut wiring: Vec<_> = common.iter().chain(&geometry).chain(extra).copied().collect();
+                    wiring.extend([("signal_in", T(from.0)), ("signal_out", T(to.0))]);
+                    if ssdo {
+                        wiring.extend([("bounce_in", T(from.1)), ("bounce_out", T(to.1))]);
+                    }
+                    wiring
+                };
             let mut previous = raw;
             if filter {
                 allocate(filtered);
@@ -435,7 +437,8 @@ impl Pipeline {
             match view {
                 Some(v) => check(name, v)?,
                 None if needed => {
-                    let needed_by = if self.config.composite { "the composite (Config::composite)" } else { "SSDO's bounce" };
+                    let needed_by =
+                        if self.config.composite { "the composite (Config::composite)" } else { "SSDO's bounce" };
                     return Err(Error::MissingInput { input: name, needed_by });
                 }
                 None => {}
@@ -466,7 +469,8 @@ impl Pipeline {
             })
         };
         let group = bind_group(&self.device, &pass.layout, &[pass.variant], lookup)?;
-        let mut cpass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(pass.name), timestamp_writes: None });
+        let mut cpass =
+            encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(pass.name), timestamp_writes: None });
         cpass.set_pipeline(&pass.pipeline);
         cpass.set_bind_group(0, &group, &[]);
         if pass.tiled {

@@ -108,11 +108,8 @@ pub fn parse_obj(text: &[u8], mtl: impl Fn(&str) -> Option<Vec<u8>>) -> Result<M
     let mut has_normals = true;
     for model in &models {
         let m = &model.mesh;
-        let albedo = m
-            .material_id
-            .and_then(|id| materials.get(id))
-            .and_then(|mat| mat.diffuse)
-            .unwrap_or(DEFAULT_ALBEDO);
+        let albedo =
+            m.material_id.and_then(|id| materials.get(id)).and_then(|mat| mat.diffuse).unwrap_or(DEFAULT_ALBEDO);
         let base = raw.positions.len();
         let count = m.positions.len() / 3;
         for v in 0..count {
@@ -144,7 +141,9 @@ pub fn parse_obj(text: &[u8], mtl: impl Fn(&str) -> Option<Vec<u8>>) -> Result<M
     if raw.indices.is_empty() {
         return Err("no triangles left: every face is degenerate".to_string());
     }
-    if !has_normals || raw.normals.iter().any(|n| !Vec3::from(*n).is_finite() || Vec3::from(*n).length_squared() < 1e-12) {
+    if !has_normals
+        || raw.normals.iter().any(|n| !Vec3::from(*n).is_finite() || Vec3::from(*n).length_squared() < 1e-12)
+    {
         compute_normals(&mut raw);
         raw.report.normals_computed = true;
     }
@@ -159,7 +158,11 @@ fn clean_triangles(mesh: &mut Mesh) {
     let mut kept = Vec::with_capacity(mesh.indices.len());
     for t in mesh.indices.chunks_exact(3) {
         let [a, b, c] = [t[0], t[1], t[2]];
-        let (pa, pb, pc) = (Vec3::from(mesh.positions[a as usize]), Vec3::from(mesh.positions[b as usize]), Vec3::from(mesh.positions[c as usize]));
+        let (pa, pb, pc) = (
+            Vec3::from(mesh.positions[a as usize]),
+            Vec3::from(mesh.positions[b as usize]),
+            Vec3::from(mesh.positions[c as usize]),
+        );
         if a == b || b == c || a == c || (pb - pa).cross(pc - pa).length_squared() == 0.0 {
             mesh.report.degenerate_removed += 1;
             continue;

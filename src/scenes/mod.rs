@@ -48,8 +48,18 @@ impl Scene {
     pub fn load(name_or_path: &str) -> Result<Scene, Error> {
         let assets = assets_dir();
         match name_or_path {
-            "dragon" => Ok(Scene::on_floor("dragon", load_obj(&assets.join("dragon_vrip_res2_dedup.obj.gz"))?, Vec3::new(0.25, 0.15, 1.0))),
-            "buddha" => Ok(Scene::on_floor("buddha", load_obj(&assets.join("happy_buddha_100k.obj.gz"))?, Vec3::new(0.3, 0.1, 1.0))),
+            "dragon" => Ok(Scene::on_floor(
+                "dragon",
+                load_obj(&assets.join("dragon_vrip_res2_dedup.obj.gz"))?,
+                Vec3::new(0.25, 0.15, 1.0),
+                0.42,
+            )),
+            "buddha" => Ok(Scene::on_floor(
+                "buddha",
+                load_obj(&assets.join("happy_buddha_100k.obj.gz"))?,
+                Vec3::new(0.3, 0.1, 1.0),
+                0.6,
+            )),
             "cornell" => Ok(Scene::cornell(load_obj(&assets.join("cornell_box.obj"))?)),
             "boxes" => Ok(Scene::boxes()),
             path if path.ends_with(".obj") || path.ends_with(".obj.gz") => {
@@ -90,15 +100,16 @@ impl Scene {
             target: center,
             fov_y,
             light_dir: Vec3::new(-0.4, 0.8, 0.45).normalize(),
-            light_color: Vec3::splat(2.5),
+            light_color: Vec3::splat(2.0),
             environment: EnvironmentLight::default(),
             radius: 0.05 * diag,
             mesh,
         }
     }
 
-    /// A scanned object standing on a floor, seen along `view` (towards the eye).
-    fn on_floor(name: &str, object: Mesh, view: Vec3) -> Scene {
+    /// A scanned object standing on a floor, seen along `view` (towards the
+    /// eye) from `distance` × its diagonal over tan(fov / 2).
+    fn on_floor(name: &str, object: Mesh, view: Vec3, distance: f32) -> Scene {
         let (lo, hi) = object.bounds();
         let size = hi - lo;
         let extent = size.x.max(size.z) * 1.6;
@@ -114,10 +125,10 @@ impl Scene {
         scene.object_faces = object_faces;
         let target = (lo + hi) * 0.5;
         let fov_y = 35f32.to_radians();
-        scene.eye = target + view.normalize() * (0.62 * size.length() / (0.5 * fov_y).tan());
+        scene.eye = target + view.normalize() * (distance * size.length() / (0.5 * fov_y).tan());
         scene.target = target;
         scene.fov_y = fov_y;
-        scene.radius = 0.06 * size.length();
+        scene.radius = 0.1 * size.length();
         scene
     }
 
@@ -132,10 +143,10 @@ impl Scene {
             fov_y: 39.3f32.to_radians(),
             // From the open front, high and from the green (x = 0) side, so
             // the red wall is lit and bleeds onto the floor and blocks.
-            light_dir: Vec3::new(-0.45, 0.35, -0.82).normalize(),
-            light_color: Vec3::splat(3.0),
+            light_dir: Vec3::new(-0.7, 0.4, -0.6).normalize(),
+            light_color: Vec3::splat(2.5),
             environment: EnvironmentLight { sky: [0.5, 0.55, 0.65], ground: [0.2, 0.18, 0.15], up: [0.0, 1.0, 0.0] },
-            radius: 60.0,
+            radius: 150.0,
             mesh,
         }
     }
@@ -166,7 +177,7 @@ impl Scene {
             target: Vec3::new(0.0, 0.0, 0.5),
             fov_y: 45f32.to_radians(),
             light_dir: Vec3::new(-0.5, 0.75, 0.35).normalize(),
-            light_color: Vec3::splat(2.5),
+            light_color: Vec3::splat(2.0),
             environment: EnvironmentLight::default(),
             radius: 0.8,
             mesh,

@@ -135,8 +135,8 @@ impl Renderer {
         let r = 0.5 * (hi - lo).length();
         let light_dir = scene.light_dir.normalize();
         let up = if light_dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
-        let light_view_proj = Mat4::orthographic_rh(-r, r, -r, r, 0.0, 2.0 * r)
-            * Mat4::look_at_rh(center + light_dir * r, center, up);
+        let light_view_proj =
+            Mat4::orthographic_rh(-r, r, -r, r, 0.0, 2.0 * r) * Mat4::look_at_rh(center + light_dir * r, center, up);
 
         let vertex_layout = wgpu::VertexBufferLayout {
             array_stride: std::mem::size_of::<Vertex>() as u64,
@@ -146,7 +146,10 @@ impl Renderer {
         let shadow_vs = registry.get(key::SHADOW_VERTEX)?;
         let gbuffer_vs = registry.get(key::GBUFFER_VERTEX)?;
         let gbuffer_fs = registry.get(key::GBUFFER_FRAGMENT)?;
-        let pipeline = |label: &str, variants: &[&'static crate::registry::Variant], targets: &[Option<wgpu::ColorTargetState>], bias| {
+        let pipeline = |label: &str,
+                        variants: &[&'static crate::registry::Variant],
+                        targets: &[Option<wgpu::ColorTargetState>],
+                        bias| {
             let layout = group_layout(device, label, variants);
             let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some(label),
@@ -191,7 +194,8 @@ impl Renderer {
             Some(wgpu::TextureFormat::Rgba8Unorm.into()),
             Some(wgpu::TextureFormat::Rgba16Float.into()),
         ];
-        let (gbuffer_pipeline, gbuffer_layout) = pipeline("gbuffer", &[gbuffer_vs, gbuffer_fs], &targets, Default::default());
+        let (gbuffer_pipeline, gbuffer_layout) =
+            pipeline("gbuffer", &[gbuffer_vs, gbuffer_fs], &targets, Default::default());
         let lookup = |name: &str| match name {
             "scene" => Some(Resource::Buffer(&uniforms)),
             "shadow_map" => Some(Resource::View(&shadow_view)),
@@ -247,14 +251,21 @@ impl Renderer {
             pass.draw_indexed(0..self.index_count, 0, 0..1);
         }
         let g = &self.gbuffer;
-        let views = [g.normals.create_view(&Default::default()), g.albedo.create_view(&Default::default()), g.direct.create_view(&Default::default())];
+        let views = [
+            g.normals.create_view(&Default::default()),
+            g.albedo.create_view(&Default::default()),
+            g.direct.create_view(&Default::default()),
+        ];
         let depth_view = g.depth.create_view(&Default::default());
         let color = |view| {
             Some(wgpu::RenderPassColorAttachment {
                 view,
                 depth_slice: None,
                 resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
             })
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -262,7 +273,10 @@ impl Renderer {
             color_attachments: &[color(&views[0]), color(&views[1]), color(&views[2])],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &depth_view,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(camera.far_depth()), store: wgpu::StoreOp::Store }),
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(camera.far_depth()),
+                    store: wgpu::StoreOp::Store,
+                }),
                 stencil_ops: None,
             }),
             ..Default::default()

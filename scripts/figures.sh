@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Regenerates the README's pictures (docs/images/) and timing table
+# (docs/timings.md): the four scenes with no GI, SSAO and SSDO at the paper's
+# settings, 1024x768. Needs ImageMagick's `convert` for the montages.
+cd "$(dirname "$0")/.."
+source scripts/setup.sh
+command -v convert >/dev/null || { echo "needs ImageMagick: apt-get install imagemagick"; exit 1; }
+cargo build --release --quiet
+tmp=$(mktemp -d)
+for s in dragon buddha cornell boxes; do
+    for m in none ssao ssdo; do
+        ./target/release/ssgi render --scene "$s" --method "$m" --out "$tmp/$s-$m" --timings > "$tmp/$s-$m.txt"
+    done
+    convert "$tmp/$s-none/final.png" "$tmp/$s-ssao/final.png" "$tmp/$s-ssdo/final.png" -resize 400x300 +append "$tmp/row-$s.png"
+    convert "$tmp/$s-ssao/occlusion.png" "$tmp/$s-ssdo/occlusion.png" "$tmp/$s-ssdo/bounce.png" -resize 400x300 +append "$tmp/buf-$s.png"
+done
+mkdir -p docs/images
+convert "$tmp"/row-{dragon,buddha,cornell,boxes}.png -append docs/images/figure2.png
+convert "$tmp"/buf-{dragon,buddha,cornell,boxes}.png -append docs/images/buffers.png
+{
+    echo "Device: $(grep -o '"device": "[^"]*"' "$tmp/dragon-ssdo/summary.json" | cut -d'"' -f4)"
+    echo
+    for s in dragon buddha cornell boxes; do
+        for m in ssao ssdo; do
+            echo "### $s, $m"
+            echo '```'
+            cat "$tmp/$s-$m.txt"
+            echo '```'
+        done
+    done
+} > docs/timings.md
+rm -rf "$tmp"
+echo "wrote docs/images/figure2.png, docs/images/buffers.png, docs/timings.md"
