@@ -48,5 +48,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         + textureSampleLevel(bounce_tex, point_sampler, uv, 0.0).rgb;
     //#endif
     let radiance = max(direct, vec3<f32>(0.0)) + albedo * (0.31830989 * ambient);
-    textureStore(lighting_out, id.xy, vec4<f32>(select(vec3<f32>(0.0), radiance, radiance == radiance), 1.0));
+    // Defined output for any input: NaN becomes 0, and values stay within f16 range.
+    let finite = clamp(radiance, vec3<f32>(0.0), vec3<f32>(65504.0));
+    textureStore(lighting_out, id.xy, vec4<f32>(select(vec3<f32>(0.0), finite, radiance == radiance), 1.0));
 }

@@ -23,14 +23,17 @@ const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
 
 // The sample's screen position (xy), occlusion weight (z, as in ssao.wgsl)
 // and the hardware depth of the visible surface there (w).
-fn sample_occluder(s: vec3<f32>, radius: f32, bias: f32) -> vec4<f32> {
+fn sample_occluder(s: vec3<f32>, pixel: vec2<u32>, radius: f32, bias: f32) -> vec4<f32> {
     let clip = frame.view_proj * vec4<f32>(s, 1.0);
     if (!(clip.w > 0.0)) {
         return vec4<f32>(0.0);
     }
     let ndc = clip.xy / clip.w;
     let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
-    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)))) {
+    // Off screen: unknown, counted as open. In the pixel's own texel: only
+    // the surface itself can be there, so it is open too (no self-occlusion,
+    // and a radius far below a pixel gives exactly no occlusion).
+    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0))) || all(vec2<u32>(uv * frame.sizes.zw) == pixel)) {
         return vec4<f32>(0.0);
     }
     let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
@@ -48,7 +51,9 @@ fn sample_occluder(s: vec3<f32>, radius: f32, bias: f32) -> vec4<f32> {
 fn occluder_bounce(p: vec3<f32>, n: vec3<f32>, uv: vec2<f32>, depth: f32, area: f32) -> vec3<f32> {
     let q = world_position(frame, uv, depth);
     let nq = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
-    let radiance = max(textureSampleLevel(direct_tex, point_sampler, uv, 0.0).rgb, vec3<f32>(0.0));
+    let raw = textureSampleLevel(direct_tex, point_sampler, uv, 0.0).rgb;
+    // Non-finite or negative direct light in the app's buffer bounces as 0.
+    let radiance = select(vec3<f32>(0.0), clamp(raw, vec3<f32>(0.0), vec3<f32>(65504.0)), raw == raw);
     let v = p - q;
     let d2 = max(dot(v, v), 1.0e-12);
     let dir = v * inverseSqrt(d2);
@@ -95,7 +100,7 @@ fn main(
     //#unroll SAMPLE_COUNT
     {
         let w = basis * vec3<f32>(c * SAMPLE.x - s * SAMPLE.y, s * SAMPLE.x + c * SAMPLE.y, SAMPLE.z);
-        let hit = sample_occluder(p + w * (SAMPLE.w * radius), radius, bias);
+        let hit = sample_occluder(p + w * (SAMPLE.w * radius), pixel, radius, bias);
         environment += environment_radiance(frame, w) * (1.0 - hit.z);
         open += 1.0 - hit.z;
         if (hit.z > 0.0) {

@@ -16,6 +16,26 @@ pub enum Method {
     None,
 }
 
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "ssao" => Ok(Method::Ssao),
+            "ssdo" => Ok(Method::Ssdo),
+            "none" => Ok(Method::None),
+            _ => Err(format!("unknown method `{s}`: expected ssao, ssdo or none")),
+        }
+    }
+}
+
+/// Parses a frame size `WIDTHxHEIGHT` (each side a whole number; validity
+/// against the adapter is checked when the pipeline is made).
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once('x').ok_or_else(|| format!("size `{s}` is not WIDTHxHEIGHT"))?;
+    let side = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("size `{s}`: `{v}` is not a whole number"));
+    Ok((side(w)?, side(h)?))
+}
+
 impl Method {
     /// Lower-case name, as used in variant keys and on the command line.
     pub fn name(self) -> &'static str {

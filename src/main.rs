@@ -45,7 +45,7 @@ struct RenderArgs {
     #[arg(long, default_value = "dragon")]
     scene: String,
     /// ssao, ssdo, or none (no GI).
-    #[arg(long, default_value = "ssdo", value_parser = parse_method)]
+    #[arg(long, default_value = "ssdo", value_parser = str::parse::<Method>)]
     method: Method,
     /// Samples per pixel: 10, 20, 30, 40 or 50.
     #[arg(long, default_value_t = 10)]
@@ -63,7 +63,7 @@ struct RenderArgs {
     #[arg(long)]
     radius: Option<f32>,
     /// Frame size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "1024x768", value_parser = parse_size)]
+    #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
     size: (u32, u32),
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -71,21 +71,6 @@ struct RenderArgs {
     /// first, compiling dispatch separately).
     #[arg(long)]
     timings: bool,
-}
-
-fn parse_method(s: &str) -> Result<Method, String> {
-    match s {
-        "ssao" => Ok(Method::Ssao),
-        "ssdo" => Ok(Method::Ssdo),
-        "none" => Ok(Method::None),
-        _ => Err(format!("unknown method `{s}`: expected ssao, ssdo or none")),
-    }
-}
-
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s.split_once('x').ok_or_else(|| format!("size `{s}` is not WIDTHxHEIGHT"))?;
-    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("size `{s}`: `{v}` is not a whole number"));
-    Ok((parse(w)?, parse(h)?))
 }
 
 fn main() {

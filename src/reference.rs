@@ -160,14 +160,16 @@ fn uv_of(x: u32, y: u32, size: Vec2) -> Vec2 {
 
 /// Screen position, occlusion weight and hardware depth of one sample point
 /// (`sample_occlusion` / `sample_occluder` in the templates).
-fn sample_occluder(f: &Frame, depth: &Image, s: Vec3) -> (Vec2, f32, f32) {
+fn sample_occluder(f: &Frame, depth: &Image, s: Vec3, pixel: (u32, u32)) -> (Vec2, f32, f32) {
     let clip = f.view_proj * s.extend(1.0);
     if !(clip.w > 0.0) {
         return (Vec2::ZERO, 0.0, 0.0);
     }
     let ndc = clip.truncate().truncate() / clip.w;
     let uv = Vec2::new(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
-    if !(uv.cmpge(Vec2::ZERO).all() && uv.cmple(Vec2::ONE).all()) {
+    let texel = uv * f.compute;
+    let own = (texel.x as u32, texel.y as u32) == pixel;
+    if !(uv.cmpge(Vec2::ZERO).all() && uv.cmple(Vec2::ONE).all()) || own {
         return (Vec2::ZERO, 0.0, 0.0);
     }
     let d = depth.sample(uv).x;
@@ -215,7 +217,7 @@ pub fn ssao(f: &Frame, depth: &Image, normals: &Image, samples: u32) -> Image {
             };
             let occlusion: f32 = set
                 .iter()
-                .map(|s| sample_occluder(f, depth, px.p + sample_direction(&px, s) * (s.radius * f.radius)).1)
+                .map(|s| sample_occluder(f, depth, px.p + sample_direction(&px, s) * (s.radius * f.radius), (x, y)).1)
                 .sum();
             out.store(x, y, Vec4::splat((1.0 - occlusion / samples as f32).clamp(0.0, 1.0)));
         }
@@ -241,13 +243,15 @@ pub fn ssdo(f: &Frame, depth: &Image, normals: &Image, direct: &Image, samples: 
             let (mut env, mut bounce, mut open) = (Vec3::ZERO, Vec3::ZERO, 0.0);
             for s in &set {
                 let w = sample_direction(&px, s);
-                let (uv, occ, d) = sample_occluder(f, depth, px.p + w * (s.radius * f.radius));
+                let (uv, occ, d) = sample_occluder(f, depth, px.p + w * (s.radius * f.radius), (x, y));
                 env += f.environment_radiance(w) * (1.0 - occ);
                 open += 1.0 - occ;
                 if occ > 0.0 {
                     let q = f.world_position(uv, d);
                     let nq = decode_normal(normals.sample(uv).truncate());
-                    let radiance = direct.sample(uv).truncate().max(Vec3::ZERO);
+                    let raw = direct.sample(uv).truncate();
+                    let radiance =
+                        Vec3::select(raw.cmpeq(raw), raw.clamp(Vec3::ZERO, Vec3::splat(65504.0)), Vec3::ZERO);
                     let v = px.p - q;
                     let d2 = v.dot(v).max(1.0e-12);
                     let dir = v / d2.sqrt();

@@ -91,8 +91,95 @@ pub fn load_obj(path: &Path) -> Result<Mesh, Error> {
     Ok(mesh)
 }
 
+/// OBJ statements ssgi accepts; other keywords are malformed lines.
+const STATEMENTS: &[&str] = &[
+    "v",
+    "vn",
+    "vt",
+    "vp",
+    "f",
+    "l",
+    "p",
+    "o",
+    "g",
+    "s",
+    "mg",
+    "usemtl",
+    "mtllib",
+    "cstype",
+    "deg",
+    "curv",
+    "curv2",
+    "surf",
+    "parm",
+    "trim",
+    "hole",
+    "scrv",
+    "sp",
+    "end",
+    "bmat",
+    "step",
+    "con",
+    "lod",
+    "ctech",
+    "stech",
+    "bevel",
+    "c_interp",
+    "d_interp",
+    "shadow_obj",
+    "trace_obj",
+];
+
+/// Checks OBJ text line by line, so that a bad file is reported with the
+/// line that is wrong (tobj's own errors do not name one).
+fn check_lines(text: &str) -> Result<(), String> {
+    let mut vertices: i64 = 0;
+    for (i, raw) in text.lines().enumerate() {
+        let n = i + 1;
+        let line = raw.split('#').next().unwrap_or("").trim();
+        let mut tokens = line.split_whitespace();
+        let Some(keyword) = tokens.next() else { continue };
+        let args: Vec<&str> = tokens.collect();
+        match keyword {
+            "v" => {
+                if args.len() < 3 {
+                    return Err(format!("line {n}: a vertex needs 3 coordinates: `{line}`"));
+                }
+                for a in &args[..3] {
+                    let v: f32 = a.parse().map_err(|_| format!("line {n}: `{a}` is not a number: `{line}`"))?;
+                    if !v.is_finite() {
+                        return Err(format!("line {n}: coordinate `{a}` is not finite: `{line}`"));
+                    }
+                }
+                vertices += 1;
+            }
+            "f" => {
+                if args.len() < 3 {
+                    return Err(format!("line {n}: a face needs at least 3 vertices: `{line}`"));
+                }
+                for a in &args {
+                    let first = a.split('/').next().unwrap_or("");
+                    let index: i64 =
+                        first.parse().map_err(|_| format!("line {n}: `{a}` is not a vertex index: `{line}`"))?;
+                    let resolved = if index < 0 { vertices + index + 1 } else { index };
+                    if index == 0 || resolved < 1 || resolved > vertices {
+                        return Err(format!(
+                            "line {n}: face refers to vertex {index}, but {vertices} vertices are defined before it"
+                        ));
+                    }
+                }
+            }
+            k if STATEMENTS.contains(&k) => {}
+            k => return Err(format!("line {n}: unknown statement `{k}`: `{line}`")),
+        }
+    }
+    Ok(())
+}
+
 /// Parses OBJ text; `mtl` returns the bytes of a named material file.
 pub fn parse_obj(text: &[u8], mtl: impl Fn(&str) -> Option<Vec<u8>>) -> Result<Mesh, String> {
+    let utf8 = std::str::from_utf8(text).map_err(|e| format!("not a text file: {e}"))?;
+    check_lines(utf8)?;
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     let (models, materials) = tobj::load_obj_buf(&mut &text[..], &options, |p| {
         let name = p.to_string_lossy().into_owned();

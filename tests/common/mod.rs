@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod synthetic;
+
 use ssgi::reference::Image;
 use ssgi::Gpu;
 

@@ -19,14 +19,17 @@ const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
 // Occlusion weight of one sample point: 0 when it is open (in front of the
 // visible surface, off screen, or behind the camera), up to 1 when a surface
 // within the radius hides it. The range check fades far occluders out.
-fn sample_occlusion(s: vec3<f32>, radius: f32, bias: f32) -> f32 {
+fn sample_occlusion(s: vec3<f32>, pixel: vec2<u32>, radius: f32, bias: f32) -> f32 {
     let clip = frame.view_proj * vec4<f32>(s, 1.0);
     if (!(clip.w > 0.0)) {
         return 0.0;
     }
     let ndc = clip.xy / clip.w;
     let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
-    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)))) {
+    // Off screen: unknown, counted as open. In the pixel's own texel: only
+    // the surface itself can be there, so it is open too (no self-occlusion,
+    // and a radius far below a pixel gives exactly no occlusion).
+    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0))) || all(vec2<u32>(uv * frame.sizes.zw) == pixel)) {
         return 0.0;
     }
     let scene = view_distance(frame, textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r);
@@ -70,7 +73,7 @@ fn main(
     //#unroll SAMPLE_COUNT
     {
         let d = vec3<f32>(c * SAMPLE.x - s * SAMPLE.y, s * SAMPLE.x + c * SAMPLE.y, SAMPLE.z);
-        occlusion += sample_occlusion(p + basis * d * (SAMPLE.w * radius), radius, bias);
+        occlusion += sample_occlusion(p + basis * d * (SAMPLE.w * radius), pixel, radius, bias);
     }
     //#endunroll
     let visibility = clamp(1.0 - occlusion / f32(SAMPLE_COUNT), 0.0, 1.0);

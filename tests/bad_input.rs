@@ -1,0 +1,220 @@
+//! Bad input gets a typed error that names what is wrong and what to do:
+//! malformed meshes, configurations the registry cannot run, missing inputs,
+//! no adapter. Nothing panics and no output is left half-written.
+
+mod common;
+
+use ssgi::scenes::{load_obj, parse_obj, Scene};
+use ssgi::{Config, Error, Method, DEFAULT_VARIANTS};
+use std::path::Path;
+
+fn parse(text: &str) -> Result<ssgi::scenes::Mesh, String> {
+    parse_obj(text.as_bytes(), |_| None)
+}
+
+fn expect_error(text: &str, needle: &str) {
+    match parse(text) {
+        Err(e) => assert!(e.contains(needle), "error `{e}` should mention `{needle}`"),
+        Ok(m) => panic!("{text:?} loaded ({} triangles), expected an error mentioning `{needle}`", m.triangle_count()),
+    }
+}
+
+const TRIANGLE: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+
+#[test]
+fn a_missing_file_names_the_path() {
+    let err = load_obj(Path::new("/nonexistent/mesh.obj")).map(|_| ()).map_err(|e| e.to_string());
+    assert!(matches!(&err, Err(e) if e.contains("/nonexistent/mesh.obj")), "{err:?}");
+    let scene = Scene::load("/nonexistent/mesh.obj.gz").map(|_| ()).map_err(|e| e.to_string());
+    assert!(matches!(&scene, Err(e) if e.contains("/nonexistent/mesh.obj.gz")), "{scene:?}");
+}
+
+#[test]
+fn an_empty_file_has_no_triangles() {
+    expect_error("", "no faces");
+    expect_error("# only a comment\n", "no faces");
+}
+
+#[test]
+fn malformed_lines_name_the_line() {
+    expect_error("v 0 0 0\nv 1 zero 0\n", "line 2: `zero` is not a number");
+    expect_error("v 0 0\n", "line 1: a vertex needs 3 coordinates");
+    expect_error(&format!("{TRIANGLE}f 1 2\n"), "line 5: a face needs at least 3 vertices");
+    expect_error(&format!("{TRIANGLE}frobnicate 1\n"), "line 5: unknown statement `frobnicate`");
+    expect_error(&format!("{TRIANGLE}f 1 x 3\n"), "line 5: `x` is not a vertex index");
+}
+
+#[test]
+fn non_finite_coordinates_name_the_line() {
+    expect_error("v 0 nan 0\n", "line 1: coordinate `nan` is not finite");
+    expect_error("v inf 0 0\n", "line 1: coordinate `inf` is not finite");
+}
+
+#[test]
+fn out_of_range_indices_name_the_line() {
+    expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "line 4: face refers to vertex 4, but 3 vertices are defined");
+    expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -4 -2 -1\n", "line 4: face refers to vertex -4");
+    expect_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "line 4: face refers to vertex 0");
+}
+
+#[test]
+fn degenerate_and_duplicate_triangles_are_dropped_and_counted() {
+    let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\n\
+                f 1 2 3\nf 1 3 2\nf 2 3 1\nf 1 2 4\nf 1 1 2\nv 0 2 0\nf 1 2 5\n";
+    let mesh = parse(text).unwrap_or_else(|e| panic!("{e}"));
+    // Kept: 1 2 3 and 1 2 5. Duplicates (either winding): 1 3 2, 2 3 1.
+    // Degenerate: 1 2 4 (collinear, zero area), 1 1 2 (repeated vertex).
+    assert_eq!(mesh.triangle_count(), 2);
+    assert_eq!(mesh.report.duplicates_removed, 2);
+    assert_eq!(mesh.report.degenerate_removed, 2);
+    assert!(mesh.report.normals_computed);
+    assert!(mesh.normals.iter().all(|n| n.iter().all(|c| c.is_finite())));
+}
+
+#[test]
+fn every_face_degenerate_is_an_error() {
+    expect_error("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "every face is degenerate");
+}
+
+#[test]
+fn a_missing_material_file_is_a_warning_with_a_grey_albedo() {
+    let dir = std::env::temp_dir().join(format!("ssgi-missing-mtl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let path = dir.join("mesh.obj");
+    std::fs::write(&path, format!("mtllib nowhere.mtl\nusemtl red\n{TRIANGLE}")).unwrap_or_else(|e| panic!("{e}"));
+    let mesh = load_obj(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(mesh.triangle_count(), 1);
+    assert!(mesh.report.warnings.iter().any(|w| w.contains("nowhere.mtl")), "{:?}", mesh.report.warnings);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_shipped_meshes_load_with_their_known_defects_repaired() {
+    // The Buddha has 24 duplicate triangles; the dragon's were removed upstream.
+    let buddha = Scene::load("buddha").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(buddha.mesh.report.faces_in_file, 100_000);
+    assert_eq!(buddha.mesh.report.duplicates_removed, 24);
+    let dragon =
+        load_obj(&ssgi::scenes::assets_dir().join("dragon_vrip_res4.obj.gz")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(dragon.report.faces_in_file, 11_102);
+    assert_eq!(dragon.report.duplicates_removed, 502);
+    for mesh in [&buddha.mesh, &dragon] {
+        assert!(mesh.report.normals_computed, "the scans have no normals");
+        assert!(mesh.normals.iter().flatten().all(|c| c.is_finite()));
+    }
+    let cornell = Scene::load("cornell").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(cornell.mesh.triangle_count(), 30);
+    assert!(cornell.mesh.albedo.iter().any(|a| a[0] > 0.6 && a[1] < 0.1), "the red wall keeps its material");
+    assert_eq!(Scene::boxes().mesh.triangle_count(), 2294);
+}
+
+#[test]
+fn an_unknown_scene_says_what_is_accepted() {
+    let err = Scene::load("teapot").map(|_| ()).map_err(|e| e.to_string());
+    assert_eq!(
+        err,
+        Err("unknown scene `teapot`: expected dragon, buddha, cornell, boxes, or a path to an .obj or .obj.gz file"
+            .into())
+    );
+}
+
+#[test]
+fn configuration_errors_name_the_field_and_the_range() {
+    let bad = |c: Config| c.validate(&DEFAULT_VARIANTS).map_err(|e| e.to_string()).err().unwrap_or_default();
+    let ok = Config::default();
+    assert!(ok.validate(&DEFAULT_VARIANTS).is_ok());
+    assert_eq!(
+        bad(Config { samples: 15, ..ok }),
+        "invalid configuration: `samples` = 15; expected 10, 20, 30, 40 or 50"
+    );
+    assert!(bad(Config { filter_kernel: 4, ..ok }).contains("`filter_kernel` = 4; expected 1 (off) or an odd kernel"));
+    assert!(bad(Config { upsample_kernel: 4, ..ok }).contains("`upsample_kernel` = 4"));
+    assert!(bad(Config { scale: 3, ..ok }).contains("`scale` = 3; expected 1, 2 or 4"));
+    assert!(bad(Config { radius: 0.0, ..ok }).contains("`radius` = 0"));
+    assert!(bad(Config { radius: -1.0, ..ok }).contains("`radius` = -1"));
+    assert!(bad(Config { radius: f32::NAN, ..ok }).contains("`radius` = NaN"));
+    assert!(bad(Config { bias: 1.0, ..ok }).contains("`bias`"));
+    assert!(bad(Config { depth_sigma: 0.0, ..ok }).contains("`depth_sigma`"));
+}
+
+#[test]
+fn a_value_the_registry_did_not_generate_lists_what_it_has() {
+    static SMALL: ssgi::Registry = ssgi::variants! { method: [ssao], samples: [10, 30], filter_kernel: [7] };
+    let ok = Config { method: Method::Ssao, scale: 1, ..Config::default() };
+    let msg = |c: Config| c.validate(&SMALL).map_err(|e| e.to_string()).err().unwrap_or_default();
+    assert!(msg(Config { samples: 20, ..ok }).contains("(it has [10, 30])"));
+    assert!(msg(Config { filter_kernel: 5, ..ok }).contains("(it has [7] and 1 (off))"));
+    assert!(msg(Config { scale: 2, ..ok }).contains("`scale` = 2 was not generated"));
+    assert!(msg(Config { method: Method::Ssdo, ..ok }).contains("`method` = ssdo was not generated"));
+}
+
+#[test]
+fn size_zero_is_a_frame_size_error() {
+    let gpu = common::gpu();
+    for (w, h) in [(0, 10), (10, 0)] {
+        let r = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, Config::default(), w, h);
+        match r {
+            Err(Error::FrameSize { .. }) => {}
+            Err(e) => panic!("{w}x{h}: {e}"),
+            Ok(_) => panic!("{w}x{h} was accepted"),
+        }
+    }
+}
+
+#[test]
+fn ssdo_without_direct_light_is_a_missing_input_error() {
+    let gpu = common::gpu();
+    let config = Config { composite: false, ..Config::default() };
+    let pipeline =
+        ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 8, 8).unwrap_or_else(|e| panic!("{e}"));
+    let tex = |format| {
+        gpu.device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: None,
+                size: wgpu::Extent3d { width: 8, height: 8, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+            .create_view(&Default::default())
+    };
+    let (depth, normals) = (tex(wgpu::TextureFormat::R32Float), tex(wgpu::TextureFormat::Rgba16Float));
+    let camera = common::synthetic::standard_camera(8, 8);
+    let inputs = ssgi::Inputs { depth: &depth, normals: &normals, albedo: None, direct_light: None, camera };
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    let err = pipeline.encode(&mut encoder, &inputs).map_err(|e| e.to_string());
+    assert_eq!(err, Err("input `direct_light` is required by SSDO's bounce".into()));
+}
+
+#[test]
+fn no_adapter_says_how_to_install_software_vulkan() {
+    // A backend with no adapter on Linux: the CLI must fail with the hint, not panic.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args(["render", "--scene", "cornell", "--size", "8x8", "--out"])
+        .arg(std::env::temp_dir().join("ssgi-no-adapter"))
+        .env("WGPU_BACKEND", "metal")
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
+    assert!(stderr.contains("no GPU adapter found") && stderr.contains("mesa-vulkan-drivers"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn a_failed_render_leaves_no_output_file() {
+    let dir = std::env::temp_dir().join(format!("ssgi-failed-render-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args(["render", "--scene", "/nonexistent.obj", "--size", "8x8", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent.obj"));
+    let files: Vec<_> = std::fs::read_dir(&dir).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
+    assert!(files.is_empty(), "left behind: {files:?}");
+}
