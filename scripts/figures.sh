@@ -13,15 +13,19 @@ for s in dragon buddha cornell boxes; do
     done
     convert "$tmp/$s-none/final.png" "$tmp/$s-ssao/final.png" "$tmp/$s-ssdo/final.png" -resize 400x300 +append "$tmp/row-$s.png"
     convert "$tmp/$s-ssao/occlusion.png" "$tmp/$s-ssdo/occlusion.png" "$tmp/$s-ssdo/bounce.png" -resize 400x300 +append "$tmp/buf-$s.png"
+    # The paper's SSDOv: 20 to 50 samples per tile from the importance map.
+    ./target/release/ssgi render --scene "$s" --samples adaptive --counts 20,30,40,50 --budget 30 --out "$tmp/$s-ssdov" --timings > "$tmp/$s-ssdov.txt"
+    convert "$tmp/$s-ssdo/final.png" "$tmp/$s-ssdov/final.png" "$tmp/$s-ssdov/importance.png" "$tmp/$s-ssdov/tiles.png" -resize 300x225 +append "$tmp/adaptive-$s.png"
 done
 mkdir -p docs/images
 convert "$tmp"/row-{dragon,buddha,cornell,boxes}.png -append docs/images/figure2.png
 convert "$tmp"/buf-{dragon,buddha,cornell,boxes}.png -append docs/images/buffers.png
+convert "$tmp"/adaptive-{dragon,buddha,cornell,boxes}.png -append docs/images/adaptive.png
 {
     echo "Device: $(grep -o '"device": "[^"]*"' "$tmp/dragon-ssdo/summary.json" | cut -d'"' -f4)"
     echo
     for s in dragon buddha cornell boxes; do
-        for m in ssao ssdo; do
+        for m in ssao ssdo ssdov; do
             echo "### $s, $m"
             echo '```'
             cat "$tmp/$s-$m.txt"
@@ -30,4 +34,4 @@ convert "$tmp"/buf-{dragon,buddha,cornell,boxes}.png -append docs/images/buffers
     done
 } > docs/timings.md
 rm -rf "$tmp"
-echo "wrote docs/images/figure2.png, docs/images/buffers.png, docs/timings.md"
+echo "wrote docs/images/figure2.png, buffers.png, adaptive.png and docs/timings.md"

@@ -110,3 +110,23 @@ struct TileList {
 fn tile_origin(tile: u32, tile_size: u32) -> vec2<u32> {
     return vec2<u32>(tile & 0xffffu, tile >> 16u) * tile_size;
 }
+
+// The adaptive path's settings, shared by importance.wgsl and classify.wgsl.
+// Mirrors `ssgi::passes::AdaptiveUniforms`.
+struct AdaptiveUniforms {
+    // x: weight of the normal gradient, y: weight of the relative depth
+    // gradient, z: budget (target mean samples over tiles showing geometry).
+    weights: vec4<f32>,
+    // x, y: tiles across and down; z: words from one tile list to the next;
+    // w: number of levels.
+    tiles: vec4<u32>,
+    // Sample count of each level, ascending (up to 8 levels).
+    counts: array<vec4<u32>, 2>,
+}
+
+// Bins of the importance histogram the budget is met from.
+const HISTOGRAM_BINS: u32 = 64u;
+
+fn importance_bin(importance: f32) -> u32 {
+    return min(u32(max(importance, 0.0) * f32(HISTOGRAM_BINS)), HISTOGRAM_BINS - 1u);
+}

@@ -1,5 +1,5 @@
 // The paper's preprocessing step: a low-resolution importance map, one value
-// per tile, from the gradient of normals and of depth. Where normals and
+// per tile: the mean gradient of normals and of depth over its pixels. Where normals and
 // depth change, occluders are likely, so the tile earns more samples.
 // The depth gradient is relative to the view distance, so the map does not
 // depend on the scene's units.
@@ -7,16 +7,15 @@
 
 const TILE_SIZE: u32 = 8u; //#param
 
-struct ImportanceUniforms {
-    // x: weight of the normal gradient, y: weight of the relative depth gradient.
-    weights: vec4<f32>,
-}
+// Tiles that show no geometry get importance -1: they need no samples and
+// stay out of the histogram, so the budget is spent where there is geometry.
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(0) @binding(1) var depth_tex: texture_2d<f32>;
 @group(0) @binding(2) var normal_tex: texture_2d<f32>;
-@group(0) @binding(15) var<uniform> importance_params: ImportanceUniforms;
+@group(0) @binding(15) var<uniform> adaptive: AdaptiveUniforms;
 @group(0) @binding(16) var importance_out: texture_storage_2d<r32float, write>;
+@group(0) @binding(19) var<storage, read_write> histogram: array<atomic<u32>>;
 
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -28,6 +27,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let origin = id.xy * TILE_SIZE;
     var normal_gradient = 0.0;
     var depth_gradient = 0.0;
+    var covered = false;
+    var pairs = 0.0;
     for (var y = 0u; y < TILE_SIZE; y++) {
         for (var x = 0u; x < TILE_SIZE; x++) {
             let p = min(origin + vec2<u32>(x, y), size - 1u);
@@ -36,7 +37,11 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             let d = textureLoad(depth_tex, p, 0).r;
             let dx = textureLoad(depth_tex, px, 0).r;
             let dy = textureLoad(depth_tex, py, 0).r;
-            if (is_background(frame, d) || is_background(frame, dx) || is_background(frame, dy)) {
+            if (is_background(frame, d)) {
+                continue;
+            }
+            covered = true;
+            if (is_background(frame, dx) || is_background(frame, dy)) {
                 continue;
             }
             let v = view_distance(frame, d);
@@ -44,14 +49,18 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             let n = decode_normal(textureLoad(normal_tex, p, 0).xyz);
             let nx = decode_normal(textureLoad(normal_tex, px, 0).xyz);
             let ny = decode_normal(textureLoad(normal_tex, py, 0).xyz);
-            normal_gradient = max(normal_gradient, length(nx - n) + length(ny - n));
-            depth_gradient = max(depth_gradient, rel);
+            normal_gradient += length(nx - n) + length(ny - n);
+            depth_gradient += rel;
+            pairs += 1.0;
         }
     }
-    let importance = clamp(
-        importance_params.weights.x * normal_gradient + importance_params.weights.y * depth_gradient,
-        0.0,
-        1.0,
-    );
+    if (!covered) {
+        textureStore(importance_out, id.xy, vec4<f32>(-1.0, 0.0, 0.0, 1.0));
+        return;
+    }
+    let inv = 1.0 / max(pairs, 1.0);
+    let weighted = inv * (adaptive.weights.x * normal_gradient + adaptive.weights.y * depth_gradient);
+    let importance = select(1.0, clamp(weighted, 0.0, 1.0), weighted == weighted);
     textureStore(importance_out, id.xy, vec4<f32>(importance, 0.0, 0.0, 1.0));
+    atomicAdd(&histogram[importance_bin(importance)], 1u);
 }

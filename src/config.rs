@@ -65,15 +65,96 @@ impl Default for EnvironmentLight {
     }
 }
 
+/// A set of sample counts (10, 20, 30, 40, 50): bit k stands for 10·(k + 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(into = "Vec<u32>", try_from = "Vec<u32>")]
+pub struct SampleSet(u8);
+
+impl SampleSet {
+    /// 10, 20, 30, 40 and 50.
+    pub const ALL: SampleSet = SampleSet(0b11111);
+
+    /// The set of `counts`; each must be one of 10, 20, 30, 40, 50.
+    pub fn new(counts: &[u32]) -> Result<Self, Error> {
+        let mut bits = 0u8;
+        for &c in counts {
+            if !(c % 10 == 0 && (10..=50).contains(&c)) {
+                return Err(invalid("adaptive counts", c, "10, 20, 30, 40 or 50"));
+            }
+            bits |= 1 << (c / 10 - 1);
+        }
+        Ok(SampleSet(bits))
+    }
+
+    /// The counts, ascending.
+    pub fn counts(self) -> Vec<u32> {
+        (0..5).filter(|k| self.0 & (1 << k) != 0).map(|k| 10 * (k + 1)).collect()
+    }
+}
+
+impl From<SampleSet> for Vec<u32> {
+    fn from(s: SampleSet) -> Self {
+        s.counts()
+    }
+}
+
+impl TryFrom<Vec<u32>> for SampleSet {
+    type Error = Error;
+    fn try_from(v: Vec<u32>) -> Result<Self, Error> {
+        SampleSet::new(&v)
+    }
+}
+
+/// The paper's SSDOv: a sample count per tile, from the importance map.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Adaptive {
+    /// The counts a tile may get (at least two, each generated). Default all five.
+    pub counts: SampleSet,
+    /// Target mean samples per pixel over the tiles that show geometry,
+    /// between the smallest and the largest count. Default 30.
+    pub budget: f32,
+    /// Weight of the normal gradient in the importance (finite, ≥ 0). Default 1.
+    pub normal_weight: f32,
+    /// Weight of the depth gradient, relative to the view distance (finite, ≥ 0). Default 8.
+    pub depth_weight: f32,
+}
+
+impl Default for Adaptive {
+    fn default() -> Self {
+        Self { counts: SampleSet::ALL, budget: 30.0, normal_weight: 1.0, depth_weight: 8.0 }
+    }
+}
+
+/// How many samples each pixel takes.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Samples {
+    /// Every pixel: 10, 20, 30, 40 or 50 (multiples of the Halton period).
+    Uniform(u32),
+    /// Per tile, from the importance map.
+    Adaptive(Adaptive),
+}
+
+impl Samples {
+    /// The counts this setting can dispatch, ascending.
+    pub fn counts(&self) -> Vec<u32> {
+        match self {
+            Samples::Uniform(n) => vec![*n],
+            Samples::Adaptive(a) => a.counts.counts(),
+        }
+    }
+}
+
 /// Settings of the screen-space GI pipeline. [`Config::validate`] checks each
 /// field against its range and against the variants a registry generated.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Config {
     /// SSAO or SSDO. Default SSDO.
     pub method: Method,
-    /// Samples per pixel: 10, 20, 30, 40 or 50 (multiples of the Halton
-    /// period), and one the registry generated. Default 10.
-    pub samples: u32,
+    /// Samples per pixel: uniform (10, 20, 30, 40 or 50, multiples of the
+    /// Halton period), or adaptive per tile; counts the registry generated.
+    /// Default uniform 10.
+    pub samples: Samples,
     /// World-space radius of the sampled hemisphere (finite, > 0). Default 1.0.
     pub radius: f32,
     /// Minimum depth difference that counts as occlusion, as a fraction of
@@ -104,7 +185,7 @@ impl Default for Config {
     fn default() -> Self {
         Self {
             method: Method::Ssdo,
-            samples: 10,
+            samples: Samples::Uniform(10),
             radius: 1.0,
             bias: 0.02,
             scale: 2,
@@ -136,8 +217,36 @@ impl Config {
     /// Checks every field's range, then that `registry` generated the variants
     /// this configuration runs.
     pub fn validate(&self, registry: &Registry) -> Result<(), Error> {
-        if ![10, 20, 30, 40, 50].contains(&self.samples) {
-            return Err(invalid("samples", self.samples, "10, 20, 30, 40 or 50"));
+        match self.samples {
+            Samples::Uniform(n) if ![10, 20, 30, 40, 50].contains(&n) => {
+                return Err(invalid("samples", n, "10, 20, 30, 40 or 50"));
+            }
+            Samples::Adaptive(a) => {
+                let counts = a.counts.counts();
+                if counts.len() < 2 {
+                    return Err(invalid(
+                        "adaptive counts",
+                        format!("{counts:?}"),
+                        "at least two of 10, 20, 30, 40, 50",
+                    ));
+                }
+                let (lo, hi) = (counts[0] as f32, counts[counts.len() - 1] as f32);
+                if !(a.budget >= lo && a.budget <= hi) {
+                    return Err(invalid("budget", a.budget, &format!("a mean sample count from {lo} to {hi}")));
+                }
+                if !(a.normal_weight.is_finite()
+                    && a.normal_weight >= 0.0
+                    && a.depth_weight.is_finite()
+                    && a.depth_weight >= 0.0)
+                {
+                    return Err(invalid(
+                        "adaptive weights",
+                        format!("{} {}", a.normal_weight, a.depth_weight),
+                        "finite values >= 0",
+                    ));
+                }
+            }
+            Samples::Uniform(_) => {}
         }
         if !(self.radius.is_finite() && self.radius > 0.0) {
             return Err(invalid("radius", self.radius, "a finite world-space radius > 0"));
@@ -182,8 +291,17 @@ impl Config {
                 generated: list(&grid.methods.iter().map(|m| m.name()).collect::<Vec<_>>()),
             });
         }
-        if !grid.samples.contains(&self.samples) {
-            return Err(not_in_grid("samples", self.samples, list(grid.samples)));
+        for n in self.samples.counts() {
+            if !grid.samples.contains(&n) {
+                return Err(not_in_grid("samples", n, list(grid.samples)));
+            }
+        }
+        if matches!(self.samples, Samples::Adaptive(_)) && !grid.adaptive {
+            return Err(Error::NotInGrid {
+                field: "samples",
+                value: "adaptive".into(),
+                generated: "no adaptive passes (`adaptive: true`)".into(),
+            });
         }
         if !grid.scales.contains(&self.scale) {
             return Err(not_in_grid("scale", self.scale, list(grid.scales)));

@@ -58,6 +58,16 @@ impl SceneFrame {
         }
     }
 
+    /// Renders one frame in which every pipeline runs (see
+    /// [`Pipeline::encode_warm_up`]): pipeline compiles happen here, at start-up.
+    pub fn warm_up(&self, gpu: &Gpu) -> Result<(), Error> {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        self.renderer.encode(&mut encoder, &self.camera);
+        self.pipeline.encode_warm_up(&mut encoder, &self.inputs())?;
+        gpu.queue.submit([encoder.finish()]);
+        gpu.finish()
+    }
+
     /// Renders the G-buffer, then GI, and waits.
     pub fn render(&self, gpu: &Gpu) -> Result<(), Error> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());

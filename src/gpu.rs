@@ -119,3 +119,23 @@ impl Gpu {
         Ok(out)
     }
 }
+
+impl Gpu {
+    /// Reads a buffer (with COPY_SRC usage) back as u32 words.
+    pub fn read_buffer(&self, source: &wgpu::Buffer) -> Result<Vec<u32>, Error> {
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: source.size(),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, source.size());
+        self.queue.submit([encoder.finish()]);
+        buffer.map_async(wgpu::MapMode::Read, .., |_| {});
+        self.finish()?;
+        let words = bytemuck::cast_slice(&buffer.get_mapped_range(..).map_err(|e| Error::Gpu(e.to_string()))?).to_vec();
+        buffer.unmap();
+        Ok(words)
+    }
+}

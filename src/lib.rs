@@ -22,10 +22,10 @@ pub mod scenes;
 pub mod timing;
 pub mod variant_key;
 
-pub use config::{Config, EnvironmentLight, Method};
+pub use config::{Adaptive, Config, EnvironmentLight, Method, SampleSet, Samples};
 pub use error::{Error, Result};
 pub use gpu::Gpu;
-pub use passes::{Camera, Inputs, Pipeline, Target};
+pub use passes::{AdaptiveBuffer, Camera, Inputs, Pipeline, Target};
 pub use registry::Registry;
 /// Generates shader variants for a grid; see the crate README.
 pub use ssgi_macros::variants;

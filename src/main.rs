@@ -6,7 +6,7 @@ use ssgi::emit::Format;
 use ssgi::frame::SceneFrame;
 use ssgi::output::{self, Stats};
 use ssgi::scenes::Scene;
-use ssgi::{Config, Error, Gpu, Method, DEFAULT_VARIANTS};
+use ssgi::{Adaptive, AdaptiveBuffer, Config, Error, Gpu, Method, SampleSet, Samples, Target, DEFAULT_VARIANTS};
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
@@ -47,9 +47,16 @@ struct RenderArgs {
     /// ssao, ssdo, or none (no GI).
     #[arg(long, default_value = "ssdo", value_parser = str::parse::<Method>)]
     method: Method,
-    /// Samples per pixel: 10, 20, 30, 40 or 50.
-    #[arg(long, default_value_t = 10)]
-    samples: u32,
+    /// Samples per pixel: 10, 20, 30, 40 or 50, or `adaptive` (per tile,
+    /// from the importance map; see --budget and --counts).
+    #[arg(long, default_value = "10")]
+    samples: String,
+    /// Adaptive: target mean samples per pixel over the tiles that show geometry.
+    #[arg(long, default_value_t = 30.0)]
+    budget: f32,
+    /// Adaptive: the sample counts tiles may get.
+    #[arg(long, default_value = "10,20,30,40,50", value_delimiter = ',')]
+    counts: Vec<u32>,
     /// Resolution divisor of the GI passes: 1, 2 or 4.
     #[arg(long, default_value_t = 2)]
     scale: u32,
@@ -131,6 +138,7 @@ struct Summary<'a> {
     config: &'a Config,
     passes: Vec<&'static str>,
     variants: Vec<&'static str>,
+    adaptive: Option<AdaptiveSummary>,
     gpu_bytes_allocated: u64,
     buffers: Vec<(&'static str, Stats)>,
     timings: Option<ssgi::timing::PassTimes>,
@@ -141,9 +149,21 @@ const EXPOSURE: f32 = 0.6;
 
 fn render(args: &RenderArgs) -> Result<(), Error> {
     let (width, height) = args.size;
+    let samples = match args.samples.as_str() {
+        "adaptive" => Samples::Adaptive(Adaptive {
+            counts: SampleSet::new(&args.counts)?,
+            budget: args.budget,
+            ..Adaptive::default()
+        }),
+        n => Samples::Uniform(n.parse().map_err(|_| Error::InvalidConfig {
+            field: "samples",
+            value: n.to_string(),
+            expected: "10, 20, 30, 40, 50 or `adaptive`".into(),
+        })?),
+    };
     let config = Config {
         method: args.method,
-        samples: args.samples,
+        samples,
         radius: args.radius.unwrap_or(1.0),
         scale: args.scale,
         filter_kernel: args.filter,
@@ -160,6 +180,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         print_timings(&t);
         Some(t)
     } else {
+        frame.warm_up(&gpu)?;
         frame.render(&gpu)?;
         None
     };
@@ -223,6 +244,11 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         })?;
     }
 
+    let adaptive = match pipeline.config().samples {
+        Samples::Adaptive(_) => Some(write_adaptive_maps(&gpu, pipeline, out, width, height)?),
+        Samples::Uniform(_) => None,
+    };
+
     let summary = Summary {
         scene: &frame.scene.name,
         faces: frame.scene.mesh.triangle_count(),
@@ -234,6 +260,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         config: pipeline.config(),
         passes: pipeline.pass_names(),
         variants: pipeline.variants().iter().map(|v| v.key).collect(),
+        adaptive,
         gpu_bytes_allocated: pipeline.allocated_bytes(),
         buffers,
         timings,
@@ -265,4 +292,95 @@ fn print_timings(t: &ssgi::timing::PassTimes) {
         t.frames,
         t.clock
     );
+}
+
+#[derive(serde::Serialize)]
+struct Level {
+    samples: u32,
+    variant: String,
+    tiles: usize,
+    /// Pixels at the compute resolution.
+    pixels: u64,
+}
+
+#[derive(serde::Serialize)]
+struct AdaptiveSummary {
+    /// Samples per pixel: how many pixels (compute resolution) took each count.
+    levels: Vec<Level>,
+    /// Tiles that show no geometry (in the first list; their pixels take no samples).
+    empty_tiles: usize,
+    mean_samples_per_covered_pixel: f64,
+    /// Variants the frame dispatched (levels whose list is not empty).
+    variants_used: Vec<String>,
+}
+
+/// Reads back the importance map and the tile lists of an adaptive frame and
+/// writes importance.png and tiles.png (the tile map, lighter where a tile
+/// took more samples, as in the paper's Figure 2(a)).
+fn write_adaptive_maps(
+    gpu: &Gpu,
+    pipeline: &ssgi::Pipeline,
+    out: &Path,
+    width: u32,
+    height: u32,
+) -> Result<AdaptiveSummary, Error> {
+    let missing = |what: &str| Error::Gpu(format!("adaptive frame without its {what}"));
+    let importance = gpu.read_texture(pipeline.target(Target::Importance).ok_or_else(|| missing("importance map"))?)?;
+    let words =
+        gpu.read_buffer(pipeline.adaptive_buffer(AdaptiveBuffer::TileLists).ok_or_else(|| missing("tile lists"))?)?;
+    let lists = pipeline.decode_tile_lists(&words);
+    let counts = pipeline.config().samples.counts();
+    let (tx, ty) = pipeline.tiles();
+    let (cw, ch) = pipeline.compute_size();
+    let tile = ssgi::variant_key::TILE_SIZE;
+    let mut level_of = vec![0usize; (tx * ty) as usize];
+    let mut levels = Vec::new();
+    let (mut covered_pixels, mut covered_samples, mut empty_tiles) = (0u64, 0u64, 0usize);
+    for (l, list) in lists.iter().enumerate() {
+        let mut pixels = 0u64;
+        for &t in list {
+            let (x, y) = (t & 0xffff, t >> 16);
+            let area = u64::from((cw - x * tile).min(tile)) * u64::from((ch - y * tile).min(tile));
+            level_of[(y * tx + x) as usize] = l;
+            if importance[(y * tx + x) as usize] < 0.0 {
+                empty_tiles += 1;
+            } else {
+                pixels += area;
+                covered_samples += area * u64::from(counts[l]);
+            }
+        }
+        covered_pixels += pixels;
+        levels.push(Level {
+            samples: counts[l],
+            variant: ssgi::variant_key::occlusion(pipeline.config().method.name(), counts[l]),
+            tiles: list.len(),
+            pixels,
+        });
+    }
+    // Frame pixel (x, y) → its tile.
+    let scale = pipeline.config().scale;
+    let tile_of = |i: usize| {
+        let (x, y) = (i as u32 % width / scale / tile, i as u32 / width / scale / tile);
+        (y.min(ty - 1) * tx + x.min(tx - 1)) as usize
+    };
+    output::write_png_gray(&out.join("importance.png"), width, height, |i| importance[tile_of(i)].max(0.0))?;
+    let max = *counts.last().unwrap_or(&50) as f32;
+    output::write_png_gray(&out.join("tiles.png"), width, height, |i| {
+        let t = tile_of(i);
+        if importance[t] < 0.0 {
+            0.0
+        } else {
+            counts[level_of[t]] as f32 / max
+        }
+    })?;
+    Ok(AdaptiveSummary {
+        variants_used: levels.iter().filter(|l| l.tiles > 0).map(|l| l.variant.clone()).collect(),
+        levels,
+        empty_tiles,
+        mean_samples_per_covered_pixel: if covered_pixels > 0 {
+            covered_samples as f64 / covered_pixels as f64
+        } else {
+            0.0
+        },
+    })
 }

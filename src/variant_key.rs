@@ -33,6 +33,8 @@ pub fn composite(method: &str) -> String {
 
 /// Importance map (the paper's preprocessing step).
 pub const IMPORTANCE: &str = "importance";
+/// The budget's table from importance bins to sample-count levels.
+pub const CLASSIFY_LEVELS: &str = "classify_levels";
 /// Tile classification into one list per sample count.
 pub const CLASSIFY: &str = "classify";
 /// Indirect dispatch arguments from the tile lists.

@@ -5,7 +5,7 @@
 mod common;
 
 use ssgi::scenes::{load_obj, parse_obj, Scene};
-use ssgi::{Config, Error, Method, DEFAULT_VARIANTS};
+use ssgi::{Config, Error, Method, Samples, DEFAULT_VARIANTS};
 use std::path::Path;
 
 fn parse(text: &str) -> Result<ssgi::scenes::Mesh, String> {
@@ -124,7 +124,7 @@ fn configuration_errors_name_the_field_and_the_range() {
     let ok = Config::default();
     assert!(ok.validate(&DEFAULT_VARIANTS).is_ok());
     assert_eq!(
-        bad(Config { samples: 15, ..ok }),
+        bad(Config { samples: Samples::Uniform(15), ..ok }),
         "invalid configuration: `samples` = 15; expected 10, 20, 30, 40 or 50"
     );
     assert!(bad(Config { filter_kernel: 4, ..ok }).contains("`filter_kernel` = 4; expected 1 (off) or an odd kernel"));
@@ -142,7 +142,7 @@ fn a_value_the_registry_did_not_generate_lists_what_it_has() {
     static SMALL: ssgi::Registry = ssgi::variants! { method: [ssao], samples: [10, 30], filter_kernel: [7] };
     let ok = Config { method: Method::Ssao, scale: 1, ..Config::default() };
     let msg = |c: Config| c.validate(&SMALL).map_err(|e| e.to_string()).err().unwrap_or_default();
-    assert!(msg(Config { samples: 20, ..ok }).contains("(it has [10, 30])"));
+    assert!(msg(Config { samples: Samples::Uniform(20), ..ok }).contains("(it has [10, 30])"));
     assert!(msg(Config { filter_kernel: 5, ..ok }).contains("(it has [7] and 1 (off))"));
     assert!(msg(Config { scale: 2, ..ok }).contains("`scale` = 2 was not generated"));
     assert!(msg(Config { method: Method::Ssdo, ..ok }).contains("`method` = ssdo was not generated"));

@@ -6,7 +6,7 @@
 
 use proptest::prelude::*;
 use ssgi::scenes::parse_obj;
-use ssgi::{Config, Method, DEFAULT_VARIANTS};
+use ssgi::{Config, Method, Samples, DEFAULT_VARIANTS};
 
 /// OBJ-shaped lines: statements, numbers (including NaN, Inf, huge and
 /// negative indices), separators and junk.
@@ -69,7 +69,7 @@ proptest! {
         sky in any::<[f32; 3]>(), up in any::<[f32; 3]>(), method in 0..3u8,
     ) {
         let method = [Method::Ssao, Method::Ssdo, Method::None][method as usize];
-        let mut config = Config { method, samples, scale, filter_kernel: filter, upsample_kernel: upsample, radius, bias, depth_sigma: sigma, normal_power: power, ..Config::default() };
+        let mut config = Config { method, samples: Samples::Uniform(samples), scale, filter_kernel: filter, upsample_kernel: upsample, radius, bias, depth_sigma: sigma, normal_power: power, ..Config::default() };
         config.environment.sky = sky;
         config.environment.up = up;
         if config.validate(&DEFAULT_VARIANTS).is_ok() {

@@ -9,7 +9,7 @@ use glam::Vec4;
 use ssgi::frame::SceneFrame;
 use ssgi::reference::{self, Frame};
 use ssgi::scenes::Scene;
-use ssgi::{Config, Method, Target, DEFAULT_VARIANTS};
+use ssgi::{Config, Method, Samples, Target, DEFAULT_VARIANTS};
 
 const W: u32 = 64;
 const H: u32 = 48;
@@ -17,7 +17,14 @@ const H: u32 = 48;
 fn check_scene(name: &str, method: Method) {
     let gpu = common::gpu();
     let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
-    let config = Config { method, samples: 20, scale: 2, filter_kernel: 5, upsample_kernel: 3, ..Config::default() };
+    let config = Config {
+        method,
+        samples: Samples::Uniform(20),
+        scale: 2,
+        filter_kernel: 5,
+        upsample_kernel: 3,
+        ..Config::default()
+    };
     let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
     frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
     let p = &frame.pipeline;

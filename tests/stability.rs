@@ -7,7 +7,7 @@ mod common;
 
 use common::synthetic::{self, assert_defined, run, SyntheticGBuffer};
 use glam::{Mat4, Vec3};
-use ssgi::{Config, Method, DEFAULT_VARIANTS};
+use ssgi::{Config, Method, Samples, DEFAULT_VARIANTS};
 
 const W: u32 = 48;
 const H: u32 = 32;
@@ -23,7 +23,8 @@ fn matrix(method: Method, scale: u32) {
     for samples in [10, 50] {
         for (i, filter_kernel) in [1, 3, 5, 7, 9].into_iter().enumerate() {
             let upsample_kernel = if i % 2 == 0 { 3 } else { 5 };
-            let config = Config { samples, filter_kernel, upsample_kernel, scale, ..base(method) };
+            let config =
+                Config { samples: Samples::Uniform(samples), filter_kernel, upsample_kernel, scale, ..base(method) };
             assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
         }
     }
@@ -296,4 +297,26 @@ fn filter_does_not_bleed_across_a_depth_step() {
             assert!(filtered.data[i] >= 1.0 - 1e-5, "filtered AO at ({x}, {y}) by the step: {}", filtered.data[i]);
         }
     }
+}
+
+fn adaptive_extreme(budget: f32) {
+    let gpu = common::gpu();
+    let g = SyntheticGBuffer::new(W, H, synthetic::standard_camera(W, H));
+    let counts = ssgi::SampleSet::new(&[10, 30, 50]).unwrap_or_else(|e| panic!("{e}"));
+    for method in [Method::Ssao, Method::Ssdo] {
+        for scale in [1, 2, 4] {
+            let samples = Samples::Adaptive(ssgi::Adaptive { counts, budget, ..ssgi::Adaptive::default() });
+            let config = Config { samples, scale, ..base(method) };
+            assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
+        }
+    }
+}
+
+#[test]
+fn adaptive_with_every_tile_in_the_lowest_count() {
+    adaptive_extreme(10.0);
+}
+#[test]
+fn adaptive_with_every_tile_in_the_highest_count() {
+    adaptive_extreme(50.0);
 }

@@ -63,9 +63,11 @@ pub fn specs(grid: &Grid) -> Vec<Spec> {
     }
     if grid.adaptive {
         out.push(spec(key::IMPORTANCE.to_string(), "Importance", "importance.wgsl"));
-        for (k, entry) in [(key::CLASSIFY, "main"), (key::CLASSIFY_ARGS, "write_args")] {
+        for (k, entry) in
+            [(key::CLASSIFY_LEVELS, "build_levels"), (key::CLASSIFY, "main"), (key::CLASSIFY_ARGS, "write_args")]
+        {
             let mut s = spec(k.to_string(), "Classify", "classify.wgsl");
-            s.params = BTreeMap::from([("LEVELS", format!("{}u", grid.samples.len()))]);
+            s.params.clear();
             s.entry_point = entry;
             out.push(s);
         }

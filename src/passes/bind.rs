@@ -90,6 +90,8 @@ pub fn compute_pipeline(device: &wgpu::Device, variant: &Variant) -> (wgpu::Comp
 /// A resource that can be bound by name.
 pub enum Resource<'a> {
     Buffer(&'a wgpu::Buffer),
+    /// A buffer from `offset`, `size` bytes.
+    BufferRange(&'a wgpu::Buffer, u64, u64),
     View(&'a wgpu::TextureView),
     Sampler(&'a wgpu::Sampler),
 }
@@ -109,6 +111,11 @@ pub fn bind_group<'a>(
             }
             let resource = match lookup(b.name).ok_or(Error::UnboundResource { key: v.key, name: b.name })? {
                 Resource::Buffer(buf) => buf.as_entire_binding(),
+                Resource::BufferRange(buf, offset, size) => wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: buf,
+                    offset,
+                    size: wgpu::BufferSize::new(size),
+                }),
                 Resource::View(view) => wgpu::BindingResource::TextureView(view),
                 Resource::Sampler(s) => wgpu::BindingResource::Sampler(s),
             };

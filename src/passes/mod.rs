@@ -2,22 +2,27 @@
 //! variants the registry generated for it.
 //!
 //! ```text
-//! app G-buffer (full res) ─► downsample (scale > 1) ─► ssao | ssdo ─► filter (kernel > 1)
-//!                                                    ─► upsample (scale > 1) ─► composite
+//! app G-buffer ─► downsample (scale > 1) ─► [importance ─► classify] ─► ssao | ssdo per tile list
+//!              ─► filter (kernel > 1) ─► upsample (scale > 1) ─► composite
 //! ```
-//! Each pass is a compute shader; passes that a configuration does not need
-//! (downsampling and upsampling at full resolution, filtering with kernel 1,
-//! the composite when it is off) are neither compiled nor dispatched.
+//! The occlusion pass always runs over tile lists, one workgroup per tile:
+//! with uniform sampling one list holds every tile; with adaptive sampling
+//! the GPU sorts tiles into one list per sample count and each list is
+//! dispatched indirectly with the variant specialised for its count. Passes
+//! a configuration does not need (downsampling and upsampling at full
+//! resolution, filtering with kernel 1, the composite when it is off, the
+//! importance map and classification with uniform sampling) are neither
+//! compiled nor dispatched.
 
 mod bind;
 mod uniforms;
 
 pub use bind::{bind_group, compute_pipeline, group_layout, shader_module, Resource};
-pub use uniforms::{Camera, FrameUniforms};
+pub use uniforms::{AdaptiveUniforms, Camera, FrameUniforms};
 
 use crate::registry::{Registry, Variant};
 use crate::variant_key as key;
-use crate::{Config, Error, Method};
+use crate::{Config, Error, Method, Samples};
 
 /// The app's G-buffer, at the pipeline's full resolution.
 pub struct Inputs<'a> {
@@ -33,20 +38,6 @@ pub struct Inputs<'a> {
     pub camera: Camera,
 }
 
-/// What a WGSL binding of a pass is wired to.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Slot {
-    Frame,
-    Sampler,
-    TileList,
-    Depth,
-    Normals,
-    Albedo,
-    DirectLight,
-    /// One of the pipeline's own textures.
-    Target(Target),
-}
-
 /// The textures the pipeline allocates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Target {
@@ -54,6 +45,8 @@ pub enum Target {
     LowDepth,
     /// Normals at the compute resolution (scale > 1).
     LowNormals,
+    /// The importance map, one texel per tile (adaptive; -1 where a tile shows no geometry).
+    Importance,
     /// The occlusion pass's output (SSAO visibility, or SSDO's environment term).
     Raw,
     /// SSDO's raw bounce.
@@ -74,6 +67,7 @@ impl Target {
         match self {
             Target::LowDepth => "low_depth",
             Target::LowNormals => "low_normals",
+            Target::Importance => "importance",
             Target::Raw => "raw",
             Target::RawBounce => "raw_bounce",
             Target::Filtered => "filtered",
@@ -85,10 +79,58 @@ impl Target {
     }
 }
 
-#[derive(Clone, Copy, Debug)]
+/// The adaptive path's buffers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AdaptiveBuffer {
+    /// `AdaptiveUniforms`.
+    Uniforms,
+    /// Importance histogram, `HISTOGRAM_BINS` counts of tiles.
+    Histogram,
+    /// Level of each histogram bin, for the budget.
+    LevelTable,
+    /// One tile list per level, `list_stride` words apart.
+    TileLists,
+    /// Indirect dispatch arguments, 3 words per level.
+    DispatchArgs,
+}
+
+const HISTOGRAM_BINS: u64 = 64;
+
+/// What a WGSL binding of a pass is wired to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Slot {
+    Frame,
+    Sampler,
+    /// The list of every tile.
+    AllTiles,
+    /// The tile list of one sample-count level.
+    LevelTiles(u32),
+    Depth,
+    Normals,
+    Albedo,
+    DirectLight,
+    Target(Target),
+    Buffer(AdaptiveBuffer),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Extent {
     Full,
     Compute,
+    /// One texel per tile.
+    Tiles,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Dispatch {
+    /// One invocation per texel of the extent.
+    Texels(Extent),
+    /// One workgroup per entry of the all-tiles list.
+    AllTiles,
+    /// The dispatch arguments of one level, written by the GPU.
+    Indirect(u32),
+    /// One workgroup.
+    Once,
 }
 
 struct Pass {
@@ -98,16 +140,20 @@ struct Pass {
     layout: wgpu::BindGroupLayout,
     /// WGSL binding name → what it binds.
     wiring: Vec<(&'static str, Slot)>,
-    /// Pixels of the dispatch grid; the occlusion pass instead runs one
-    /// workgroup per entry of the tile list.
-    extent: Extent,
-    tiled: bool,
+    dispatch: Dispatch,
+    /// Buffers zeroed before the pass (the histogram and list lengths).
+    clears: Vec<AdaptiveBuffer>,
 }
 
 struct Texture {
     target: Target,
     texture: wgpu::Texture,
     view: wgpu::TextureView,
+}
+
+struct Buffers {
+    all_tiles: wgpu::Buffer,
+    adaptive: Vec<(AdaptiveBuffer, wgpu::Buffer)>,
 }
 
 /// The SSAO/SSDO pipeline for one configuration and frame size.
@@ -117,14 +163,16 @@ pub struct Pipeline {
     config: Config,
     full: (u32, u32),
     compute: (u32, u32),
+    tiles: (u32, u32),
+    /// Words from one level's tile list to the next.
+    list_stride: u32,
     frame: wgpu::Buffer,
     sampler: wgpu::Sampler,
-    tile_list: wgpu::Buffer,
-    tile_count: u32,
     passes: Vec<Pass>,
     /// (target, format, extent) of each texture, fixed by the configuration.
     target_specs: Vec<(Target, wgpu::TextureFormat, Extent)>,
     textures: Vec<Texture>,
+    buffers: Buffers,
 }
 
 fn ceil_div(a: u32, b: u32) -> u32 {
@@ -152,34 +200,37 @@ impl Pipeline {
 
         let mut passes = Vec::new();
         let mut specs: Vec<(Target, wgpu::TextureFormat, Extent)> = Vec::new();
-        let mut add =
-            |name: &'static str, key: String, wiring: Vec<(&'static str, Slot)>, extent, tiled| -> Result<(), Error> {
-                let variant = registry.get(&key)?;
-                let (pipeline, layout) = compute_pipeline(device, variant);
-                passes.push(Pass { name, variant, pipeline, layout, wiring, extent, tiled });
-                Ok(())
-            };
-        use Slot::{Depth, DirectLight, Frame, Normals, Sampler, Target as T, TileList};
+        let make = |name: Option<&'static str>, key: String, wiring: Vec<(&'static str, Slot)>, dispatch| {
+            let variant = registry.get(&key)?;
+            let (pipeline, layout) = compute_pipeline(device, variant);
+            let name = name.unwrap_or(variant.key);
+            Ok::<_, Error>(Pass { name, variant, pipeline, layout, wiring, dispatch, clears: Vec::new() })
+        };
+        use AdaptiveBuffer as B;
+        use Slot::{Buffer, Depth, DirectLight, Frame, Normals, Sampler, Target as T};
         let common = [("frame", Frame), ("point_sampler", Sampler)];
 
+        if matches!(config.samples, Samples::Adaptive(_)) && config.method != Method::None {
+            specs.push((Target::Importance, wgpu::TextureFormat::R32Float, Extent::Tiles));
+        }
         if config.method != Method::None {
             // Compute-resolution geometry: the app's own at scale 1.
             let (depth, normals) = if scale > 1 {
                 specs.push((Target::LowDepth, wgpu::TextureFormat::R32Float, Extent::Compute));
                 specs.push((Target::LowNormals, wgpu::TextureFormat::Rgba16Float, Extent::Compute));
-                add(
-                    "downsample",
+                let wiring = vec![
+                    ("frame", Frame),
+                    ("full_depth_tex", Depth),
+                    ("full_normal_tex", Normals),
+                    ("depth_out", T(Target::LowDepth)),
+                    ("normal_out", T(Target::LowNormals)),
+                ];
+                passes.push(make(
+                    Some("downsample"),
                     key::downsample(scale),
-                    vec![
-                        ("frame", Frame),
-                        ("full_depth_tex", Depth),
-                        ("full_normal_tex", Normals),
-                        ("depth_out", T(Target::LowDepth)),
-                        ("normal_out", T(Target::LowNormals)),
-                    ],
-                    Extent::Compute,
-                    false,
-                )?;
+                    wiring,
+                    Dispatch::Texels(Extent::Compute),
+                )?);
                 (T(Target::LowDepth), T(Target::LowNormals))
             } else {
                 (Depth, Normals)
@@ -200,14 +251,63 @@ impl Pipeline {
             };
 
             allocate(raw);
-            let mut wiring: Vec<_> = common.iter().chain(&geometry).copied().collect();
-            wiring.push(("tile_list", TileList));
+            let mut occlusion_wiring: Vec<_> = common.iter().chain(&geometry).copied().collect();
             if ssdo {
-                wiring.extend([("visibility_out", T(raw.0)), ("bounce_out", T(raw.1)), ("direct_tex", DirectLight)]);
+                occlusion_wiring.extend([
+                    ("visibility_out", T(raw.0)),
+                    ("bounce_out", T(raw.1)),
+                    ("direct_tex", DirectLight),
+                ]);
             } else {
-                wiring.push(("occlusion_out", T(raw.0)));
+                occlusion_wiring.push(("occlusion_out", T(raw.0)));
             }
-            add(method, key::occlusion(method, config.samples), wiring, Extent::Compute, true)?;
+            match config.samples {
+                Samples::Uniform(n) => {
+                    let mut wiring = occlusion_wiring;
+                    wiring.push(("tile_list", Slot::AllTiles));
+                    passes.push(make(Some(method), key::occlusion(method, n), wiring, Dispatch::AllTiles)?);
+                }
+                Samples::Adaptive(adaptive) => {
+                    // The paper's preprocessing at one value per tile, then the
+                    // GPU's classification into one list per count.
+                    let mut wiring: Vec<_> = [("frame", Frame)].iter().chain(&geometry).copied().collect();
+                    wiring.extend([
+                        ("adaptive", Buffer(B::Uniforms)),
+                        ("importance_out", T(Target::Importance)),
+                        ("histogram", Buffer(B::Histogram)),
+                    ]);
+                    let mut importance =
+                        make(Some("importance"), key::IMPORTANCE.into(), wiring, Dispatch::Texels(Extent::Tiles))?;
+                    importance.clears = vec![B::Histogram, B::TileLists];
+                    passes.push(importance);
+                    let classify = vec![
+                        ("adaptive", Buffer(B::Uniforms)),
+                        ("importance_tex", T(Target::Importance)),
+                        ("tile_lists", Buffer(B::TileLists)),
+                        ("dispatch_args", Buffer(B::DispatchArgs)),
+                        ("histogram", Buffer(B::Histogram)),
+                        ("level_table", Buffer(B::LevelTable)),
+                    ];
+                    passes.push(make(
+                        Some("classify_levels"),
+                        key::CLASSIFY_LEVELS.into(),
+                        classify.clone(),
+                        Dispatch::Once,
+                    )?);
+                    passes.push(make(
+                        Some("classify"),
+                        key::CLASSIFY.into(),
+                        classify.clone(),
+                        Dispatch::Texels(Extent::Tiles),
+                    )?);
+                    passes.push(make(Some("classify_args"), key::CLASSIFY_ARGS.into(), classify, Dispatch::Once)?);
+                    for (level, n) in adaptive.counts.counts().into_iter().enumerate() {
+                        let mut wiring = occlusion_wiring.clone();
+                        wiring.push(("tile_list", Slot::LevelTiles(level as u32)));
+                        passes.push(make(None, key::occlusion(method, n), wiring, Dispatch::Indirect(level as u32))?);
+                    }
+                }
+            }
 
             // Filter and upsampling read the previous stage and write the next.
             let stage_wiring =
@@ -223,13 +323,19 @@ impl Pipeline {
             if filter {
                 allocate(filtered);
                 let wiring = stage_wiring(previous, filtered, &[]);
-                add("filter", key::filter(method, config.filter_kernel), wiring, filtered.2, false)?;
+                passes.push(make(
+                    Some("filter"),
+                    key::filter(method, config.filter_kernel),
+                    wiring,
+                    Dispatch::Texels(filtered.2),
+                )?);
                 previous = filtered;
             }
             if upsample {
                 allocate(output);
                 let wiring = stage_wiring(previous, output, &[("full_depth_tex", Depth), ("full_normal_tex", Normals)]);
-                add("upsample", key::upsample(method, config.upsample_kernel, scale), wiring, Extent::Full, false)?;
+                let key = key::upsample(method, config.upsample_kernel, scale);
+                passes.push(make(Some("upsample"), key, wiring, Dispatch::Texels(Extent::Full))?);
             }
         }
 
@@ -248,8 +354,7 @@ impl Pipeline {
             if ssdo {
                 wiring.push(("bounce_tex", T(Target::Bounce)));
             }
-            let composite_method = if config.method == Method::None { "none" } else { method };
-            add("composite", key::composite(composite_method), wiring, Extent::Full, false)?;
+            passes.push(make(Some("composite"), key::composite(method), wiring, Dispatch::Texels(Extent::Full))?);
         }
 
         let frame = device.create_buffer(&wgpu::BufferDescriptor {
@@ -266,44 +371,45 @@ impl Pipeline {
             address_mode_v: wgpu::AddressMode::ClampToEdge,
             ..Default::default()
         });
-        let placeholder = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("ssgi tile list"),
-            size: 8,
-            usage: wgpu::BufferUsages::STORAGE,
-            mapped_at_creation: false,
-        });
+        let placeholder = |label| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 16,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            })
+        };
         let mut pipeline = Pipeline {
             device: device.clone(),
             queue: queue.clone(),
             config,
-            full: (width, height),
-            compute: (ceil_div(width, scale), ceil_div(height, scale)),
+            full: (0, 0),
+            compute: (0, 0),
+            tiles: (0, 0),
+            list_stride: 0,
             frame,
             sampler,
-            tile_list: placeholder,
-            tile_count: 0,
             passes,
             target_specs: specs,
             textures: Vec::new(),
+            buffers: Buffers { all_tiles: placeholder("ssgi tile list"), adaptive: Vec::new() },
         };
         pipeline.resize(width, height)?;
         Ok(pipeline)
     }
 
-    /// Reallocates the pipeline's textures and tile list for a new frame size.
+    /// Reallocates the pipeline's textures and buffers for a new frame size.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), Error> {
         check_size(&self.device, width, height)?;
         let scale = self.config.scale;
         self.full = (width, height);
         self.compute = (ceil_div(width, scale), ceil_div(height, scale));
+        self.tiles = (ceil_div(self.compute.0, key::TILE_SIZE), ceil_div(self.compute.1, key::TILE_SIZE));
         self.textures = self
             .target_specs
             .iter()
             .map(|&(target, format, extent)| {
-                let (w, h) = match extent {
-                    Extent::Full => self.full,
-                    Extent::Compute => self.compute,
-                };
+                let (w, h) = self.extent(extent);
                 let texture = self.device.create_texture(&wgpu::TextureDescriptor {
                     label: Some(target.name()),
                     size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
@@ -321,22 +427,62 @@ impl Pipeline {
             })
             .collect();
 
-        // The uniform path's tile list holds every tile of the compute frame.
-        let tiles = (ceil_div(self.compute.0, key::TILE_SIZE), ceil_div(self.compute.1, key::TILE_SIZE));
-        self.tile_count = tiles.0 * tiles.1;
-        let mut words = Vec::with_capacity(self.tile_count as usize + 1);
-        words.push(self.tile_count);
-        for y in 0..tiles.1 {
-            words.extend((0..tiles.0).map(|x| x | (y << 16)));
+        // The list of every tile (uniform sampling, and the warm-up).
+        let tile_count = self.tiles.0 * self.tiles.1;
+        let mut words = Vec::with_capacity(tile_count as usize + 1);
+        words.push(tile_count);
+        for y in 0..self.tiles.1 {
+            words.extend((0..self.tiles.0).map(|x| x | (y << 16)));
         }
-        self.tile_list = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("ssgi tile list (all tiles)"),
-            size: (words.len() * 4) as u64,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        self.queue.write_buffer(&self.tile_list, 0, bytemuck::cast_slice(&words));
+        let buffer = |label, size: u64, usage| {
+            self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
+        let all_tiles = buffer("ssgi tile list (all tiles)", (words.len() * 4) as u64, storage);
+        self.queue.write_buffer(&all_tiles, 0, bytemuck::cast_slice(&words));
+
+        let mut adaptive = Vec::new();
+        if let Samples::Adaptive(a) = self.config.samples {
+            // Lists start on the storage offset alignment, so each binds at an offset.
+            let align = self.device.limits().min_storage_buffer_offset_alignment.max(4) / 4;
+            self.list_stride = (tile_count + 1).div_ceil(align) * align;
+            let levels = a.counts.counts().len() as u64;
+            let uniforms = buffer(
+                "ssgi adaptive uniforms",
+                std::mem::size_of::<AdaptiveUniforms>() as u64,
+                wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            );
+            let values = AdaptiveUniforms::new(&a, self.tiles, self.list_stride);
+            self.queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&values));
+            adaptive = vec![
+                (AdaptiveBuffer::Uniforms, uniforms),
+                (AdaptiveBuffer::Histogram, buffer("ssgi importance histogram", HISTOGRAM_BINS * 4, storage)),
+                (AdaptiveBuffer::LevelTable, buffer("ssgi level table", HISTOGRAM_BINS * 4, storage)),
+                (
+                    AdaptiveBuffer::TileLists,
+                    buffer("ssgi tile lists", levels * u64::from(self.list_stride) * 4, storage),
+                ),
+                (
+                    AdaptiveBuffer::DispatchArgs,
+                    buffer("ssgi dispatch args", levels * 12, storage | wgpu::BufferUsages::INDIRECT),
+                ),
+            ];
+        }
+        self.buffers = Buffers { all_tiles, adaptive };
         Ok(())
+    }
+
+    fn extent(&self, extent: Extent) -> (u32, u32) {
+        match extent {
+            Extent::Full => self.full,
+            Extent::Compute => self.compute,
+            Extent::Tiles => self.tiles,
+        }
     }
 
     pub fn config(&self) -> &Config {
@@ -353,12 +499,18 @@ impl Pipeline {
         self.compute
     }
 
-    /// Names of the passes this configuration runs, in order.
+    /// Tiles across and down at the compute resolution.
+    pub fn tiles(&self) -> (u32, u32) {
+        self.tiles
+    }
+
+    /// Names of the passes this configuration runs, in order (an adaptive
+    /// frame has one occlusion pass per sample count, named by its variant).
     pub fn pass_names(&self) -> Vec<&'static str> {
         self.passes.iter().map(|p| p.name).collect()
     }
 
-    /// The variants this configuration runs, in pass order.
+    /// The variants this configuration can run, in pass order.
     pub fn variants(&self) -> Vec<&'static Variant> {
         self.passes.iter().map(|p| p.variant).collect()
     }
@@ -366,6 +518,25 @@ impl Pipeline {
     /// A texture the pipeline allocated, if this configuration has it.
     pub fn target(&self, target: Target) -> Option<&wgpu::Texture> {
         self.textures.iter().find(|t| t.target == target).map(|t| &t.texture)
+    }
+
+    /// A buffer of the adaptive path, if this configuration has it.
+    pub fn adaptive_buffer(&self, which: AdaptiveBuffer) -> Option<&wgpu::Buffer> {
+        self.buffers.adaptive.iter().find(|(b, _)| *b == which).map(|(_, buf)| buf)
+    }
+
+    /// Splits the words of [`AdaptiveBuffer::TileLists`] into one list of
+    /// tile entries (x | y << 16) per level.
+    pub fn decode_tile_lists(&self, words: &[u32]) -> Vec<Vec<u32>> {
+        let levels = self.config.samples.counts().len();
+        let stride = self.list_stride as usize;
+        (0..levels)
+            .map(|l| {
+                let list = &words[l * stride..(l + 1) * stride];
+                let count = (list[0] as usize).min(stride - 1);
+                list[1..1 + count].to_vec()
+            })
+            .collect()
     }
 
     /// Full-resolution result of the method. SSAO: R32Float visibility in
@@ -386,7 +557,7 @@ impl Pipeline {
         self.target(Target::Lighting)
     }
 
-    /// Bytes of GPU memory the pipeline allocated: its textures, tile list and
+    /// Bytes of GPU memory the pipeline allocated: its textures, buffers and
     /// uniforms (not the app's G-buffer).
     pub fn allocated_bytes(&self) -> u64 {
         let textures: u64 = self
@@ -397,7 +568,8 @@ impl Pipeline {
                 u64::from(t.texture.width()) * u64::from(t.texture.height()) * u64::from(bytes)
             })
             .sum();
-        textures + self.tile_list.size() + self.frame.size()
+        let buffers: u64 = self.buffers.adaptive.iter().map(|(_, b)| b.size()).sum();
+        textures + buffers + self.buffers.all_tiles.size() + self.frame.size()
     }
 
     /// The uniforms every pass reads for a frame seen by `camera`.
@@ -410,6 +582,19 @@ impl Pipeline {
         self.prepare(inputs)?;
         for i in 0..self.passes.len() {
             self.encode_pass(encoder, inputs, i)?;
+        }
+        Ok(())
+    }
+
+    /// Encodes one frame in which every pipeline runs at least one workgroup
+    /// (each adaptive level on the first tile), so that drivers that compile
+    /// at the first dispatch (lavapipe: 30 to 330 ms a pipeline) do it now,
+    /// at start-up, not in the middle of a frame. The next frame overwrites
+    /// what it writes.
+    pub fn encode_warm_up(&self, encoder: &mut wgpu::CommandEncoder, inputs: &Inputs) -> Result<(), Error> {
+        self.prepare(inputs)?;
+        for i in 0..self.passes.len() {
+            self.encode_one(encoder, inputs, i, true)?;
         }
         Ok(())
     }
@@ -452,37 +637,68 @@ impl Pipeline {
     /// Encodes pass `index` of [`pass_names`](Self::pass_names) in its own
     /// compute pass (for per-pass timing).
     pub fn encode_pass(&self, encoder: &mut wgpu::CommandEncoder, inputs: &Inputs, index: usize) -> Result<(), Error> {
+        self.encode_one(encoder, inputs, index, false)
+    }
+
+    fn encode_one(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        inputs: &Inputs,
+        index: usize,
+        warm_up: bool,
+    ) -> Result<(), Error> {
         let Some(pass) = self.passes.get(index) else {
             return Err(Error::Gpu(format!("pass index {index} out of range ({} passes)", self.passes.len())));
         };
+        // The warm-up runs each level's variant directly on the first tile.
+        let warm_level = warm_up && matches!(pass.dispatch, Dispatch::Indirect(_));
+        let adaptive = |b| self.adaptive_buffer(b);
         let lookup = |name: &str| {
             let slot = pass.wiring.iter().find(|(n, _)| *n == name)?.1;
             Some(match slot {
                 Slot::Frame => Resource::Buffer(&self.frame),
                 Slot::Sampler => Resource::Sampler(&self.sampler),
-                Slot::TileList => Resource::Buffer(&self.tile_list),
+                Slot::AllTiles => Resource::Buffer(&self.buffers.all_tiles),
+                Slot::LevelTiles(_) if warm_level => Resource::Buffer(&self.buffers.all_tiles),
+                Slot::LevelTiles(level) => {
+                    let bytes = u64::from(self.list_stride) * 4;
+                    Resource::BufferRange(adaptive(AdaptiveBuffer::TileLists)?, u64::from(level) * bytes, bytes)
+                }
                 Slot::Depth => Resource::View(inputs.depth),
                 Slot::Normals => Resource::View(inputs.normals),
                 Slot::Albedo => Resource::View(inputs.albedo?),
                 Slot::DirectLight => Resource::View(inputs.direct_light?),
                 Slot::Target(t) => Resource::View(&self.textures.iter().find(|x| x.target == t)?.view),
+                Slot::Buffer(b) => Resource::Buffer(adaptive(b)?),
             })
         };
         let group = bind_group(&self.device, &pass.layout, &[pass.variant], lookup)?;
+        for &b in &pass.clears {
+            if let Some(buffer) = adaptive(b) {
+                encoder.clear_buffer(buffer, 0, None);
+            }
+        }
         let mut cpass =
             encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(pass.name), timestamp_writes: None });
         cpass.set_pipeline(&pass.pipeline);
         cpass.set_bind_group(0, &group, &[]);
-        if pass.tiled {
-            let (x, y) = tile_dispatch(self.tile_count);
-            cpass.dispatch_workgroups(x, y, 1);
-        } else {
-            let (w, h) = match pass.extent {
-                Extent::Full => self.full,
-                Extent::Compute => self.compute,
-            };
-            let [gx, gy, _] = pass.variant.workgroup_size;
-            cpass.dispatch_workgroups(ceil_div(w, gx), ceil_div(h, gy), 1);
+        match pass.dispatch {
+            _ if warm_level => cpass.dispatch_workgroups(1, 1, 1),
+            Dispatch::Texels(extent) => {
+                let (w, h) = self.extent(extent);
+                let [gx, gy, _] = pass.variant.workgroup_size;
+                cpass.dispatch_workgroups(ceil_div(w, gx), ceil_div(h, gy), 1);
+            }
+            Dispatch::AllTiles => {
+                let (x, y) = tile_dispatch(self.tiles.0 * self.tiles.1);
+                cpass.dispatch_workgroups(x, y, 1);
+            }
+            Dispatch::Indirect(level) => {
+                let args = adaptive(AdaptiveBuffer::DispatchArgs)
+                    .ok_or_else(|| Error::Gpu("adaptive dispatch without its arguments buffer".into()))?;
+                cpass.dispatch_workgroups_indirect(args, u64::from(level) * 12);
+            }
+            Dispatch::Once => cpass.dispatch_workgroups(1, 1, 1),
         }
         Ok(())
     }

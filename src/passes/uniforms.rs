@@ -66,3 +66,30 @@ impl FrameUniforms {
         }
     }
 }
+
+/// CPU side of `AdaptiveUniforms` in shader_templates/common.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct AdaptiveUniforms {
+    /// normal weight, depth weight, budget, unused.
+    pub weights: [f32; 4],
+    /// tiles across, tiles down, words between lists, levels.
+    pub tiles: [u32; 4],
+    /// Sample count of each level.
+    pub counts: [[u32; 4]; 2],
+}
+
+impl AdaptiveUniforms {
+    pub fn new(adaptive: &crate::Adaptive, tiles: (u32, u32), list_stride: u32) -> Self {
+        let counts = adaptive.counts.counts();
+        let mut packed = [[0u32; 4]; 2];
+        for (i, c) in counts.iter().enumerate() {
+            packed[i / 4][i % 4] = *c;
+        }
+        Self {
+            weights: [adaptive.normal_weight, adaptive.depth_weight, adaptive.budget, 0.0],
+            tiles: [tiles.0, tiles.1, list_stride, counts.len() as u32],
+            counts: packed,
+        }
+    }
+}
