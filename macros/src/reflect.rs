@@ -11,32 +11,42 @@ pub struct Reflection {
     pub bindings: Vec<TokenStream>,
 }
 
-/// The template line of generated line `line` (1-based), as `file:line`.
-fn template_line(expanded: &Expanded, line: Option<u32>) -> String {
-    match line.and_then(|l| expanded.origins.get(l as usize - 1)) {
-        Some(o) => format!("{}:{}", o.file, o.line),
-        None => "shader_templates (unknown line)".to_string(),
+/// Where generated line `line` (1-based) came from: `file:line`, and the
+/// line's text.
+fn template_line(expanded: &Expanded, line: Option<u32>) -> (String, String) {
+    let Some(l) = line.filter(|&l| l >= 1) else {
+        return ("shader_templates (unknown line)".to_string(), String::new());
+    };
+    let text = expanded.source.lines().nth(l as usize - 1).unwrap_or("").trim().to_string();
+    match expanded.origins.get(l as usize - 1) {
+        Some(o) => (format!("{}:{}", o.file, o.line), text),
+        None => ("shader_templates (unknown line)".to_string(), text),
     }
+}
+
+/// An error and its sources, one line each.
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut out = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        out.push_str(&format!(": {s}"));
+        source = s.source();
+    }
+    out
 }
 
 /// Parses and fully validates `expanded`, then reflects entry point `entry`.
 pub fn validate(expanded: &Expanded, key: &str, entry: &str, stage: naga::ShaderStage) -> Result<Reflection, String> {
     let src = &expanded.source;
     let module = naga::front::wgsl::parse_str(src).map_err(|e| {
-        format!(
-            "{}: variant `{key}` does not parse: {}",
-            template_line(expanded, e.location(src).map(|l| l.line_number)),
-            e.emit_to_string(src)
-        )
+        let (at, text) = template_line(expanded, e.location(src).map(|l| l.line_number));
+        format!("{at}: variant `{key}` does not parse: naga: {e}\n    {text}")
     })?;
     let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
         .validate(&module)
         .map_err(|e| {
-            format!(
-                "{}: variant `{key}` fails naga validation: {}",
-                template_line(expanded, e.location(src).map(|l| l.line_number)),
-                e.emit_to_string(src)
-            )
+            let (at, text) = template_line(expanded, e.location(src).map(|l| l.line_number));
+            format!("{at}: variant `{key}` fails naga validation: {}\n    {text}", chain(&e))
         })?;
     let (index, ep) = module
         .entry_points
