@@ -8,12 +8,15 @@
 
 extern crate self as ssgi;
 
+pub mod bench;
 pub mod config;
 pub mod emit;
 pub mod error;
 pub mod frame;
 pub mod gpu;
+pub mod ground_truth;
 pub mod halton;
+pub mod metrics;
 pub mod output;
 pub mod passes;
 pub mod reference;

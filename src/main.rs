@@ -23,6 +23,46 @@ enum Command {
     /// List or emit the generated shader variants.
     #[command(subcommand)]
     Variants(VariantsCommand),
+    /// Sweep configurations per scene: GI time against error to a ray-traced ground truth.
+    Bench(BenchArgs),
+    /// Pick the most accurate configuration within a time budget, from a sweep.
+    Tune(TuneArgs),
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// A reduced sweep (two scenes, 160x120, 64-ray ground truth) that runs in about a minute.
+    #[arg(long)]
+    quick: bool,
+    #[arg(long, default_value = "bench/out")]
+    out: PathBuf,
+    /// Scenes to sweep (default: all four; --quick: cornell, boxes).
+    #[arg(long, value_delimiter = ',')]
+    scenes: Option<Vec<String>>,
+    /// Frame size (default 1024x768; --quick: 160x120).
+    #[arg(long, value_parser = ssgi::config::parse_size)]
+    size: Option<(u32, u32)>,
+    /// Rays per pixel of the ground truth (default 1024; --quick: 64).
+    #[arg(long)]
+    gt_samples: Option<u32>,
+    /// Where ground truths are cached, keyed by everything they depend on.
+    #[arg(long, default_value = "bench/cache")]
+    cache: PathBuf,
+}
+
+#[derive(Args)]
+struct TuneArgs {
+    #[arg(long)]
+    scene: String,
+    /// GI time budget, ms.
+    #[arg(long)]
+    budget_ms: f64,
+    /// A sweep's results.json; when it does not exist, that scene is swept now.
+    #[arg(long, default_value = "bench/lavapipe/results.json")]
+    results: PathBuf,
+    /// Write the chosen configuration's variants here (all five formats).
+    #[arg(long)]
+    emit: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -91,6 +131,8 @@ fn main() {
             Ok(())
         }
         Some(Command::Variants(VariantsCommand::Emit { out, format })) => emit_variants(&out, &format),
+        Some(Command::Bench(args)) => run_bench(&args),
+        Some(Command::Tune(args)) => run_tune(&args),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");
@@ -107,9 +149,25 @@ fn list_variants() {
 }
 
 fn emit_variants(out: &Path, formats: &[Format]) -> Result<(), Error> {
+    let written = emit(DEFAULT_VARIANTS.variants.iter(), out, formats)?;
+    println!(
+        "wrote {written} files ({} variants x {} formats) to {}",
+        DEFAULT_VARIANTS.variants.len(),
+        formats.len(),
+        out.display()
+    );
+    Ok(())
+}
+
+/// Writes `<key>.<ext>` for each variant and format; returns the file count.
+fn emit<'a>(
+    variants: impl Iterator<Item = &'a ssgi::registry::Variant>,
+    out: &Path,
+    formats: &[Format],
+) -> Result<usize, Error> {
     std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.to_path_buf(), source })?;
     let mut written = 0;
-    for v in DEFAULT_VARIANTS.variants {
+    for v in variants {
         for &f in formats {
             let bytes = ssgi::emit::translate(v, f)?;
             let path = out.join(format!("{}.{}", v.key, f.ext()));
@@ -117,12 +175,94 @@ fn emit_variants(out: &Path, formats: &[Format]) -> Result<(), Error> {
             written += 1;
         }
     }
+    Ok(written)
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), Error> {
+    output::write_atomic(path, |tmp| std::fs::write(tmp, text).map_err(|e| e.to_string()))
+}
+
+fn run_bench(args: &BenchArgs) -> Result<(), Error> {
+    let mut options = if args.quick {
+        ssgi::bench::Options::quick(args.cache.clone())
+    } else {
+        ssgi::bench::Options::full(args.cache.clone())
+    };
+    if let Some(s) = &args.scenes {
+        options.scenes = s.clone();
+    }
+    if let Some((w, h)) = args.size {
+        (options.width, options.height) = (w, h);
+    }
+    if let Some(n) = args.gt_samples {
+        options.gt_samples = n;
+    }
+    options.images = Some(args.out.clone());
+    let gpu = Gpu::new()?;
+    let results = ssgi::bench::run(&gpu, &options)?;
+    std::fs::create_dir_all(&args.out).map_err(|source| Error::Io { path: args.out.clone(), source })?;
+    let json = serde_json::to_string_pretty(&results)
+        .map_err(|e| Error::Output { path: args.out.join("results.json"), message: e.to_string() })?;
+    write_text(&args.out.join("results.json"), &json)?;
+    let command: Vec<String> = std::env::args().skip(1).collect();
+    write_text(&args.out.join("results.md"), &ssgi::bench::markdown(&results, &format!("ssgi {}", command.join(" "))))?;
+    let charts = ssgi::bench::charts(&results, &args.out)?;
     println!(
-        "wrote {written} files ({} variants x {} formats) to {}",
-        DEFAULT_VARIANTS.variants.len(),
-        formats.len(),
-        out.display()
+        "{} configurations on {} scenes; wrote results.json, results.md and {} charts to {}",
+        results.records.len(),
+        options.scenes.len(),
+        charts.len(),
+        args.out.display()
     );
+    Ok(())
+}
+
+fn run_tune(args: &TuneArgs) -> Result<(), Error> {
+    let results: ssgi::bench::Results = match std::fs::read(&args.results) {
+        Ok(bytes) => serde_json::from_slice(&bytes)
+            .map_err(|e| Error::Output { path: args.results.clone(), message: format!("not a results.json: {e}") })?,
+        Err(_) => {
+            eprintln!("{} not found: sweeping {} now", args.results.display(), args.scene);
+            let mut options = ssgi::bench::Options::full("bench/cache".into());
+            options.scenes = vec![args.scene.clone()];
+            ssgi::bench::run(&Gpu::new()?, &options)?
+        }
+    };
+    if !results.records.iter().any(|r| r.scene == args.scene) {
+        return Err(Error::UnknownScene(format!("{} (not in {})", args.scene, args.results.display())));
+    }
+    let Some(best) = ssgi::bench::tune(&results, &args.scene, args.budget_ms) else {
+        let fastest = results.records.iter().filter(|r| r.scene == args.scene).map(|r| r.ms).fold(f64::MAX, f64::min);
+        return Err(Error::InvalidConfig {
+            field: "budget-ms",
+            value: args.budget_ms.to_string(),
+            expected: format!(
+                "at least {fastest:.2} ms, the fastest configuration of {} on {}",
+                args.scene, results.device
+            ),
+        });
+    };
+    println!(
+        "{}: {} {} samples, scale 1/{}, filter {}, upsample {}: {:.2} ms, RMSE {:.4} (on {})",
+        args.scene,
+        best.method,
+        best.samples,
+        best.scale,
+        best.filter,
+        best.upsample,
+        best.ms,
+        best.rmse,
+        results.device
+    );
+    println!("{}", ssgi::bench::grid_for(best));
+    if let Some(dir) = &args.emit {
+        let config = ssgi::bench::config_for(best)?;
+        let gpu = Gpu::new()?;
+        let pipeline = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 64, 48)?;
+        let variants = pipeline.variants();
+        let n = emit(variants.iter().copied(), dir, &Format::ALL)?;
+        println!("wrote {n} files ({} variants x 5 formats) to {}", variants.len(), dir.display());
+    }
     Ok(())
 }
 

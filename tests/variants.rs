@@ -23,12 +23,12 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     assert_eq!(count(PassKind::Filter), 2 * 4);
     assert_eq!(count(PassKind::Upsample), 2 * 2 * 2);
     assert_eq!(count(PassKind::Downsample), 2);
-    // 3 raster + 2 downsample + importance + 2 classify + 10 occlusion + 8 filter + 8 upsample + 3 composite.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 37);
+    // 3 raster + 2 downsample + importance + 3 classify + 10 occlusion + 8 filter + 8 upsample + 3 composite.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 38);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.keys().collect();
     keys.sort_unstable();
     keys.dedup();
-    assert_eq!(keys.len(), 37, "keys are unique");
+    assert_eq!(keys.len(), 38, "keys are unique");
 }
 
 #[test]

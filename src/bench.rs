@@ -1,0 +1,715 @@
+//! The speed/accuracy sweep behind `ssgi bench`: every configuration's GI
+//! time (median per pass, as `ssgi render --timings`) against its error to a
+//! ray-traced ground truth, per scene; results as JSON, Markdown (with the
+//! paper's Table 1) and Pareto charts.
+
+use crate::frame::SceneFrame;
+use crate::ground_truth::{self, GroundTruth, Setup, Tracer};
+use crate::metrics::{self, Errors};
+use crate::scenes::Scene;
+use crate::timing::time_passes;
+use crate::{Adaptive, AdaptiveBuffer, Config, Error, Gpu, Method, SampleSet, Samples, Target, DEFAULT_VARIANTS};
+use glam::Vec3;
+use std::path::{Path, PathBuf};
+
+/// What to sweep.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub scenes: Vec<String>,
+    /// Where to write each scene's ground-truth images (`truth-<scene>-ao.png`, …), if anywhere.
+    pub images: Option<PathBuf>,
+    pub width: u32,
+    pub height: u32,
+    /// Rays per pixel of the ground truth.
+    pub gt_samples: u32,
+    pub warmup: usize,
+    pub frames: usize,
+    pub quick: bool,
+    /// Where ground truths are cached.
+    pub cache: PathBuf,
+}
+
+impl Options {
+    /// The full sweep: the four scenes at 1024×768, 1024-ray ground truth.
+    pub fn full(cache: PathBuf) -> Self {
+        Options {
+            scenes: crate::scenes::NAMES.iter().map(|s| s.to_string()).collect(),
+            images: None,
+            width: 1024,
+            height: 768,
+            gt_samples: 1024,
+            warmup: 3,
+            frames: 20,
+            quick: false,
+            cache,
+        }
+    }
+
+    /// A reduced sweep at a small size, for CI.
+    pub fn quick(cache: PathBuf) -> Self {
+        Options {
+            scenes: vec!["cornell".into(), "boxes".into()],
+            images: None,
+            width: 160,
+            height: 120,
+            gt_samples: 64,
+            warmup: 1,
+            frames: 5,
+            quick: true,
+            cache,
+        }
+    }
+}
+
+/// One configuration's measurements.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct Record {
+    pub scene: String,
+    pub faces: usize,
+    pub method: String,
+    /// A number, or "adaptive".
+    pub samples: serde_json::Value,
+    /// Adaptive: the sample counts tiles may get.
+    pub counts: Option<Vec<u32>>,
+    pub budget: Option<f32>,
+    /// Mean samples per covered pixel (the uniform count, or the adaptive frame's).
+    pub mean_samples: f64,
+    pub scale: u32,
+    pub filter: u32,
+    pub upsample: u32,
+    /// "specialised" (generated variants).
+    pub shader: String,
+    /// Total of the GI passes, median ms per pass summed.
+    pub ms: f64,
+    pub gbuffer_ms: f64,
+    /// Per pass: (name, median ms).
+    pub passes: Vec<(String, f64)>,
+    /// Errors against the ray-traced ground truth.
+    pub rmse: f32,
+    pub bias: f32,
+    pub p99: f32,
+    pub ssim: f32,
+    /// RMSE against the converged screen-space result (50 samples, full
+    /// resolution, unfiltered): the error the speed-ups add.
+    pub rmse_vs_converged: f32,
+    pub gpu_bytes: u64,
+}
+
+/// A scene's ground truth, as recorded.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct TruthInfo {
+    pub scene: String,
+    pub samples: u32,
+    pub ao_noise: f32,
+    pub ambient_noise: f32,
+    pub cached: bool,
+    pub seconds: f64,
+}
+
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct Results {
+    pub device: String,
+    pub width: u32,
+    pub height: u32,
+    pub frames: usize,
+    pub ground_truth: Vec<TruthInfo>,
+    pub records: Vec<Record>,
+}
+
+/// A configuration of the sweep.
+#[derive(Clone, Copy, Debug)]
+struct Case {
+    method: Method,
+    samples: Samples,
+    scale: u32,
+    filter: u32,
+    upsample: u32,
+}
+
+fn adaptive(counts: &[u32], budget: f32) -> Samples {
+    // Counts are constants of the sweep, all valid.
+    let counts = SampleSet::new(counts).unwrap_or(SampleSet::ALL);
+    Samples::Adaptive(Adaptive { counts, budget, ..Adaptive::default() })
+}
+
+/// The paper's settings: 10 samples, 7×7 filter, 3×3 upsampling (at half resolution).
+fn paper(method: Method) -> Case {
+    Case { method, samples: Samples::Uniform(10), scale: 2, filter: 7, upsample: 3 }
+}
+
+/// The paper's SSDOv: 20 to 50 samples per tile.
+fn paper_adaptive() -> Case {
+    Case { samples: adaptive(&[20, 30, 40, 50], 30.0), ..paper(Method::Ssdo) }
+}
+
+fn converged(method: Method) -> Case {
+    Case { method, samples: Samples::Uniform(50), scale: 1, filter: 1, upsample: 3 }
+}
+
+fn cases(quick: bool) -> Vec<Case> {
+    let mut out = Vec::new();
+    for method in [Method::Ssao, Method::Ssdo] {
+        out.push(converged(method));
+        let base = paper(method);
+        if quick {
+            out.push(base);
+            out.push(Case { samples: Samples::Uniform(50), ..base });
+            out.push(Case { scale: 1, ..base });
+            out.push(Case { samples: adaptive(&[10, 20, 30, 40, 50], 30.0), ..base });
+            continue;
+        }
+        for n in [10, 20, 30, 40, 50] {
+            for scale in [1, 2, 4] {
+                out.push(Case { samples: Samples::Uniform(n), scale, ..base });
+            }
+        }
+        for filter in [1, 3, 5, 9] {
+            out.push(Case { filter, ..base });
+        }
+        out.push(Case { upsample: 5, ..base });
+        for budget in [20.0, 30.0, 40.0] {
+            out.push(Case { samples: adaptive(&[10, 20, 30, 40, 50], budget), ..base });
+        }
+    }
+    out.push(paper_adaptive());
+    out
+}
+
+fn luminance(c: Vec3) -> f32 {
+    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// The value a method is judged on, per pixel (NaN on the background): SSAO
+/// visibility; SSDO's ambient irradiance (environment through open
+/// directions + bounce) as luminance over the unoccluded irradiance.
+fn judged(
+    method: Method,
+    occlusion: &[f32],
+    bounce: Option<&[f32]>,
+    normals: &[f32],
+    covered: &[bool],
+    env: &crate::EnvironmentLight,
+) -> Vec<f32> {
+    (0..covered.len())
+        .map(|i| {
+            if !covered[i] {
+                return f32::NAN;
+            }
+            match (method, bounce) {
+                (Method::Ssdo, Some(b)) => {
+                    let n = Vec3::new(normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]).normalize_or(Vec3::Y);
+                    let ambient = Vec3::new(
+                        occlusion[4 * i] + b[4 * i],
+                        occlusion[4 * i + 1] + b[4 * i + 1],
+                        occlusion[4 * i + 2] + b[4 * i + 2],
+                    );
+                    luminance(ambient) / luminance(ground_truth::environment_irradiance(env, n)).max(1e-6)
+                }
+                _ => occlusion[i],
+            }
+        })
+        .collect()
+}
+
+fn progress_bar(len: u64, label: String) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} rows, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(label);
+    bar
+}
+
+/// The scene's ground truth at `setup`, from the cache or traced (and cached).
+fn ground_truth(setup: &Setup, cache: &Path) -> Result<(GroundTruth, TruthInfo), Error> {
+    let key = ground_truth::cache_key(setup);
+    let path = cache.join(format!("{key}.f32"));
+    let start = std::time::Instant::now();
+    let info = |gt: &GroundTruth, cached| TruthInfo {
+        scene: setup.scene.name.clone(),
+        samples: setup.samples,
+        ao_noise: gt.ao_noise,
+        ambient_noise: gt.ambient_noise,
+        cached,
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    if let Some(gt) = std::fs::read(&path).ok().and_then(|b| GroundTruth::from_bytes(&b)) {
+        return Ok((gt.clone(), info(&gt, true)));
+    }
+    let tracer = Tracer::new(&setup.scene.mesh);
+    let bar =
+        progress_bar(u64::from(setup.height), format!("ground truth {} ({} rays/px)", setup.scene.name, setup.samples));
+    // Without a terminal the bar draws nothing: print a line per 10 % instead.
+    let hidden = bar.is_hidden();
+    let done = std::sync::atomic::AtomicU32::new(0);
+    let report = |n: u32| {
+        bar.inc(u64::from(n));
+        let d = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
+        if hidden && d.is_multiple_of((setup.height / 10).max(1)) {
+            eprintln!("ground truth {}: {} of {} rows", setup.scene.name, d, setup.height);
+        }
+    };
+    let gt = ground_truth::trace(setup, &tracer, &report);
+    bar.finish_and_clear();
+    std::fs::create_dir_all(cache).map_err(|source| Error::Io { path: cache.to_path_buf(), source })?;
+    crate::output::write_atomic(&path, |tmp| std::fs::write(tmp, gt.to_bytes()).map_err(|e| e.to_string()))?;
+    Ok((gt.clone(), info(&gt, false)))
+}
+
+/// Runs the sweep.
+pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
+    let mut records = Vec::new();
+    let mut truths = Vec::new();
+    let all = cases(options.quick);
+    for name in &options.scenes {
+        let scene = Scene::load(name)?;
+        let (w, h) = (options.width, options.height);
+        // The G-buffer the ground truth starts from.
+        let probe = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), Config::default(), true, w, h)?;
+        probe.render(gpu)?;
+        let depth = gpu.read_texture(&probe.renderer.gbuffer.depth)?;
+        let normals = gpu.read_texture(&probe.renderer.gbuffer.normals)?;
+        let far = probe.camera.far_depth();
+        let covered: Vec<bool> = depth.iter().map(|&d| d != far && d.is_finite()).collect();
+        let setup = Setup {
+            scene: &scene,
+            camera: probe.camera,
+            width: w,
+            height: h,
+            depth: &depth,
+            normals: &normals,
+            radius: scene.radius,
+            environment: scene.environment,
+            samples: options.gt_samples,
+        };
+        let (gt, info) = ground_truth(&setup, &options.cache)?;
+        eprintln!(
+            "ground truth {name}: {} rays/px, noise {:.4} (AO) {:.4} (SSDO), {}",
+            info.samples,
+            info.ao_noise,
+            info.ambient_noise,
+            if info.cached { "cached".to_string() } else { format!("{:.1} s", info.seconds) }
+        );
+        truths.push(info);
+        let gt_ssdo: Vec<f32> = (0..covered.len())
+            .map(|i| {
+                if !covered[i] {
+                    return f32::NAN;
+                }
+                let n = Vec3::new(normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]).normalize_or(Vec3::Y);
+                luminance(Vec3::from(gt.ambient[i]))
+                    / luminance(ground_truth::environment_irradiance(&scene.environment, n)).max(1e-6)
+            })
+            .collect();
+        drop(probe);
+        if let Some(dir) = &options.images {
+            std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
+            let shade = |v: f32| if v.is_nan() { 1.0 } else { v };
+            crate::output::write_png_gray(&dir.join(format!("truth-{name}-ao.png")), w, h, |i| shade(gt.ao[i]))?;
+            crate::output::write_png_gray(&dir.join(format!("truth-{name}-ssdo.png")), w, h, |i| {
+                shade(gt_ssdo[i] * 0.8)
+            })?;
+        }
+
+        let mut converged_values: Vec<(Method, Vec<f32>)> = Vec::new();
+        for (k, case) in all.iter().enumerate() {
+            let config = Config {
+                method: case.method,
+                samples: case.samples,
+                scale: case.scale,
+                filter_kernel: case.filter,
+                upsample_kernel: case.upsample,
+                ..Config::default()
+            };
+            let frame = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), config, true, w, h)?;
+            let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
+            let times =
+                time_passes(gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), options.warmup, options.frames)?;
+            let p = &frame.pipeline;
+            let occlusion = gpu.read_texture(p.occlusion().ok_or_else(|| Error::Gpu("no occlusion output".into()))?)?;
+            let bounce = p.bounce().map(|b| gpu.read_texture(b)).transpose()?;
+            let values = judged(case.method, &occlusion, bounce.as_deref(), &normals, &covered, &scene.environment);
+            let reference = if case.method == Method::Ssao { &gt.ao } else { &gt_ssdo };
+            let errors: Errors = metrics::compare(&values, reference, w, h);
+            let vs_converged = match converged_values.iter().find(|(m, _)| *m == case.method) {
+                Some((_, c)) => metrics::compare(&values, c, w, h).rmse,
+                None => {
+                    let masked: Vec<f32> = values.clone();
+                    converged_values.push((case.method, masked));
+                    0.0
+                }
+            };
+            let (samples, counts, budget, mean_samples) = match case.samples {
+                Samples::Uniform(n) => (serde_json::json!(n), None, None, f64::from(n)),
+                Samples::Adaptive(a) => {
+                    (serde_json::json!("adaptive"), Some(a.counts.counts()), Some(a.budget), adaptive_mean(gpu, p)?)
+                }
+            };
+            let passes: Vec<(String, f64)> =
+                times.passes.iter().cloned().zip(times.median_ms.iter().copied()).collect();
+            let record = Record {
+                scene: name.clone(),
+                faces: scene.object_faces,
+                method: case.method.name().into(),
+                samples,
+                counts,
+                budget,
+                mean_samples,
+                scale: case.scale,
+                filter: case.filter,
+                upsample: case.upsample,
+                shader: "specialised".into(),
+                ms: times.total_ms(&["gbuffer"]),
+                gbuffer_ms: passes.iter().find(|(n, _)| n == "gbuffer").map(|p| p.1).unwrap_or(0.0),
+                passes,
+                rmse: errors.rmse,
+                bias: errors.bias,
+                p99: errors.p99,
+                ssim: errors.ssim,
+                rmse_vs_converged: vs_converged,
+                gpu_bytes: p.allocated_bytes(),
+            };
+            eprintln!(
+                "[{}/{}] {name} {} samples {} scale {} filter {} upsample {}: {:.1} ms, rmse {:.4}",
+                k + 1,
+                all.len(),
+                record.method,
+                record.samples,
+                record.scale,
+                record.filter,
+                record.upsample,
+                record.ms,
+                record.rmse
+            );
+            records.push(record);
+        }
+    }
+    Ok(Results {
+        device: gpu.describe(),
+        width: options.width,
+        height: options.height,
+        frames: options.frames,
+        ground_truth: truths,
+        records,
+    })
+}
+
+/// Mean samples per covered pixel of an adaptive frame, from its tile lists.
+fn adaptive_mean(gpu: &Gpu, p: &crate::Pipeline) -> Result<f64, Error> {
+    let missing = || Error::Gpu("adaptive frame without its tile lists".into());
+    let importance = gpu.read_texture(p.target(Target::Importance).ok_or_else(missing)?)?;
+    let words = gpu.read_buffer(p.adaptive_buffer(AdaptiveBuffer::TileLists).ok_or_else(missing)?)?;
+    let counts = p.config().samples.counts();
+    let (tx, _) = p.tiles();
+    let (cw, ch) = p.compute_size();
+    let tile = crate::variant_key::TILE_SIZE;
+    let (mut pixels, mut samples) = (0u64, 0u64);
+    for (l, list) in p.decode_tile_lists(&words).iter().enumerate() {
+        for &t in list {
+            let (x, y) = (t & 0xffff, t >> 16);
+            if importance[(y * tx + x) as usize] >= 0.0 {
+                let area = u64::from((cw - x * tile).min(tile)) * u64::from((ch - y * tile).min(tile));
+                pixels += area;
+                samples += area * u64::from(counts[l]);
+            }
+        }
+    }
+    Ok(if pixels > 0 { samples as f64 / pixels as f64 } else { 0.0 })
+}
+
+/// Indices of the records on the Pareto front (no other is both faster and more accurate).
+pub fn pareto_front(records: &[&Record]) -> Vec<usize> {
+    (0..records.len())
+        .filter(|&i| {
+            !records.iter().enumerate().any(|(j, r)| {
+                j != i
+                    && r.ms <= records[i].ms
+                    && r.rmse <= records[i].rmse
+                    && (r.ms < records[i].ms || r.rmse < records[i].rmse)
+            })
+        })
+        .collect()
+}
+
+fn label(r: &Record) -> String {
+    let samples = match &r.budget {
+        Some(b) => format!("adaptive {}", b),
+        None => r.samples.to_string(),
+    };
+    format!("{} {} 1/{} f{} u{}", r.method, samples, r.scale, r.filter, r.upsample)
+}
+
+/// The paper's Table 1 (Radeon HD 4850, frame FPS), for comparison.
+const PAPER_TABLE: [(&str, u32, u32, u32, u32); 4] = [
+    ("dragon", 201_037, 146, 104, 85),
+    ("buddha", 290_939, 126, 95, 74),
+    ("cornell", 30, 199, 142, 104),
+    ("boxes", 2_294, 191, 130, 95),
+];
+
+fn find<'a>(results: &'a Results, scene: &str, case: Case) -> Option<&'a Record> {
+    results.records.iter().find(|r| {
+        r.scene == scene
+            && r.method == case.method.name()
+            && r.scale == case.scale
+            && r.filter == case.filter
+            && r.upsample == case.upsample
+            && match case.samples {
+                Samples::Uniform(n) => r.samples == serde_json::json!(n),
+                Samples::Adaptive(a) => {
+                    r.budget == Some(a.budget) && r.counts.as_deref() == Some(&a.counts.counts()[..])
+                }
+            }
+    })
+}
+
+/// The Markdown report: Table 1, the targets, and every record per scene.
+pub fn markdown(results: &Results, command: &str) -> String {
+    let mut md = String::new();
+    let fps = |ms: f64| if ms > 0.0 { 1000.0 / ms } else { 0.0 };
+    md.push_str(&format!(
+        "# ssgi bench\n\n`{command}`\n\nDevice: {}. {}×{}, median of {} frames per pass after warm-up.\n\n",
+        results.device, results.width, results.height, results.frames
+    ));
+    md.push_str("## Ground truth\n\n| scene | rays/px | own noise (RMSE), AO | own noise, SSDO |\n|---|---|---|---|\n");
+    for t in &results.ground_truth {
+        md.push_str(&format!("| {} | {} | {:.4} | {:.4} |\n", t.scene, t.samples, t.ao_noise, t.ambient_noise));
+    }
+    md.push_str("\n## Table 1\n\nFrame FPS = 1000 / (G-buffer + GI ms); GI FPS = 1000 / GI ms. 10 samples, 7×7 filter, 3×3 upsampling from half resolution; SSDOv: 20 to 50 samples per tile, budget 30. Paper: ATI Radeon HD 4850, frame FPS.\n\n");
+    md.push_str("| scene | faces (paper) | SSAO paper | SSAO frame / GI FPS | SSAO RMSE | SSDO paper | SSDO frame / GI FPS | SSDO RMSE | SSDOv paper | SSDOv frame / GI FPS | SSDOv RMSE |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (scene, faces, pa, pd, pv) in PAPER_TABLE {
+        let cell = |r: Option<&Record>| match r {
+            Some(r) => {
+                (format!("{:.1} / {:.1}", fps(r.gbuffer_ms + r.ms), fps(r.ms)), format!("{:.4}", r.rmse), r.faces)
+            }
+            None => ("–".into(), "–".into(), 0),
+        };
+        let (a, ae, f) = cell(find(results, scene, paper(Method::Ssao)));
+        let (d, de, _) = cell(find(results, scene, paper(Method::Ssdo)));
+        let (v, ve, _) = cell(find(results, scene, paper_adaptive()));
+        if f == 0 {
+            continue;
+        }
+        md.push_str(&format!(
+            "| {scene} | {f} ({faces}) | {pa} | {a} | {ae} | {pd} | {d} | {de} | {pv} | {v} | {ve} |\n"
+        ));
+    }
+
+    md.push_str("\n## Targets\n\n");
+    for scene in results.records.iter().map(|r| r.scene.clone()).collect::<std::collections::BTreeSet<_>>() {
+        let s = scene.as_str();
+        md.push_str(&format!("### {s}\n\n"));
+        if let (Some(a), Some(d)) = (find(results, s, paper(Method::Ssao)), find(results, s, paper(Method::Ssdo))) {
+            md.push_str(&format!(
+                "- SSDO / SSAO time at the paper's settings: {:.2} (target ≤ 1.25; the paper: 1.40)\n",
+                d.ms / a.ms
+            ));
+        }
+        for method in [Method::Ssao, Method::Ssdo] {
+            let m = method.name();
+            if let (Some(full), Some(half)) =
+                (find(results, s, Case { scale: 1, ..paper(method) }), find(results, s, paper(method)))
+            {
+                md.push_str(&format!(
+                    "- {m}: half resolution is {:.2}× faster than full (target ≥ 3) at {:.2}× its RMSE (target ≤ 1.15)\n",
+                    full.ms / half.ms,
+                    half.rmse / full.rmse.max(1e-9)
+                ));
+            }
+            let uniform50 = find(results, s, Case { samples: Samples::Uniform(50), ..paper(method) });
+            if let Some(u) = uniform50 {
+                let best = results
+                    .records
+                    .iter()
+                    .filter(|r| r.scene == s && r.method == m && r.budget.is_some() && r.rmse <= u.rmse)
+                    .min_by(|a, b| a.ms.total_cmp(&b.ms));
+                match best {
+                    Some(b) => md.push_str(&format!(
+                        "- {m}: adaptive (budget {}) reaches uniform-50's RMSE ({:.4}) at {:.4} in {:.2}× less time (target ≥ 1.5)\n",
+                        b.budget.unwrap_or(0.0),
+                        u.rmse,
+                        b.rmse,
+                        u.ms / b.ms
+                    )),
+                    None => md.push_str(&format!(
+                        "- {m}: no adaptive budget reaches uniform-50's RMSE ({:.4}) at half resolution; missed\n",
+                        u.rmse
+                    )),
+                }
+            }
+            if let Some(c) = find(results, s, converged(method)) {
+                md.push_str(&format!(
+                    "- {m}: the method's own error (50 samples, full resolution, unfiltered, against the ground truth): RMSE {:.4}, bias {:+.4}\n",
+                    c.rmse, c.bias
+                ));
+            }
+        }
+        md.push('\n');
+    }
+    md.push_str("Not measured in this run: the generic-shader comparison and the fetch-bound microbenchmark (see the README).\n\n");
+
+    md.push_str("## All configurations\n\n| scene | method | samples | mean spp | scale | filter | upsample | GI ms | RMSE | bias | p99 | SSIM | RMSE vs converged | GPU MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in &results.records {
+        let samples = match r.budget {
+            Some(b) => format!("adaptive {:?} budget {b}", r.counts.clone().unwrap_or_default()),
+            None => r.samples.to_string(),
+        };
+        md.push_str(&format!(
+            "| {} | {} | {} | {:.1} | 1/{} | {} | {} | {:.2} | {:.4} | {:+.4} | {:.4} | {:.3} | {:.4} | {:.2} |\n",
+            r.scene,
+            r.method,
+            samples,
+            r.mean_samples,
+            r.scale,
+            r.filter,
+            r.upsample,
+            r.ms,
+            r.rmse,
+            r.bias,
+            r.p99,
+            r.ssim,
+            r.rmse_vs_converged,
+            r.gpu_bytes as f64 / 1e6
+        ));
+    }
+    md
+}
+
+/// A Pareto chart per scene (x = GI ms, log; y = RMSE), as PNG and SVG.
+pub fn charts(results: &Results, out: &Path) -> Result<Vec<PathBuf>, Error> {
+    use plotters::prelude::*;
+    static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    let mut written = Vec::new();
+    let scenes: std::collections::BTreeSet<String> = results.records.iter().map(|r| r.scene.clone()).collect();
+    for scene in scenes {
+        let records: Vec<&Record> = results.records.iter().filter(|r| r.scene == scene).collect();
+        // SSAO and SSDO are judged on different quantities: one front each.
+        let mut front = Vec::new();
+        for method in ["ssao", "ssdo"] {
+            let idx: Vec<usize> = (0..records.len()).filter(|&i| records[i].method == method).collect();
+            let subset: Vec<&Record> = idx.iter().map(|&i| records[i]).collect();
+            front.extend(pareto_front(&subset).into_iter().map(|k| idx[k]));
+        }
+        let (w, h) = (1000u32, 640u32);
+        let svg = out.join(format!("pareto-{scene}.svg"));
+        draw_pareto(SVGBackend::new(&svg, (w, h)).into_drawing_area(), &scene, &records, &front)
+            .map_err(|message| Error::Output { path: svg.clone(), message })?;
+        let mut buffer = vec![0u8; (w * h * 3) as usize];
+        let png = out.join(format!("pareto-{scene}.png"));
+        draw_pareto(BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area(), &scene, &records, &front)
+            .map_err(|message| Error::Output { path: png.clone(), message })?;
+        let img = image::RgbImage::from_raw(w, h, buffer)
+            .ok_or_else(|| Error::Output { path: png.clone(), message: "chart buffer size".into() })?;
+        crate::output::write_atomic(&png, |tmp| {
+            img.save_with_format(tmp, image::ImageFormat::Png).map_err(|e| e.to_string())
+        })?;
+        written.push(svg);
+        written.push(png);
+    }
+    Ok(written)
+}
+
+fn draw_pareto<DB: plotters::prelude::DrawingBackend>(
+    root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    scene: &str,
+    records: &[&Record],
+    front: &[usize],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::prelude::*;
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let xmax = records.iter().fold(0.0f64, |b, r| b.max(r.ms)) * 1.15;
+    let (ymin, ymax) = records.iter().fold((f32::MAX, 0.0f32), |(a, b), r| (a.min(r.rmse), b.max(r.rmse)));
+    let pad = ((ymax - ymin) * 0.1).max(1e-3);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("{scene}: GI time against RMSE to the ray-traced ground truth"), ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0f64..xmax.max(1e-3), (ymin - pad).max(0.0)..ymax + pad)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("GI time, ms (median per pass, summed)")
+        .y_desc("RMSE")
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (method, color) in [("ssao", BLUE), ("ssdo", RED)] {
+        let pts: Vec<(f64, f32)> = records.iter().filter(|r| r.method == method).map(|r| (r.ms, r.rmse)).collect();
+        chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.mix(0.6).filled())))
+            .map_err(|e| e.to_string())?
+            .label(method.to_uppercase())
+            .legend(move |(x, y)| Circle::new((x, y), 4, color.filled()));
+        let mut line: Vec<(f64, f32)> =
+            front.iter().map(|&i| records[i]).filter(|r| r.method == method).map(|r| (r.ms, r.rmse)).collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart.draw_series(LineSeries::new(line.clone(), color.stroke_width(2))).map_err(|e| e.to_string())?;
+        chart.draw_series(line.iter().map(|&p| Cross::new(p, 6, BLACK.stroke_width(2)))).map_err(|e| e.to_string())?;
+    }
+    for &i in front {
+        let r = records[i];
+        chart
+            .draw_series(std::iter::once(Text::new(label(r), (r.ms, r.rmse), ("sans-serif", 11))))
+            .map_err(|e| e.to_string())?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())
+}
+
+/// The most accurate record of `scene` whose GI time fits `budget_ms`.
+pub fn tune<'a>(results: &'a Results, scene: &str, budget_ms: f64) -> Option<&'a Record> {
+    results.records.iter().filter(|r| r.scene == scene && r.ms <= budget_ms).min_by(|a, b| a.rmse.total_cmp(&b.rmse))
+}
+
+/// The `ssgi::variants!` grid that generates exactly the variants of `record`.
+pub fn grid_for(record: &Record) -> String {
+    let samples = match &record.counts {
+        Some(c) => c.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", "),
+        None => record.samples.to_string(),
+    };
+    let mut grid = format!("ssgi::variants! {{\n    method: [{}],\n    samples: [{samples}],\n", record.method);
+    if record.filter > 1 {
+        grid.push_str(&format!("    filter_kernel: [{}],\n", record.filter));
+    }
+    if record.scale > 1 {
+        grid.push_str(&format!("    upsample_kernel: [{}],\n    scale: [{}],\n", record.upsample, record.scale));
+    }
+    if record.counts.is_some() {
+        grid.push_str("    adaptive: true,\n");
+    }
+    grid.push('}');
+    grid
+}
+
+/// The configuration a record was measured with.
+pub fn config_for(record: &Record) -> Result<Config, Error> {
+    let method: Method = record.method.parse().map_err(|e: String| Error::InvalidConfig {
+        field: "method",
+        value: record.method.clone(),
+        expected: e,
+    })?;
+    let samples = match (&record.counts, record.budget) {
+        (Some(c), Some(b)) => {
+            Samples::Adaptive(Adaptive { counts: SampleSet::new(c)?, budget: b, ..Adaptive::default() })
+        }
+        _ => Samples::Uniform(record.samples.as_u64().unwrap_or(10) as u32),
+    };
+    Ok(Config {
+        method,
+        samples,
+        scale: record.scale,
+        filter_kernel: record.filter,
+        upsample_kernel: record.upsample,
+        ..Config::default()
+    })
+}

@@ -1,0 +1,274 @@
+//! Ray-traced ground truth for the screen-space passes, on the CPU, for the
+//! same pixels: each primary hit is the G-buffer's surface (its depth and
+//! normal, read back), so the error measures the screen-space method, not
+//! a difference in primary visibility.
+//!
+//! Definitions, the ones the screen-space passes estimate:
+//! - **AO**: visibility = 1 − E[hit(p, ω, t·R)], ω cosine-distributed about
+//!   the normal, t uniform in [0.1, 1) as in the Halton set, R the radius;
+//!   a ray counts as blocked when it hits any surface within t·R.
+//! - **SSDO**: the environment irradiance through open directions,
+//!   π·E[L_env(ω)·(1 − hit)], plus one bounce, π·E[hit·L_o(q)], where q is
+//!   the first surface the ray hits within t·R and L_o(q) its direct
+//!   radiance: albedo/π · light · max(n_q·l, 0), shadowed by a shadow ray
+//!   (the renderer uses a shadow map).
+//!
+//! Sampling: Owen-scrambled Sobol (sobol_burley), one seed per pixel.
+//! The estimate's own noise is measured by splitting the samples into two
+//! halves: noise ≈ RMSE(half A, half B) / 2.
+
+use crate::scenes::{Mesh, Scene};
+use crate::{Camera, EnvironmentLight};
+use glam::{Vec3, Vec4};
+use glam_obvhs::Vec3A;
+use obvhs::cwbvh::CwBvh;
+use obvhs::ray::{Ray, RayHit};
+use obvhs::triangle::Triangle;
+use rayon::prelude::*;
+
+/// A BVH over a mesh's triangles (obvhs, compressed 8-wide).
+pub struct Tracer {
+    bvh: CwBvh,
+    /// Triangles in BVH order.
+    triangles: Vec<Triangle>,
+    /// Albedo and geometric normal per triangle, in BVH order.
+    albedo: Vec<Vec3>,
+    normal: Vec<Vec3>,
+}
+
+fn a(v: Vec3) -> Vec3A {
+    Vec3A::new(v.x, v.y, v.z)
+}
+
+impl Tracer {
+    pub fn new(mesh: &Mesh) -> Tracer {
+        let p = |i: u32| Vec3::from(mesh.positions[i as usize]);
+        let tris: Vec<Triangle> =
+            mesh.indices.chunks_exact(3).map(|t| Triangle { v0: a(p(t[0])), v1: a(p(t[1])), v2: a(p(t[2])) }).collect();
+        let bvh = obvhs::cwbvh::builder::build_cwbvh_from_tris(
+            &tris,
+            obvhs::BvhBuildParams::medium_build(),
+            &mut std::time::Duration::default(),
+        );
+        let order: Vec<usize> = bvh.primitive_indices.iter().map(|&i| i as usize).collect();
+        let triangles = order.iter().map(|&i| tris[i]).collect();
+        let albedo = order.iter().map(|&i| Vec3::from(mesh.albedo[mesh.indices[3 * i] as usize])).collect();
+        let normal = order
+            .iter()
+            .map(|&i| {
+                let t = &mesh.indices[3 * i..3 * i + 3];
+                (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0])).normalize_or_zero()
+            })
+            .collect();
+        Tracer { bvh, triangles, albedo, normal }
+    }
+
+    /// The first hit within `tmax`: distance and triangle (BVH order).
+    pub fn closest(&self, origin: Vec3, dir: Vec3, tmax: f32) -> Option<(f32, usize)> {
+        let ray = Ray::new(a(origin), a(dir), 0.0, tmax);
+        let mut hit = RayHit::none();
+        if self.bvh.ray_traverse(ray, &mut hit, |r, id| self.triangles[id].intersect(r)) {
+            Some((hit.t, hit.primitive_id as usize))
+        } else {
+            None
+        }
+    }
+
+    /// Whether anything lies within `tmax` along the ray.
+    pub fn occluded(&self, origin: Vec3, dir: Vec3, tmax: f32) -> bool {
+        let ray = Ray::new(a(origin), a(dir), 0.0, tmax);
+        !self.bvh.ray_traverse_miss(ray, |r, id| self.triangles[id].intersect(r))
+    }
+}
+
+/// Per-pixel ground truth; NaN on background pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundTruth {
+    pub width: u32,
+    pub height: u32,
+    /// AO visibility in [0, 1].
+    pub ao: Vec<f32>,
+    /// SSDO ambient irradiance (environment through open directions + bounce), rgb.
+    pub ambient: Vec<[f32; 3]>,
+    /// Estimated RMSE of `ao` from its own sampling (half-split).
+    pub ao_noise: f32,
+    /// Estimated RMSE of the normalised ambient luminance from sampling.
+    pub ambient_noise: f32,
+}
+
+/// What the ground truth depends on (all of it goes into the cache key).
+pub struct Setup<'a> {
+    pub scene: &'a Scene,
+    pub camera: Camera,
+    pub width: u32,
+    pub height: u32,
+    /// Hardware depth per pixel (the G-buffer read back).
+    pub depth: &'a [f32],
+    /// World normals per pixel, rgba.
+    pub normals: &'a [f32],
+    pub radius: f32,
+    pub environment: EnvironmentLight,
+    pub samples: u32,
+}
+
+fn luminance(c: Vec3) -> f32 {
+    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// Closed form of the unoccluded environment irradiance (common.wgsl).
+pub fn environment_irradiance(env: &EnvironmentLight, n: Vec3) -> Vec3 {
+    let (sky, ground) = (Vec3::from(env.sky), Vec3::from(env.ground));
+    let up = Vec3::from(env.up).normalize_or(Vec3::Y);
+    std::f32::consts::PI * 0.5 * (sky + ground) + 2.094_395_1 * 0.5 * (sky - ground) * n.dot(up)
+}
+
+fn environment_radiance(env: &EnvironmentLight, w: Vec3) -> Vec3 {
+    let up = Vec3::from(env.up).normalize_or(Vec3::Y);
+    Vec3::from(env.ground).lerp(Vec3::from(env.sky), (0.5 + 0.5 * w.dot(up)).clamp(0.0, 1.0))
+}
+
+/// One pixel's estimate: AO, ambient irradiance, and the half-split
+/// differences of both (for the noise estimate).
+type PixelTruth = (f32, [f32; 3], f32, f32);
+
+/// Traces the ground truth, reporting progress as rows complete.
+pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) -> GroundTruth {
+    let (w, h) = (setup.width as usize, setup.height as usize);
+    let inv = (setup.camera.proj * setup.camera.view).inverse();
+    let far = setup.camera.far_depth();
+    let scene = setup.scene;
+    let (lo, hi) = scene.mesh.bounds();
+    let eps = 1e-4 * (hi - lo).length().max(setup.radius);
+    let light = scene.light_dir.normalize();
+    let n_samples = setup.samples.max(2);
+    let rows: Vec<Vec<PixelTruth>> = (0..h)
+        .into_par_iter()
+        .map(|y| {
+            let row = (0..w)
+                .map(|x| {
+                    let i = y * w + x;
+                    let d = setup.depth[i];
+                    if d == far || !d.is_finite() {
+                        return (f32::NAN, [f32::NAN; 3], 0.0, 0.0);
+                    }
+                    let ndc = Vec4::new(
+                        (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
+                        1.0 - (y as f32 + 0.5) / h as f32 * 2.0,
+                        d,
+                        1.0,
+                    );
+                    let p4 = inv * ndc;
+                    let p = p4.truncate() / p4.w;
+                    let n = Vec3::new(setup.normals[4 * i], setup.normals[4 * i + 1], setup.normals[4 * i + 2])
+                        .normalize_or(Vec3::Y);
+                    let (t, b) = n.any_orthonormal_pair();
+                    let origin = p + n * eps;
+                    let seed = (i as u32).wrapping_mul(0x9E37_79B9);
+                    // Sums for the two halves (even and odd samples).
+                    let mut blocked = [0.0f32; 2];
+                    let mut ambient = [Vec3::ZERO; 2];
+                    for s in 0..n_samples {
+                        let [u, v, r, _] = sobol_burley::sample_4d(s, 0, seed);
+                        let (sin_t, cos_t) = (u.sqrt(), (1.0 - u).sqrt());
+                        let phi = std::f32::consts::TAU * v;
+                        let dir = t * (sin_t * phi.cos()) + b * (sin_t * phi.sin()) + n * cos_t;
+                        let tmax = (0.1 + 0.9 * r) * setup.radius;
+                        let half = (s & 1) as usize;
+                        match tracer.closest(origin, dir, tmax) {
+                            None => ambient[half] += environment_radiance(&setup.environment, dir),
+                            Some((dist, tri)) => {
+                                blocked[half] += 1.0;
+                                let q = origin + dir * dist;
+                                let nq = tracer.normal[tri];
+                                let nq = if nq.dot(dir) > 0.0 { -nq } else { nq };
+                                let cos_l = nq.dot(light);
+                                if cos_l > 0.0 && !tracer.occluded(q + nq * eps, light, f32::MAX) {
+                                    let radiance =
+                                        tracer.albedo[tri] * std::f32::consts::FRAC_1_PI * scene.light_color * cos_l;
+                                    ambient[half] += radiance;
+                                }
+                            }
+                        }
+                    }
+                    let per_half = (n_samples / 2) as f32;
+                    let pi = std::f32::consts::PI;
+                    let ao = 1.0 - (blocked[0] + blocked[1]) / n_samples as f32;
+                    let amb = (ambient[0] + ambient[1]) * (pi / n_samples as f32);
+                    let norm = luminance(environment_irradiance(&setup.environment, n)).max(1e-6);
+                    let ao_halves = (1.0 - blocked[0] / per_half) - (1.0 - blocked[1] / per_half);
+                    let amb_halves = luminance((ambient[0] - ambient[1]) * (pi / per_half)) / norm;
+                    (ao, amb.to_array(), ao_halves, amb_halves)
+                })
+                .collect();
+            progress(1);
+            row
+        })
+        .collect();
+    let flat: Vec<_> = rows.into_iter().flatten().collect();
+    let covered = flat.iter().filter(|v| !v.0.is_nan()).count().max(1) as f32;
+    let half_rmse = |f: fn(&PixelTruth) -> f32| {
+        (flat.iter().filter(|v| !v.0.is_nan()).map(|v| f(v) * f(v)).sum::<f32>() / covered).sqrt() / 2.0
+    };
+    GroundTruth {
+        width: setup.width,
+        height: setup.height,
+        ao_noise: half_rmse(|v| v.2),
+        ambient_noise: half_rmse(|v| v.3),
+        ao: flat.iter().map(|v| v.0).collect(),
+        ambient: flat.iter().map(|v| v.1).collect(),
+    }
+}
+
+/// A cache key over everything the ground truth depends on.
+pub fn cache_key(setup: &Setup) -> String {
+    use std::hash::{Hash, Hasher};
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    let bits =
+        |v: &[f32], h: &mut std::collections::hash_map::DefaultHasher| v.iter().for_each(|f| f.to_bits().hash(h));
+    "ssgi-ground-truth-v1".hash(&mut hasher);
+    setup.scene.name.hash(&mut hasher);
+    let m = &setup.scene.mesh;
+    bits(&m.positions.iter().flatten().copied().collect::<Vec<_>>(), &mut hasher);
+    m.indices.hash(&mut hasher);
+    bits(&m.albedo.iter().flatten().copied().collect::<Vec<_>>(), &mut hasher);
+    bits(&setup.camera.view.to_cols_array(), &mut hasher);
+    bits(&setup.camera.proj.to_cols_array(), &mut hasher);
+    (setup.width, setup.height, setup.samples).hash(&mut hasher);
+    bits(setup.depth, &mut hasher);
+    bits(setup.normals, &mut hasher);
+    bits(&[setup.radius], &mut hasher);
+    bits(&[setup.environment.sky, setup.environment.ground, setup.environment.up].concat(), &mut hasher);
+    bits(&setup.scene.light_dir.to_array(), &mut hasher);
+    bits(&setup.scene.light_color.to_array(), &mut hasher);
+    format!("{}-{}x{}-{}spp-{:016x}", setup.scene.name, setup.width, setup.height, setup.samples, hasher.finish())
+}
+
+impl GroundTruth {
+    /// Little-endian f32s: width, height, noises, then ao and ambient.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut v: Vec<f32> = vec![self.width as f32, self.height as f32, self.ao_noise, self.ambient_noise];
+        v.extend(&self.ao);
+        v.extend(self.ambient.iter().flatten());
+        bytemuck::cast_slice(&v).to_vec()
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> Option<GroundTruth> {
+        if !bytes.len().is_multiple_of(4) || bytes.len() < 16 {
+            return None;
+        }
+        let v: Vec<f32> = bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+        let (w, h) = (v[0] as u32, v[1] as u32);
+        let n = (w * h) as usize;
+        if v.len() != 4 + 4 * n {
+            return None;
+        }
+        Some(GroundTruth {
+            width: w,
+            height: h,
+            ao_noise: v[2],
+            ambient_noise: v[3],
+            ao: v[4..4 + n].to_vec(),
+            ambient: v[4 + n..].chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+        })
+    }
+}

@@ -1,0 +1,110 @@
+//! `ssgi bench --quick` and `ssgi tune`, run as a user would: the outputs'
+//! structure and sanity. Never timings (this machine is shared and noisy).
+
+use std::process::Command;
+
+fn ssgi(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args(args)
+        .env("NODEVICE_SELECT", "1")
+        .output()
+        .unwrap_or_else(|e| panic!("running ssgi: {e}"));
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+fn field<'a>(record: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    record.get(name).unwrap_or_else(|| panic!("record without `{name}`: {record}"))
+}
+
+#[test]
+fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
+    let dir = std::env::temp_dir().join(format!("ssgi-bench-quick-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (out, cache) = (dir.join("out"), dir.join("cache"));
+    let (out_s, cache_s) = (out.to_string_lossy().into_owned(), cache.to_string_lossy().into_owned());
+    let (code, stdout, stderr) = ssgi(&["bench", "--quick", "--out", &out_s, "--cache", &cache_s]);
+    assert_eq!(code, 0, "stdout: {stdout}\nstderr: {stderr}");
+
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap_or_else(|e| panic!("{e}")))
+            .unwrap_or_else(|e| panic!("results.json: {e}"));
+    let records = json["records"].as_array().unwrap_or_else(|| panic!("no records"));
+    let scenes = ["cornell", "boxes"];
+    assert_eq!(records.len(), 2 * 11, "11 configurations per scene");
+    for r in records {
+        assert!(scenes.contains(&field(r, "scene").as_str().unwrap_or("")), "{r}");
+        assert!(["ssao", "ssdo"].contains(&field(r, "method").as_str().unwrap_or("")), "{r}");
+        let samples = field(r, "samples");
+        assert!(samples.as_u64().is_some_and(|n| [10, 50].contains(&n)) || samples == "adaptive", "{r}");
+        assert_eq!(field(r, "budget").is_null(), samples != "adaptive", "{r}");
+        assert_eq!(field(r, "shader"), "specialised");
+        for key in ["scale", "filter", "upsample"] {
+            assert!(field(r, key).as_u64().is_some_and(|v| (1..=9).contains(&v)), "{key}: {r}");
+        }
+        let ms = field(r, "ms").as_f64().unwrap_or(-1.0);
+        assert!(ms.is_finite() && ms > 0.0, "ms: {r}");
+        let rmse = field(r, "rmse").as_f64().unwrap_or(-1.0);
+        assert!(rmse.is_finite() && rmse > 0.0 && rmse < 1.0, "rmse: {r}");
+        let ssim = field(r, "ssim").as_f64().unwrap_or(-2.0);
+        assert!((-1.0..=1.0).contains(&ssim), "ssim: {r}");
+        assert!(field(r, "p99").as_f64().is_some_and(|p| p >= 0.0 && p.is_finite()), "{r}");
+        assert!(field(r, "gpu_bytes").as_u64().is_some_and(|b| b > 0), "{r}");
+        let mean = field(r, "mean_samples").as_f64().unwrap_or(0.0);
+        assert!((10.0..=50.0).contains(&mean), "mean samples: {r}");
+    }
+    // The converged configuration is the reference of the speed-ups.
+    for scene in scenes {
+        let converged =
+            records.iter().find(|r| r["scene"] == scene && r["samples"] == 50 && r["scale"] == 1 && r["filter"] == 1);
+        assert!(converged.is_some_and(|r| r["rmse_vs_converged"] == 0.0), "{scene}: converged record");
+    }
+    for t in json["ground_truth"].as_array().unwrap_or_else(|| panic!("no ground truth")) {
+        let noise = t["ao_noise"].as_f64().unwrap_or(-1.0);
+        assert!(noise > 0.0 && noise < 0.2, "ground-truth noise: {t}");
+        assert_eq!(t["samples"], 64);
+    }
+    let md = std::fs::read_to_string(out.join("results.md")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(md.contains("## Table 1") && md.contains("| cornell |") && md.contains("## All configurations"), "{md}");
+    for scene in scenes {
+        for ext in ["png", "svg"] {
+            let chart = out.join(format!("pareto-{scene}.{ext}"));
+            let len = std::fs::metadata(&chart).map(|m| m.len()).unwrap_or(0);
+            assert!(len > 1000, "{} is missing or empty", chart.display());
+        }
+        let png = image::open(out.join(format!("pareto-{scene}.png"))).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!((png.width(), png.height()), (1000, 640));
+    }
+
+    // A second run finds the ground truth in the cache.
+    let (code, _, stderr) = ssgi(&["bench", "--quick", "--scenes", "cornell", "--out", &out_s, "--cache", &cache_s]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("ground truth cornell: 64 rays/px") && stderr.contains("cached"), "{stderr}");
+
+    // Tune picks from the results, prints the grid and emits its variants.
+    let results = out.join("results.json");
+    let emit = dir.join("emit");
+    let (code, stdout, stderr) = ssgi(&[
+        "tune",
+        "--scene",
+        "cornell",
+        "--budget-ms",
+        "1e9",
+        "--results",
+        &results.to_string_lossy(),
+        "--emit",
+        &emit.to_string_lossy(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("ssgi::variants! {") && stdout.contains("method: ["), "{stdout}");
+    let files = std::fs::read_dir(&emit).map(|d| d.count()).unwrap_or(0);
+    assert!(files >= 10 && files.is_multiple_of(5), "{files} files emitted");
+    let (code, _, stderr) =
+        ssgi(&["tune", "--scene", "cornell", "--budget-ms", "0.0001", "--results", &results.to_string_lossy()]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("`budget-ms` = 0.0001") && stderr.contains("at least"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
