@@ -2,9 +2,12 @@
 // Gaussian whose weights are cut by depth and normal differences, so the
 // noise of few samples is removed without blurring across geometry edges.
 // The centre always has weight 1, so the sum never divides 0 by 0.
+// AXIS 2 is the 2D kernel; 0 and 1 are the horizontal and vertical passes of
+// the separable approximation (each pass weighs against its own centre).
 //#include common.wgsl
 
 const KERNEL: i32 = 7; //#param
+const AXIS: u32 = 2u; //#param
 const TILE_SIZE: u32 = 8u; //#param
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -52,8 +55,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     var bounce_sum = vec4<f32>(0.0);
     //#endif
     var weight_sum = 0.0;
-    for (var dy = -half_kernel; dy <= half_kernel; dy++) {
-        for (var dx = -half_kernel; dx <= half_kernel; dx++) {
+    let reach_y = select(half_kernel, 0, AXIS == 0u);
+    let reach_x = select(half_kernel, 0, AXIS == 1u);
+    for (var dy = -reach_y; dy <= reach_y; dy++) {
+        for (var dx = -reach_x; dx <= reach_x; dx++) {
             let q = pixel + vec2<i32>(dx, dy);
             if (q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y) {
                 continue;

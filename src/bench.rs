@@ -25,6 +25,8 @@ pub struct Options {
     pub warmup: usize,
     pub frames: usize,
     pub quick: bool,
+    /// Only the filter comparison: 2D against separable at every kernel.
+    pub filters: bool,
     /// Where ground truths are cached.
     pub cache: PathBuf,
 }
@@ -41,6 +43,7 @@ impl Options {
             warmup: 3,
             frames: 20,
             quick: false,
+            filters: false,
             cache,
         }
     }
@@ -56,6 +59,7 @@ impl Options {
             warmup: 1,
             frames: 5,
             quick: true,
+            filters: false,
             cache,
         }
     }
@@ -76,6 +80,9 @@ pub struct Record {
     pub mean_samples: f64,
     pub scale: u32,
     pub filter: u32,
+    /// "separable", "2d", or "off" (kernel 1).
+    #[serde(default = "two_d")]
+    pub filter_mode: String,
     pub upsample: u32,
     /// "specialised" (generated variants).
     pub shader: String,
@@ -92,7 +99,14 @@ pub struct Record {
     /// RMSE against the converged screen-space result (50 samples, full
     /// resolution, unfiltered): the error the speed-ups add.
     pub rmse_vs_converged: f32,
+    /// Separable filter: RMSE against the 2D filter's output of the same configuration.
+    #[serde(default)]
+    pub rmse_vs_2d: Option<f32>,
     pub gpu_bytes: u64,
+}
+
+fn two_d() -> String {
+    "2d".into()
 }
 
 /// A scene's ground truth, as recorded.
@@ -116,6 +130,9 @@ pub struct Results {
     pub records: Vec<Record>,
 }
 
+/// A configuration without its filter mode: a separable record's 2D twin.
+type TwinKey = (Method, String, u32, u32, u32);
+
 /// A configuration of the sweep.
 #[derive(Clone, Copy, Debug)]
 struct Case {
@@ -124,6 +141,7 @@ struct Case {
     scale: u32,
     filter: u32,
     upsample: u32,
+    separable: bool,
 }
 
 fn adaptive(counts: &[u32], budget: f32) -> Samples {
@@ -134,7 +152,7 @@ fn adaptive(counts: &[u32], budget: f32) -> Samples {
 
 /// The paper's settings: 10 samples, 7×7 filter, 3×3 upsampling (at half resolution).
 fn paper(method: Method) -> Case {
-    Case { method, samples: Samples::Uniform(10), scale: 2, filter: 7, upsample: 3 }
+    Case { method, samples: Samples::Uniform(10), scale: 2, filter: 7, upsample: 3, separable: true }
 }
 
 /// The paper's SSDOv: 20 to 50 samples per tile.
@@ -143,7 +161,21 @@ fn paper_adaptive() -> Case {
 }
 
 fn converged(method: Method) -> Case {
-    Case { method, samples: Samples::Uniform(50), scale: 1, filter: 1, upsample: 3 }
+    Case { method, samples: Samples::Uniform(50), scale: 1, filter: 1, upsample: 3, separable: false }
+}
+
+/// The filter comparison: each kernel in 2D, then separable.
+fn filter_cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    for method in [Method::Ssao, Method::Ssdo] {
+        out.push(converged(method));
+        for filter in [3, 5, 7, 9] {
+            for separable in [false, true] {
+                out.push(Case { filter, separable, ..paper(method) });
+            }
+        }
+    }
+    out
 }
 
 fn cases(quick: bool) -> Vec<Case> {
@@ -261,7 +293,7 @@ fn ground_truth(setup: &Setup, cache: &Path) -> Result<(GroundTruth, TruthInfo),
 pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
     let mut records = Vec::new();
     let mut truths = Vec::new();
-    let all = cases(options.quick);
+    let all = if options.filters { filter_cases() } else { cases(options.quick) };
     for name in &options.scenes {
         let scene = Scene::load(name)?;
         let (w, h) = (options.width, options.height);
@@ -313,6 +345,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         }
 
         let mut converged_values: Vec<(Method, Vec<f32>)> = Vec::new();
+        let mut two_d_values: Vec<(TwinKey, Vec<f32>)> = Vec::new();
         for (k, case) in all.iter().enumerate() {
             let config = Config {
                 method: case.method,
@@ -320,6 +353,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 scale: case.scale,
                 filter_kernel: case.filter,
                 upsample_kernel: case.upsample,
+                filter_2d: !case.separable,
                 ..Config::default()
             };
             let frame = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), config, true, w, h)?;
@@ -332,6 +366,16 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             let values = judged(case.method, &occlusion, bounce.as_deref(), &normals, &covered, &scene.environment);
             let reference = if case.method == Method::Ssao { &gt.ao } else { &gt_ssdo };
             let errors: Errors = metrics::compare(&values, reference, w, h);
+            let twin = |c: &Case| (c.method, format!("{:?}", c.samples), c.scale, c.filter, c.upsample);
+            let rmse_vs_2d = if case.separable {
+                two_d_values
+                    .iter()
+                    .find(|(k, _)| *k == twin(case))
+                    .map(|(_, v)| metrics::compare(&values, v, w, h).rmse)
+            } else {
+                two_d_values.push((twin(case), values.clone()));
+                None
+            };
             let vs_converged = match converged_values.iter().find(|(m, _)| *m == case.method) {
                 Some((_, c)) => metrics::compare(&values, c, w, h).rmse,
                 None => {
@@ -358,6 +402,11 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 mean_samples,
                 scale: case.scale,
                 filter: case.filter,
+                filter_mode: match (case.filter, case.separable) {
+                    (0..=1, _) => "off".into(),
+                    (_, true) => "separable".into(),
+                    (_, false) => "2d".into(),
+                },
                 upsample: case.upsample,
                 shader: "specialised".into(),
                 ms: times.total_ms(&["gbuffer"]),
@@ -368,16 +417,18 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 p99: errors.p99,
                 ssim: errors.ssim,
                 rmse_vs_converged: vs_converged,
+                rmse_vs_2d,
                 gpu_bytes: p.allocated_bytes(),
             };
             eprintln!(
-                "[{}/{}] {name} {} samples {} scale {} filter {} upsample {}: {:.1} ms, rmse {:.4}",
+                "[{}/{}] {name} {} samples {} scale {} filter {} ({}) upsample {}: {:.1} ms, rmse {:.4}",
                 k + 1,
                 all.len(),
                 record.method,
                 record.samples,
                 record.scale,
                 record.filter,
+                record.filter_mode,
                 record.upsample,
                 record.ms,
                 record.rmse
@@ -455,6 +506,7 @@ fn find<'a>(results: &'a Results, scene: &str, case: Case) -> Option<&'a Record>
             && r.scale == case.scale
             && r.filter == case.filter
             && r.upsample == case.upsample
+            && (r.filter_mode == "separable") == (case.separable && case.filter > 1)
             && match case.samples {
                 Samples::Uniform(n) => r.samples == serde_json::json!(n),
                 Samples::Adaptive(a) => {
@@ -544,6 +596,35 @@ pub fn markdown(results: &Results, command: &str) -> String {
                     c.rmse, c.bias
                 ));
             }
+        }
+        md.push('\n');
+    }
+    if results.records.iter().any(|r| r.filter_mode == "separable") {
+        md.push_str("## Separable against 2D filter\n\nFilter ms: the filter passes' medians (2D: one pass; separable: x + y). RMSE against the ground truth; the last column is the RMSE between the two filters' outputs.\n\n| scene | method | kernel | 2D filter ms | separable ms | 2D RMSE | separable RMSE | separable vs 2D |\n|---|---|---|---|---|---|---|---|\n");
+        let filter_ms =
+            |r: &Record| r.passes.iter().filter(|(n, _)| n.starts_with("filter")).map(|(_, t)| t).sum::<f64>();
+        for sep in results.records.iter().filter(|r| r.filter_mode == "separable") {
+            let Some(twin) = results.records.iter().find(|r| {
+                r.filter_mode == "2d"
+                    && r.scene == sep.scene
+                    && r.method == sep.method
+                    && r.filter == sep.filter
+                    && r.scale == sep.scale
+                    && r.samples == sep.samples
+            }) else {
+                continue;
+            };
+            md.push_str(&format!(
+                "| {} | {} | {} | {:.2} | {:.2} | {:.4} | {:.4} | {:.4} |\n",
+                sep.scene,
+                sep.method,
+                sep.filter,
+                filter_ms(twin),
+                filter_ms(sep),
+                twin.rmse,
+                sep.rmse,
+                sep.rmse_vs_2d.unwrap_or(f32::NAN)
+            ));
         }
         md.push('\n');
     }
@@ -678,6 +759,9 @@ pub fn grid_for(record: &Record) -> String {
         None => record.samples.to_string(),
     };
     let mut grid = format!("ssgi::variants! {{\n    method: [{}],\n    samples: [{samples}],\n", record.method);
+    if record.filter_mode == "2d" && record.filter > 1 {
+        grid.push_str("    filter_2d: true,\n");
+    }
     if record.filter > 1 {
         grid.push_str(&format!("    filter_kernel: [{}],\n", record.filter));
     }

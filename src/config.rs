@@ -176,6 +176,11 @@ pub struct Config {
     /// The environment light (SSDO samples it per direction; SSAO and the
     /// composite use its irradiance).
     pub environment: EnvironmentLight,
+    /// Run the bilateral filter as one 2D pass instead of the default two
+    /// separable passes (x, then y). The separable filter was measured 1.8
+    /// to 5.7× faster at kernels 7 and 9 at equal output (see the README).
+    /// Needs a grid with `filter_2d: true`. Default false.
+    pub filter_2d: bool,
     /// Whether to run the composite into [`Pipeline::lighting`](crate::Pipeline::lighting);
     /// it needs the albedo and direct-light inputs. Default true.
     pub composite: bool,
@@ -195,6 +200,7 @@ impl Default for Config {
             normal_power: 16.0,
             bounce_strength: 1.0,
             environment: EnvironmentLight::default(),
+            filter_2d: false,
             composite: true,
         }
     }
@@ -312,6 +318,13 @@ impl Config {
                 self.filter_kernel,
                 format!("{} and 1 (off)", list(grid.filter_kernels)),
             ));
+        }
+        if self.filter_2d && self.filter_kernel > 1 && !grid.filter_2d {
+            return Err(Error::NotInGrid {
+                field: "filter_2d",
+                value: "true".into(),
+                generated: "no 2D filter (`filter_2d: true`)".into(),
+            });
         }
         if self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
             return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(grid.upsample_kernels)));

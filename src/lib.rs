@@ -35,7 +35,8 @@ pub use ssgi_macros::variants;
 pub use wgpu;
 
 /// The default grid: both methods, every sample count, every kernel and
-/// scale, the adaptive passes and the scene renderer's raster passes.
+/// scale, the adaptive passes, the 2D filter (for measuring against the
+/// separable one, which is the default) and the scene renderer's raster passes.
 pub static DEFAULT_VARIANTS: Registry = variants! {
     method: [ssao, ssdo],
     samples: [10, 20, 30, 40, 50],
@@ -44,4 +45,5 @@ pub static DEFAULT_VARIANTS: Registry = variants! {
     scale: [1, 2, 4],
     adaptive: true,
     gbuffer: true,
+    filter_2d: true,
 };

@@ -34,6 +34,9 @@ struct BenchArgs {
     /// A reduced sweep (two scenes, 160x120, 64-ray ground truth) that runs in about a minute.
     #[arg(long)]
     quick: bool,
+    /// Only the filter comparison: every kernel as two separable passes and as one 2D pass.
+    #[arg(long)]
+    filters: bool,
     #[arg(long, default_value = "bench/out")]
     out: PathBuf,
     /// Scenes to sweep (default: all four; --quick: cornell, boxes).
@@ -106,6 +109,9 @@ struct RenderArgs {
     /// Joint bilateral upsampling kernel: 3 or 5.
     #[arg(long, default_value_t = 3)]
     upsample: u32,
+    /// Run the bilateral filter as one 2D pass instead of two separable ones.
+    #[arg(long)]
+    filter_2d: bool,
     /// World-space GI radius (default: the scene's).
     #[arg(long)]
     radius: Option<f32>,
@@ -188,6 +194,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     } else {
         ssgi::bench::Options::full(args.cache.clone())
     };
+    options.filters = args.filters;
     if let Some(s) = &args.scenes {
         options.scenes = s.clone();
     }
@@ -308,6 +315,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         scale: args.scale,
         filter_kernel: args.filter,
         upsample_kernel: args.upsample,
+        filter_2d: args.filter_2d,
         ..Config::default()
     };
     let gpu = Gpu::new()?;

@@ -268,8 +268,9 @@ pub fn ssdo(f: &Frame, depth: &Image, normals: &Image, direct: &Image, samples: 
 }
 
 /// The geometry-aware bilateral filter of `signals` (one or two images) at
-/// the compute resolution.
-pub fn bilateral(f: &Frame, depth: &Image, normals: &Image, signals: &[&Image], kernel: u32) -> Vec<Image> {
+/// the compute resolution; `axis` 0 and 1 are the separable passes (x, y),
+/// 2 the 2D kernel.
+pub fn bilateral(f: &Frame, depth: &Image, normals: &Image, signals: &[&Image], kernel: u32, axis: u32) -> Vec<Image> {
     let mut out: Vec<Image> = signals.iter().map(|s| Image::new(s.width, s.height, s.channels)).collect();
     let half = kernel as i32 / 2;
     let sigma = 0.5 * half as f32 + 0.5;
@@ -289,8 +290,10 @@ pub fn bilateral(f: &Frame, depth: &Image, normals: &Image, signals: &[&Image], 
             let n0 = decode_normal(normals.sample(uv).truncate());
             let mut sums = vec![Vec4::ZERO; signals.len()];
             let mut weight_sum = 0.0;
-            for dy in -half..=half {
-                for dx in -half..=half {
+            let reach_y = if axis == 0 { 0 } else { half };
+            let reach_x = if axis == 1 { 0 } else { half };
+            for dy in -reach_y..=reach_y {
+                for dx in -reach_x..=reach_x {
                     let (qx, qy) = (x + dx, y + dy);
                     if qx < 0 || qy < 0 || qx >= w || qy >= h {
                         continue;

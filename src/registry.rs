@@ -119,6 +119,7 @@ pub struct Grid {
     pub scales: &'static [u32],
     pub adaptive: bool,
     pub gbuffer: bool,
+    pub filter_2d: bool,
 }
 
 /// The variants one `ssgi::variants!` invocation generated.

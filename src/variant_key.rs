@@ -16,6 +16,11 @@ pub fn filter(method: &str, kernel: u32) -> String {
     format!("filter_{method}_k{kernel}")
 }
 
+/// One pass (`axis` "x" or "y") of the separable filter: `filter_ssao_k7_x`.
+pub fn filter_axis(method: &str, kernel: u32, axis: &str) -> String {
+    format!("filter_{method}_k{kernel}_{axis}")
+}
+
 /// Joint bilateral upsampling from 1/`scale`: `upsample_ssdo_k3_x2`.
 pub fn upsample(method: &str, kernel: u32, scale: u32) -> String {
     format!("upsample_{method}_k{kernel}_x{scale}")

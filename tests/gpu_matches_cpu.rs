@@ -14,7 +14,7 @@ use ssgi::{Config, Method, Samples, Target, DEFAULT_VARIANTS};
 const W: u32 = 64;
 const H: u32 = 48;
 
-fn check_scene(name: &str, method: Method) {
+fn check_scene(name: &str, method: Method, filter_2d: bool) {
     let gpu = common::gpu();
     let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
     let config = Config {
@@ -23,6 +23,7 @@ fn check_scene(name: &str, method: Method) {
         scale: 2,
         filter_kernel: 5,
         upsample_kernel: 3,
+        filter_2d,
         ..Config::default()
     };
     let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
@@ -75,16 +76,28 @@ fn check_scene(name: &str, method: Method) {
 
     // Filter and upsampling are continuous in their inputs: 2e-3 everywhere
     // (f16 outputs for SSDO: 1e-3 relative at values up to ~2).
-    let filtered_gpu: Vec<_> = match method {
-        Method::Ssao => vec![t(Target::Filtered)],
-        _ => vec![t(Target::Filtered), t(Target::FilteredBounce)],
+    // The separable filter, each pass on the GPU's own input to it.
+    let pair = |a: Target, b: Target| match method {
+        Method::Ssao => vec![t(a)],
+        _ => vec![t(a), t(b)],
     };
+    let filtered_gpu = pair(Target::Filtered, Target::FilteredBounce);
     let refs: Vec<_> = signals.iter().collect();
-    let filtered_cpu = reference::bilateral(&f, &low_depth, &low_normals, &refs, 5);
-    for (c, g) in filtered_cpu.iter().zip(&filtered_gpu) {
-        let d = diff(c, g, 4e-3);
-        eprintln!("{name} {method:?} filter/upsample: mean {:.2e} max {:.2e}", d.mean, d.max);
-        assert!(d.above == 0.0, "{name} {method:?} filter: max {} mean {}", d.max, d.mean);
+    let checks = if filter_2d {
+        vec![("filter 2D", reference::bilateral(&f, &low_depth, &low_normals, &refs, 5, 2), filtered_gpu.clone())]
+    } else {
+        let between_gpu = pair(Target::FilteredX, Target::FilteredXBounce);
+        let between_cpu = reference::bilateral(&f, &low_depth, &low_normals, &refs, 5, 0);
+        let between_refs: Vec<_> = between_gpu.iter().collect();
+        let filtered_cpu = reference::bilateral(&f, &low_depth, &low_normals, &between_refs, 5, 1);
+        vec![("filter x", between_cpu, between_gpu), ("filter y", filtered_cpu, filtered_gpu.clone())]
+    };
+    for (pass, cpu, gpu_out) in &checks {
+        for (c, g) in cpu.iter().zip(gpu_out.iter()) {
+            let d = diff(c, g, 4e-3);
+            eprintln!("{name} {method:?} {pass}: mean {:.2e} max {:.2e}", d.mean, d.max);
+            assert!(d.above == 0.0, "{name} {method:?} {pass}: max {} mean {}", d.max, d.mean);
+        }
     }
     let out_gpu: Vec<_> = match method {
         Method::Ssao => vec![t(Target::Occlusion)],
@@ -101,33 +114,41 @@ fn check_scene(name: &str, method: Method) {
 
 #[test]
 fn dragon_ssao() {
-    check_scene("dragon", Method::Ssao);
+    check_scene("dragon", Method::Ssao, false);
 }
 #[test]
 fn dragon_ssdo() {
-    check_scene("dragon", Method::Ssdo);
+    check_scene("dragon", Method::Ssdo, false);
 }
 #[test]
 fn buddha_ssao() {
-    check_scene("buddha", Method::Ssao);
+    check_scene("buddha", Method::Ssao, false);
 }
 #[test]
 fn buddha_ssdo() {
-    check_scene("buddha", Method::Ssdo);
+    check_scene("buddha", Method::Ssdo, false);
 }
 #[test]
 fn cornell_ssao() {
-    check_scene("cornell", Method::Ssao);
+    check_scene("cornell", Method::Ssao, false);
 }
 #[test]
 fn cornell_ssdo() {
-    check_scene("cornell", Method::Ssdo);
+    check_scene("cornell", Method::Ssdo, false);
 }
 #[test]
 fn boxes_ssao() {
-    check_scene("boxes", Method::Ssao);
+    check_scene("boxes", Method::Ssao, false);
 }
 #[test]
 fn boxes_ssdo() {
-    check_scene("boxes", Method::Ssdo);
+    check_scene("boxes", Method::Ssdo, false);
+}
+#[test]
+fn dragon_ssao_filter_2d() {
+    check_scene("dragon", Method::Ssao, true);
+}
+#[test]
+fn cornell_ssdo_filter_2d() {
+    check_scene("cornell", Method::Ssdo, true);
 }

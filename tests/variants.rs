@@ -20,15 +20,16 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     let count = |pass| DEFAULT_VARIANTS.variants.iter().filter(|v| v.pass == pass).count();
     assert_eq!(count(PassKind::Ssao), 5);
     assert_eq!(count(PassKind::Ssdo), 5);
-    assert_eq!(count(PassKind::Filter), 2 * 4);
+    // The separable x and y passes, and the 2D kernel (`filter_2d: true`).
+    assert_eq!(count(PassKind::Filter), 2 * 4 * 3);
     assert_eq!(count(PassKind::Upsample), 2 * 2 * 2);
     assert_eq!(count(PassKind::Downsample), 2);
-    // 3 raster + 2 downsample + importance + 3 classify + 10 occlusion + 8 filter + 8 upsample + 3 composite.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 38);
+    // 3 raster + 2 downsample + importance + 3 classify + 10 occlusion + 24 filter + 8 upsample + 3 composite.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 54);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.keys().collect();
     keys.sort_unstable();
     keys.dedup();
-    assert_eq!(keys.len(), 38, "keys are unique");
+    assert_eq!(keys.len(), 54, "keys are unique");
 }
 
 #[test]
@@ -63,7 +64,7 @@ static APP: ssgi::Registry = ssgi::variants! {
 fn a_reduced_grid_generates_only_its_variants() {
     let mut keys: Vec<_> = APP.keys().collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["composite_none", "composite_ssao", "filter_ssao_k5", "ssao_s20"]);
+    assert_eq!(keys, ["composite_none", "composite_ssao", "filter_ssao_k5_x", "filter_ssao_k5_y", "ssao_s20"]);
     let ok =
         Config { method: Method::Ssao, samples: Samples::Uniform(20), scale: 1, filter_kernel: 5, ..Config::default() };
     assert!(ok.validate(&APP).is_ok());

@@ -15,6 +15,9 @@ pub struct Grid {
     pub scales: Vec<u32>,
     pub adaptive: bool,
     pub gbuffer: bool,
+    /// Also generate the 2D filter (the separable x and y passes are the
+    /// default filter), for comparison.
+    pub filter_2d: bool,
     /// Directory (relative to the invoking source file) whose templates replace
     /// the bundled ones of the same name.
     pub template_dir: Option<(String, Span)>,
@@ -100,6 +103,7 @@ impl Parse for Grid {
             scales: vec![1],
             adaptive: false,
             gbuffer: false,
+            filter_2d: false,
             template_dir: None,
         };
         let mut seen: Vec<String> = Vec::new();
@@ -143,6 +147,7 @@ impl Parse for Grid {
                 "scale" => grid.scales = ints(&key, value, &[1, 2, 4], "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
                 "adaptive" => grid.adaptive = flag(&key, value)?,
                 "gbuffer" => grid.gbuffer = flag(&key, value)?,
+                "filter_2d" => grid.filter_2d = flag(&key, value)?,
                 "template_dir" => match value {
                     Value::Str(s) => grid.template_dir = Some((s.value(), s.span())),
                     _ => return Err(syn::Error::new(key.span(), "`template_dir` takes a string")),
@@ -151,7 +156,7 @@ impl Parse for Grid {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, adaptive, gbuffer or template_dir"
+                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, adaptive, gbuffer, filter_2d or template_dir"
                         ),
                     ))
                 }

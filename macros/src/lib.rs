@@ -149,6 +149,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
     let scales = &grid.scales;
     let adaptive = grid.adaptive;
     let gbuffer = grid.gbuffer;
+    let filter_2d = grid.filter_2d;
     let tracked = tracked.iter().map(|p| p.to_string_lossy().into_owned());
     Ok(quote! {
         {
@@ -163,6 +164,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
                     scales: &[#(#scales),*],
                     adaptive: #adaptive,
                     gbuffer: #gbuffer,
+                    filter_2d: #filter_2d,
                 },
                 variants: &[#(#variants),*],
             }

@@ -82,10 +82,19 @@ pub fn specs(grid: &Grid) -> Vec<Spec> {
             out.push(s);
         }
         for &k in &grid.filter_kernels {
-            let mut s = spec(key::filter(method, k), "Filter", "bilateral.wgsl");
-            s.params.insert("KERNEL", k.to_string());
-            s.flags.push(flag);
-            out.push(s);
+            // The separable x and y passes are the filter; the 2D kernel on request.
+            let mut axes = vec![(0, key::filter_axis(method, k, "x")), (1, key::filter_axis(method, k, "y"))];
+            if grid.filter_2d {
+                axes.push((2, key::filter(method, k)));
+            }
+            let axes = &axes;
+            for (axis, name) in axes {
+                let mut s = spec(name.clone(), "Filter", "bilateral.wgsl");
+                s.params.insert("KERNEL", k.to_string());
+                s.params.insert("AXIS", format!("{axis}u"));
+                s.flags.push(flag);
+                out.push(s);
+            }
         }
         for &scale in grid.scales.iter().filter(|&&s| s > 1) {
             for &k in &grid.upsample_kernels {

@@ -51,6 +51,9 @@ pub enum Target {
     Raw,
     /// SSDO's raw bounce.
     RawBounce,
+    /// Between the two passes of the separable filter.
+    FilteredX,
+    FilteredXBounce,
     /// After the bilateral filter.
     Filtered,
     FilteredBounce,
@@ -70,6 +73,8 @@ impl Target {
             Target::Importance => "importance",
             Target::Raw => "raw",
             Target::RawBounce => "raw_bounce",
+            Target::FilteredX => "filtered_x",
+            Target::FilteredXBounce => "filtered_x_bounce",
             Target::Filtered => "filtered",
             Target::FilteredBounce => "filtered_bounce",
             Target::Occlusion => "occlusion",
@@ -320,15 +325,31 @@ impl Pipeline {
                     wiring
                 };
             let mut previous = raw;
-            if filter {
+            if filter && !config.filter_2d {
+                let between = (Target::FilteredX, Target::FilteredXBounce, Extent::Compute);
+                allocate(between);
                 allocate(filtered);
-                let wiring = stage_wiring(previous, filtered, &[]);
+                let k = config.filter_kernel;
+                let wiring = stage_wiring(previous, between, &[]);
                 passes.push(make(
-                    Some("filter"),
-                    key::filter(method, config.filter_kernel),
+                    Some("filter_x"),
+                    key::filter_axis(method, k, "x"),
+                    wiring,
+                    Dispatch::Texels(between.2),
+                )?);
+                let wiring = stage_wiring(between, filtered, &[]);
+                passes.push(make(
+                    Some("filter_y"),
+                    key::filter_axis(method, k, "y"),
                     wiring,
                     Dispatch::Texels(filtered.2),
                 )?);
+                previous = filtered;
+            } else if filter {
+                allocate(filtered);
+                let wiring = stage_wiring(previous, filtered, &[]);
+                let key = key::filter(method, config.filter_kernel);
+                passes.push(make(Some("filter"), key, wiring, Dispatch::Texels(filtered.2))?);
                 previous = filtered;
             }
             if upsample {

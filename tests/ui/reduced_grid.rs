@@ -6,5 +6,5 @@ static MINE: ssgi::Registry = ssgi::variants! {
 };
 
 fn main() {
-    assert_eq!(MINE.variants.len(), 4);
+    assert_eq!(MINE.variants.len(), 5);
 }
