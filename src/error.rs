@@ -37,6 +37,9 @@ pub enum Error {
     #[error("GPU error: {0}")]
     Gpu(String),
 
+    #[error("the GPU device was lost ({0}); create a new device and pipeline to continue")]
+    DeviceLost(String),
+
     #[error("{path}: {message}")]
     Mesh { path: PathBuf, message: String },
 

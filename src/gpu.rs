@@ -10,6 +10,7 @@ pub struct Gpu {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     errors: Arc<Mutex<Vec<String>>>,
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 impl Gpu {
@@ -44,7 +45,14 @@ impl Gpu {
                 v.push(e.to_string());
             }
         }));
-        Ok(Self { adapter, device, queue, errors })
+        let lost = Arc::new(Mutex::new(None));
+        let lost_sink = lost.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            if let Ok(mut l) = lost_sink.lock() {
+                *l = Some(format!("{reason:?}: {message}"));
+            }
+        });
+        Ok(Self { adapter, device, queue, errors, lost })
     }
 
     /// "name (backend, driver)" of the adapter.
@@ -53,11 +61,14 @@ impl Gpu {
         format!("{} ({:?}, {} {})", info.name, info.backend, info.driver, info.driver_info)
     }
 
-    /// Waits for the queue, then fails if wgpu reported any error so far.
+    /// Waits for the queue, then fails if the device was lost or wgpu
+    /// reported any error so far.
     pub fn finish(&self) -> Result<(), Error> {
-        self.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))?;
+        let poll = self.device.poll(wgpu::PollType::wait_indefinitely());
+        if let Some(reason) = self.lost.lock().ok().and_then(|l| l.clone()) {
+            return Err(Error::DeviceLost(reason));
+        }
+        poll.map_err(|e| Error::Gpu(format!("waiting for the GPU: {e}")))?;
         let errors = self.errors.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default();
         if errors.is_empty() {
             Ok(())

@@ -218,3 +218,16 @@ fn a_failed_render_leaves_no_output_file() {
     let files: Vec<_> = std::fs::read_dir(&dir).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
     assert!(files.is_empty(), "left behind: {files:?}");
 }
+
+#[test]
+fn a_lost_device_is_a_typed_error_not_a_panic() {
+    let gpu = common::gpu();
+    let g = common::synthetic::SyntheticGBuffer::new(16, 16, common::synthetic::standard_camera(16, 16));
+    let config = Config { radius: 0.5, ..Config::default() };
+    let _ = common::synthetic::run(&gpu, &DEFAULT_VARIANTS, config, &g);
+    gpu.device.destroy();
+    match gpu.finish() {
+        Err(Error::DeviceLost(reason)) => assert!(reason.contains("Destroyed"), "{reason}"),
+        other => panic!("expected DeviceLost, got {other:?}"),
+    }
+}
