@@ -454,7 +454,7 @@ fn adaptive_mean(gpu: &Gpu, p: &crate::Pipeline) -> Result<f64, Error> {
     let counts = p.config().samples.counts();
     let (tx, _) = p.tiles();
     let (cw, ch) = p.compute_size();
-    let tile = crate::variant_key::TILE_SIZE;
+    let tile = p.tile_size();
     let (mut pixels, mut samples) = (0u64, 0u64);
     for (l, list) in p.decode_tile_lists(&words).iter().enumerate() {
         for &t in list {

@@ -162,6 +162,10 @@ pub struct Config {
     pub bias: f32,
     /// Compute resolution divisor: 1 (full), 2 (half) or 4 (quarter). Default 2.
     pub scale: u32,
+    /// Tile edge in pixels at the compute resolution, 8 or 16: the unit the
+    /// occlusion pass is dispatched in and (adaptive) the importance map's
+    /// cell. Default 8.
+    pub tile_size: u32,
     /// Bilateral filter kernel: 1 (off) or odd 3 to 9. Default 7.
     pub filter_kernel: u32,
     /// Joint bilateral upsampling kernel: 3 or 5 (unused at scale 1). Default 3.
@@ -194,6 +198,7 @@ impl Default for Config {
             radius: 1.0,
             bias: 0.02,
             scale: 2,
+            tile_size: 8,
             filter_kernel: 7,
             upsample_kernel: 3,
             depth_sigma: 0.05,
@@ -263,6 +268,9 @@ impl Config {
         if ![1, 2, 4].contains(&self.scale) {
             return Err(invalid("scale", self.scale, "1, 2 or 4"));
         }
+        if ![8, 16].contains(&self.tile_size) {
+            return Err(invalid("tile_size", self.tile_size, "8 or 16"));
+        }
         if !(self.filter_kernel == 1 || (3..=9).contains(&self.filter_kernel)) || self.filter_kernel.is_multiple_of(2) {
             return Err(invalid("filter_kernel", self.filter_kernel, "1 (off) or an odd kernel from 3 to 9"));
         }
@@ -311,6 +319,9 @@ impl Config {
         }
         if !grid.scales.contains(&self.scale) {
             return Err(not_in_grid("scale", self.scale, list(grid.scales)));
+        }
+        if self.method != Method::None && !grid.tile_sizes.contains(&self.tile_size) {
+            return Err(not_in_grid("tile_size", self.tile_size, list(grid.tile_sizes)));
         }
         if self.filter_kernel > 1 && !grid.filter_kernels.contains(&self.filter_kernel) {
             return Err(not_in_grid(

@@ -34,8 +34,8 @@ pub use registry::Registry;
 pub use ssgi_macros::variants;
 pub use wgpu;
 
-/// The default grid: both methods, every sample count, every kernel and
-/// scale, the adaptive passes, the 2D filter (for measuring against the
+/// The default grid: both methods, every sample count, every kernel,
+/// scale and tile size, the adaptive passes, the 2D filter (for measuring against the
 /// separable one, which is the default) and the scene renderer's raster passes.
 pub static DEFAULT_VARIANTS: Registry = variants! {
     method: [ssao, ssdo],
@@ -43,6 +43,7 @@ pub static DEFAULT_VARIANTS: Registry = variants! {
     filter_kernel: [3, 5, 7, 9],
     upsample_kernel: [3, 5],
     scale: [1, 2, 4],
+    tile_size: [8, 16],
     adaptive: true,
     gbuffer: true,
     filter_2d: true,

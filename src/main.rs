@@ -115,6 +115,9 @@ struct RenderArgs {
     /// World-space GI radius (default: the scene's).
     #[arg(long)]
     radius: Option<f32>,
+    /// Tile edge at the compute resolution: 8 or 16.
+    #[arg(long, default_value_t = 8)]
+    tile_size: u32,
     /// Frame size, WIDTHxHEIGHT.
     #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
     size: (u32, u32),
@@ -313,6 +316,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         samples,
         radius: args.radius.unwrap_or(1.0),
         scale: args.scale,
+        tile_size: args.tile_size,
         filter_kernel: args.filter,
         upsample_kernel: args.upsample,
         filter_2d: args.filter_2d,
@@ -480,7 +484,7 @@ fn write_adaptive_maps(
     let counts = pipeline.config().samples.counts();
     let (tx, ty) = pipeline.tiles();
     let (cw, ch) = pipeline.compute_size();
-    let tile = ssgi::variant_key::TILE_SIZE;
+    let tile = pipeline.tile_size();
     let mut level_of = vec![0usize; (tx * ty) as usize];
     let mut levels = Vec::new();
     let (mut covered_pixels, mut covered_samples, mut empty_tiles) = (0u64, 0u64, 0usize);
@@ -500,7 +504,7 @@ fn write_adaptive_maps(
         covered_pixels += pixels;
         levels.push(Level {
             samples: counts[l],
-            variant: ssgi::variant_key::occlusion(pipeline.config().method.name(), counts[l]),
+            variant: ssgi::variant_key::occlusion(pipeline.config().method.name(), counts[l], tile),
             tiles: list.len(),
             pixels,
         });

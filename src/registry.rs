@@ -117,6 +117,7 @@ pub struct Grid {
     pub filter_kernels: &'static [u32],
     pub upsample_kernels: &'static [u32],
     pub scales: &'static [u32],
+    pub tile_sizes: &'static [u32],
     pub adaptive: bool,
     pub gbuffer: bool,
     pub filter_2d: bool,

@@ -2,13 +2,31 @@
 //! runtime, so that the key the runtime asks for is the key that was
 //! generated. This file is compiled into both crates.
 
-/// Tile edge in pixels at the compute resolution; also the workgroup edge of
-/// every screen-space pass (8 × 8 = 64 invocations).
+/// The default tile edge in pixels at the compute resolution; also the
+/// workgroup edge of the per-pixel passes (8 × 8 = 64 invocations).
 pub const TILE_SIZE: u32 = 8;
 
-/// Occlusion pass (`method` is "ssao" or "ssdo"): `ssao_s10`.
-pub fn occlusion(method: &str, samples: u32) -> String {
-    format!("{method}_s{samples}")
+/// The tile edges a grid may ask for (`tile_size: [8, 16]`).
+pub const TILE_SIZES: [u32; 2] = [8, 16];
+
+/// Suffix of the tile-size-specialised keys: none for the default size.
+fn tile_suffix(tile: u32) -> String {
+    if tile == TILE_SIZE {
+        String::new()
+    } else {
+        format!("_t{tile}")
+    }
+}
+
+/// Occlusion pass over `tile`-pixel tiles (`method` is "ssao" or "ssdo"):
+/// `ssao_s10`, `ssao_s10_t16`.
+pub fn occlusion(method: &str, samples: u32, tile: u32) -> String {
+    format!("{method}_s{samples}{}", tile_suffix(tile))
+}
+
+/// Importance map, one value per `tile`-pixel tile: `importance`, `importance_t16`.
+pub fn importance(tile: u32) -> String {
+    format!("importance{}", tile_suffix(tile))
 }
 
 /// Geometry-aware bilateral filter: `filter_ssao_k7`.
@@ -36,8 +54,6 @@ pub fn composite(method: &str) -> String {
     format!("composite_{method}")
 }
 
-/// Importance map (the paper's preprocessing step).
-pub const IMPORTANCE: &str = "importance";
 /// The budget's table from importance bins to sample-count levels.
 pub const CLASSIFY_LEVELS: &str = "classify_levels";
 /// Tile classification into one list per sample count.

@@ -59,12 +59,21 @@ fn gpu_levels(c: &Classified, tiles: (u32, u32)) -> Vec<u32> {
     level
 }
 
-fn check_classification(scene: &str, counts: &[u32], budget: f32, scale: u32, w: u32, h: u32) -> Vec<usize> {
+fn check_classification(
+    scene: &str,
+    counts: &[u32],
+    budget: f32,
+    scale: u32,
+    tile_size: u32,
+    w: u32,
+    h: u32,
+) -> Vec<usize> {
     let gpu = common::gpu();
     let config = Config {
         method: Method::Ssao,
         samples: adaptive(counts, budget),
         scale,
+        tile_size,
         filter_kernel: 1,
         ..Config::default()
     };
@@ -88,7 +97,7 @@ fn check_classification(scene: &str, counts: &[u32], budget: f32, scale: u32, w:
 #[test]
 fn gpu_classification_equals_the_cpu_classification_of_the_same_importance_map() {
     for scene in ["dragon", "cornell", "boxes"] {
-        let sizes = check_classification(scene, &[10, 20, 30, 40, 50], 25.0, 2, 256, 192);
+        let sizes = check_classification(scene, &[10, 20, 30, 40, 50], 25.0, 2, 8, 256, 192);
         assert!(sizes.iter().filter(|&&n| n > 0).count() >= 3, "{scene}: several levels in use: {sizes:?}");
     }
 }
@@ -120,8 +129,8 @@ fn on_tiles_classified_k_the_adaptive_output_equals_the_uniform_k_output() {
     let gpu = common::gpu();
     let counts = [10, 20, 30, 40, 50];
     let (w, h) = (200, 150);
-    for method in [Method::Ssao, Method::Ssdo] {
-        let base = Config { method, scale: 2, filter_kernel: 3, ..Config::default() };
+    for (method, tile_size) in [(Method::Ssao, 8), (Method::Ssdo, 8), (Method::Ssao, 16)] {
+        let base = Config { method, scale: 2, tile_size, filter_kernel: 3, ..Config::default() };
         let frame = render(&gpu, "boxes", Config { samples: adaptive(&counts, 30.0), ..base }, w, h);
         let c = classified(&gpu, &frame);
         let (cw, ch) = frame.pipeline.compute_size();
@@ -129,9 +138,9 @@ fn on_tiles_classified_k_the_adaptive_output_equals_the_uniform_k_output() {
             let uniform = render(&gpu, "boxes", Config { samples: Samples::Uniform(counts[l]), ..base }, w, h);
             let u = common::read(&gpu, uniform.pipeline.target(Target::Raw).unwrap_or_else(|| panic!()));
             for &t in list {
-                let (tx, ty) = ((t & 0xffff) * 8, (t >> 16) * 8);
-                for y in ty..(ty + 8).min(ch) {
-                    for x in tx..(tx + 8).min(cw) {
+                let (tx, ty) = ((t & 0xffff) * tile_size, (t >> 16) * tile_size);
+                for y in ty..(ty + tile_size).min(ch) {
+                    for x in tx..(tx + tile_size).min(cw) {
                         let i = ((y * cw + x) as usize) * u.channels;
                         assert_eq!(
                             &c.raw.data[i..i + u.channels],
@@ -147,7 +156,7 @@ fn on_tiles_classified_k_the_adaptive_output_equals_the_uniform_k_output() {
 
 #[test]
 fn a_budget_at_the_lowest_count_puts_every_tile_in_one_list_and_leaves_the_others_empty() {
-    let sizes = check_classification("cornell", &[10, 30, 50], 10.0, 2, 128, 96);
+    let sizes = check_classification("cornell", &[10, 30, 50], 10.0, 2, 8, 128, 96);
     assert_eq!(sizes[1..], [0, 0], "only the first list has tiles: {sizes:?}");
 }
 
@@ -166,7 +175,7 @@ fn a_budget_at_the_highest_count_puts_every_covered_tile_in_the_last_list() {
 
 #[test]
 fn a_frame_that_is_not_a_multiple_of_the_tile_size_is_classified_and_covered() {
-    check_classification("boxes", &[10, 20, 30, 40, 50], 30.0, 1, 70, 45);
+    check_classification("boxes", &[10, 20, 30, 40, 50], 30.0, 1, 8, 70, 45);
     // Every pixel of the partial edge tiles is computed: the result is defined everywhere.
     let gpu = common::gpu();
     let g = SyntheticGBuffer::new(70, 45, synthetic::standard_camera(70, 45));
@@ -177,7 +186,7 @@ fn a_frame_that_is_not_a_multiple_of_the_tile_size_is_classified_and_covered() {
 
 #[test]
 fn quarter_resolution_is_classified() {
-    check_classification("dragon", &[10, 20, 30, 40, 50], 30.0, 4, 256, 192);
+    check_classification("dragon", &[10, 20, 30, 40, 50], 30.0, 4, 8, 256, 192);
 }
 
 #[test]
@@ -187,4 +196,10 @@ fn only_the_configured_counts_are_compiled() {
     let p = Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 64, 48).unwrap_or_else(|e| panic!("{e}"));
     let keys: Vec<_> = p.variants().iter().map(|v| v.key).filter(|k| k.starts_with("ssdo_s")).collect();
     assert_eq!(keys, ["ssdo_s20", "ssdo_s50"]);
+}
+
+#[test]
+fn sixteen_pixel_tiles_are_classified() {
+    check_classification("dragon", &[10, 20, 30, 40, 50], 30.0, 2, 16, 256, 192);
+    check_classification("boxes", &[10, 50], 30.0, 1, 16, 70, 45);
 }

@@ -18,18 +18,19 @@ fn every_default_variant_translates_to_all_five_formats() {
 #[test]
 fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     let count = |pass| DEFAULT_VARIANTS.variants.iter().filter(|v| v.pass == pass).count();
-    assert_eq!(count(PassKind::Ssao), 5);
-    assert_eq!(count(PassKind::Ssdo), 5);
+    // 5 counts × tile sizes 8 and 16.
+    assert_eq!(count(PassKind::Ssao), 10);
+    assert_eq!(count(PassKind::Ssdo), 10);
     // The separable x and y passes, and the 2D kernel (`filter_2d: true`).
     assert_eq!(count(PassKind::Filter), 2 * 4 * 3);
     assert_eq!(count(PassKind::Upsample), 2 * 2 * 2);
     assert_eq!(count(PassKind::Downsample), 2);
-    // 3 raster + 2 downsample + importance + 3 classify + 10 occlusion + 24 filter + 8 upsample + 3 composite.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 54);
+    // 3 raster + 2 downsample + 2 importance + 3 classify + 20 occlusion + 24 filter + 8 upsample + 3 composite.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 65);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.keys().collect();
     keys.sort_unstable();
     keys.dedup();
-    assert_eq!(keys.len(), 54, "keys are unique");
+    assert_eq!(keys.len(), 65, "keys are unique");
 }
 
 #[test]

@@ -13,6 +13,7 @@ pub struct Grid {
     pub filter_kernels: Vec<u32>,
     pub upsample_kernels: Vec<u32>,
     pub scales: Vec<u32>,
+    pub tile_sizes: Vec<u32>,
     pub adaptive: bool,
     pub gbuffer: bool,
     /// Also generate the 2D filter (the separable x and y passes are the
@@ -101,6 +102,7 @@ impl Parse for Grid {
             filter_kernels: Vec::new(),
             upsample_kernels: Vec::new(),
             scales: vec![1],
+            tile_sizes: vec![8],
             adaptive: false,
             gbuffer: false,
             filter_2d: false,
@@ -145,6 +147,7 @@ impl Parse for Grid {
                     grid.upsample_kernels = ints(&key, value, &[3, 5], "upsampling kernels are odd: 3 or 5")?
                 }
                 "scale" => grid.scales = ints(&key, value, &[1, 2, 4], "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
+                "tile_size" => grid.tile_sizes = ints(&key, value, &[8, 16], "tile sizes are 8 or 16 pixels")?,
                 "adaptive" => grid.adaptive = flag(&key, value)?,
                 "gbuffer" => grid.gbuffer = flag(&key, value)?,
                 "filter_2d" => grid.filter_2d = flag(&key, value)?,
@@ -156,7 +159,7 @@ impl Parse for Grid {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, adaptive, gbuffer, filter_2d or template_dir"
+                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d or template_dir"
                         ),
                     ))
                 }

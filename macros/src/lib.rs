@@ -147,6 +147,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
     let filters = &grid.filter_kernels;
     let upsamples = &grid.upsample_kernels;
     let scales = &grid.scales;
+    let tile_sizes = &grid.tile_sizes;
     let adaptive = grid.adaptive;
     let gbuffer = grid.gbuffer;
     let filter_2d = grid.filter_2d;
@@ -162,6 +163,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
                     filter_kernels: &[#(#filters),*],
                     upsample_kernels: &[#(#upsamples),*],
                     scales: &[#(#scales),*],
+                    tile_sizes: &[#(#tile_sizes),*],
                     adaptive: #adaptive,
                     gbuffer: #gbuffer,
                     filter_2d: #filter_2d,

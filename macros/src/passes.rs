@@ -62,7 +62,11 @@ pub fn specs(grid: &Grid) -> Vec<Spec> {
         out.push(s);
     }
     if grid.adaptive {
-        out.push(spec(key::IMPORTANCE.to_string(), "Importance", "importance.wgsl"));
+        for &tile in &grid.tile_sizes {
+            let mut s = spec(key::importance(tile), "Importance", "importance.wgsl");
+            s.params.insert("TILE_SIZE", format!("{tile}u"));
+            out.push(s);
+        }
         for (k, entry) in
             [(key::CLASSIFY_LEVELS, "build_levels"), (key::CLASSIFY, "main"), (key::CLASSIFY_ARGS, "write_args")]
         {
@@ -75,11 +79,14 @@ pub fn specs(grid: &Grid) -> Vec<Spec> {
     for method in &grid.methods {
         let flag = method_flag(method);
         let (pass, template) = if flag == "ssao" { ("Ssao", "ssao.wgsl") } else { ("Ssdo", "ssdo.wgsl") };
-        for &n in &grid.samples {
-            let mut s = spec(key::occlusion(method, n), pass, template);
-            s.params.insert("SAMPLE_COUNT", format!("{n}u"));
-            s.samples = sample_literals(n);
-            out.push(s);
+        for &tile in &grid.tile_sizes {
+            for &n in &grid.samples {
+                let mut s = spec(key::occlusion(method, n, tile), pass, template);
+                s.params.insert("SAMPLE_COUNT", format!("{n}u"));
+                s.params.insert("TILE_SIZE", format!("{tile}u"));
+                s.samples = sample_literals(n);
+                out.push(s);
+            }
         }
         for &k in &grid.filter_kernels {
             // The separable x and y passes are the filter; the 2D kernel on request.

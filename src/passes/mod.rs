@@ -270,7 +270,12 @@ impl Pipeline {
                 Samples::Uniform(n) => {
                     let mut wiring = occlusion_wiring;
                     wiring.push(("tile_list", Slot::AllTiles));
-                    passes.push(make(Some(method), key::occlusion(method, n), wiring, Dispatch::AllTiles)?);
+                    passes.push(make(
+                        Some(method),
+                        key::occlusion(method, n, config.tile_size),
+                        wiring,
+                        Dispatch::AllTiles,
+                    )?);
                 }
                 Samples::Adaptive(adaptive) => {
                     // The paper's preprocessing at one value per tile, then the
@@ -281,8 +286,12 @@ impl Pipeline {
                         ("importance_out", T(Target::Importance)),
                         ("histogram", Buffer(B::Histogram)),
                     ]);
-                    let mut importance =
-                        make(Some("importance"), key::IMPORTANCE.into(), wiring, Dispatch::Texels(Extent::Tiles))?;
+                    let mut importance = make(
+                        Some("importance"),
+                        key::importance(config.tile_size),
+                        wiring,
+                        Dispatch::Texels(Extent::Tiles),
+                    )?;
                     importance.clears = vec![B::Histogram, B::TileLists];
                     passes.push(importance);
                     let classify = vec![
@@ -309,7 +318,12 @@ impl Pipeline {
                     for (level, n) in adaptive.counts.counts().into_iter().enumerate() {
                         let mut wiring = occlusion_wiring.clone();
                         wiring.push(("tile_list", Slot::LevelTiles(level as u32)));
-                        passes.push(make(None, key::occlusion(method, n), wiring, Dispatch::Indirect(level as u32))?);
+                        passes.push(make(
+                            None,
+                            key::occlusion(method, n, config.tile_size),
+                            wiring,
+                            Dispatch::Indirect(level as u32),
+                        )?);
                     }
                 }
             }
@@ -425,7 +439,8 @@ impl Pipeline {
         let scale = self.config.scale;
         self.full = (width, height);
         self.compute = (ceil_div(width, scale), ceil_div(height, scale));
-        self.tiles = (ceil_div(self.compute.0, key::TILE_SIZE), ceil_div(self.compute.1, key::TILE_SIZE));
+        let tile = self.config.tile_size;
+        self.tiles = (ceil_div(self.compute.0, tile), ceil_div(self.compute.1, tile));
         self.textures = self
             .target_specs
             .iter()
@@ -518,6 +533,11 @@ impl Pipeline {
     /// Compute resolution: the full resolution divided by the scale, rounded up.
     pub fn compute_size(&self) -> (u32, u32) {
         self.compute
+    }
+
+    /// Tile edge in pixels at the compute resolution.
+    pub fn tile_size(&self) -> u32 {
+        self.config.tile_size
     }
 
     /// Tiles across and down at the compute resolution.
