@@ -8,7 +8,7 @@ use crate::ground_truth::{self, GroundTruth, Setup, Tracer};
 use crate::metrics::{self, Errors};
 use crate::scenes::Scene;
 use crate::timing::time_passes;
-use crate::{Adaptive, AdaptiveBuffer, Config, Error, Gpu, Method, SampleSet, Samples, Target, DEFAULT_VARIANTS};
+use crate::{Adaptive, Config, Error, Gpu, Method, SampleSet, Samples, DEFAULT_VARIANTS};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -386,9 +386,12 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             };
             let (samples, counts, budget, mean_samples) = match case.samples {
                 Samples::Uniform(n) => (serde_json::json!(n), None, None, f64::from(n)),
-                Samples::Adaptive(a) => {
-                    (serde_json::json!("adaptive"), Some(a.counts.counts()), Some(a.budget), adaptive_mean(gpu, p)?)
-                }
+                Samples::Adaptive(a) => (
+                    serde_json::json!("adaptive"),
+                    Some(a.counts.counts()),
+                    Some(a.budget),
+                    crate::frame::read_adaptive(gpu, p)?.mean_samples_per_covered_pixel,
+                ),
             };
             let passes: Vec<(String, f64)> =
                 times.passes.iter().cloned().zip(times.median_ms.iter().copied()).collect();
@@ -444,29 +447,6 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         ground_truth: truths,
         records,
     })
-}
-
-/// Mean samples per covered pixel of an adaptive frame, from its tile lists.
-fn adaptive_mean(gpu: &Gpu, p: &crate::Pipeline) -> Result<f64, Error> {
-    let missing = || Error::Gpu("adaptive frame without its tile lists".into());
-    let importance = gpu.read_texture(p.target(Target::Importance).ok_or_else(missing)?)?;
-    let words = gpu.read_buffer(p.adaptive_buffer(AdaptiveBuffer::TileLists).ok_or_else(missing)?)?;
-    let counts = p.config().samples.counts();
-    let (tx, _) = p.tiles();
-    let (cw, ch) = p.compute_size();
-    let tile = p.tile_size();
-    let (mut pixels, mut samples) = (0u64, 0u64);
-    for (l, list) in p.decode_tile_lists(&words).iter().enumerate() {
-        for &t in list {
-            let (x, y) = (t & 0xffff, t >> 16);
-            if importance[(y * tx + x) as usize] >= 0.0 {
-                let area = u64::from((cw - x * tile).min(tile)) * u64::from((ch - y * tile).min(tile));
-                pixels += area;
-                samples += area * u64::from(counts[l]);
-            }
-        }
-    }
-    Ok(if pixels > 0 { samples as f64 / pixels as f64 } else { 0.0 })
 }
 
 /// Indices of the records on the Pareto front (no other is both faster and more accurate).

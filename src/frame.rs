@@ -3,7 +3,7 @@
 //! share it.
 
 use crate::scenes::{Renderer, Scene};
-use crate::{Camera, Config, Error, Gpu, Inputs, Pipeline, Registry};
+use crate::{AdaptiveBuffer, Camera, Config, Error, Gpu, Inputs, Pipeline, Registry, Target};
 
 pub struct SceneFrame {
     pub scene: Scene,
@@ -76,4 +76,78 @@ impl SceneFrame {
         gpu.queue.submit([encoder.finish()]);
         gpu.finish()
     }
+}
+
+/// One sample-count level of an adaptive frame.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Level {
+    pub samples: u32,
+    pub variant: String,
+    pub tiles: usize,
+    /// Covered pixels at the compute resolution.
+    pub pixels: u64,
+}
+
+/// What an adaptive frame's classification did, read back from the GPU.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct AdaptiveFrame {
+    /// Samples per pixel: how many pixels (compute resolution) took each count.
+    pub levels: Vec<Level>,
+    /// Tiles that show no geometry (in the first list; their pixels take no samples).
+    pub empty_tiles: usize,
+    pub mean_samples_per_covered_pixel: f64,
+    /// Variants the frame dispatched (levels whose list is not empty).
+    pub variants_used: Vec<String>,
+    /// Importance per tile (-1 without geometry), row-major.
+    #[serde(skip)]
+    pub importance: Vec<f32>,
+    /// Level index per tile, row-major.
+    #[serde(skip)]
+    pub level_of: Vec<usize>,
+}
+
+/// Reads back the importance map and tile lists of `pipeline`'s last
+/// adaptive frame and tallies them.
+pub fn read_adaptive(gpu: &Gpu, pipeline: &Pipeline) -> Result<AdaptiveFrame, Error> {
+    let missing = |what: &str| Error::Gpu(format!("adaptive frame without its {what}"));
+    let importance = gpu.read_texture(pipeline.target(Target::Importance).ok_or_else(|| missing("importance map"))?)?;
+    let words =
+        gpu.read_buffer(pipeline.adaptive_buffer(AdaptiveBuffer::TileLists).ok_or_else(|| missing("tile lists"))?)?;
+    let counts = pipeline.config().samples.counts();
+    let (tx, ty) = pipeline.tiles();
+    let (cw, ch) = pipeline.compute_size();
+    let tile = pipeline.tile_size();
+    let mut level_of = vec![0usize; (tx * ty) as usize];
+    let mut levels = Vec::new();
+    let (mut covered_pixels, mut covered_samples, mut empty_tiles) = (0u64, 0u64, 0usize);
+    for (l, list) in pipeline.decode_tile_lists(&words).iter().enumerate() {
+        let mut pixels = 0u64;
+        for &t in list {
+            let (x, y) = (t & 0xffff, t >> 16);
+            let i = (y * tx + x) as usize;
+            level_of[i] = l;
+            if importance[i] < 0.0 {
+                empty_tiles += 1;
+            } else {
+                let area = u64::from((cw - x * tile).min(tile)) * u64::from((ch - y * tile).min(tile));
+                pixels += area;
+                covered_samples += area * u64::from(counts[l]);
+            }
+        }
+        covered_pixels += pixels;
+        let variant = crate::variant_key::occlusion(pipeline.config().method.name(), counts[l], tile);
+        levels.push(Level { samples: counts[l], variant, tiles: list.len(), pixels });
+    }
+    Ok(AdaptiveFrame {
+        variants_used: levels.iter().filter(|l| l.tiles > 0).map(|l| l.variant.clone()).collect(),
+        levels,
+        empty_tiles,
+        mean_samples_per_covered_pixel: if covered_pixels > 0 {
+            covered_samples as f64 / covered_pixels as f64
+        } else {
+            0.0
+        },
+        importance,
+        level_of,
+    })
 }

@@ -3,10 +3,10 @@
 
 use clap::{Args, Parser, Subcommand};
 use ssgi::emit::Format;
-use ssgi::frame::SceneFrame;
+use ssgi::frame::{AdaptiveFrame, SceneFrame};
 use ssgi::output::{self, Stats};
 use ssgi::scenes::Scene;
-use ssgi::{Adaptive, AdaptiveBuffer, Config, Error, Gpu, Method, SampleSet, Samples, Target, DEFAULT_VARIANTS};
+use ssgi::{Adaptive, Config, Error, Gpu, Method, SampleSet, Samples, DEFAULT_VARIANTS};
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
@@ -288,7 +288,7 @@ struct Summary<'a> {
     config: &'a Config,
     passes: Vec<&'static str>,
     variants: Vec<&'static str>,
-    adaptive: Option<AdaptiveSummary>,
+    adaptive: Option<AdaptiveFrame>,
     gpu_bytes_allocated: u64,
     buffers: Vec<(&'static str, Stats)>,
     timings: Option<ssgi::timing::PassTimes>,
@@ -446,69 +446,20 @@ fn print_timings(t: &ssgi::timing::PassTimes) {
     );
 }
 
-#[derive(serde::Serialize)]
-struct Level {
-    samples: u32,
-    variant: String,
-    tiles: usize,
-    /// Pixels at the compute resolution.
-    pixels: u64,
-}
-
-#[derive(serde::Serialize)]
-struct AdaptiveSummary {
-    /// Samples per pixel: how many pixels (compute resolution) took each count.
-    levels: Vec<Level>,
-    /// Tiles that show no geometry (in the first list; their pixels take no samples).
-    empty_tiles: usize,
-    mean_samples_per_covered_pixel: f64,
-    /// Variants the frame dispatched (levels whose list is not empty).
-    variants_used: Vec<String>,
-}
-
-/// Reads back the importance map and the tile lists of an adaptive frame and
-/// writes importance.png and tiles.png (the tile map, lighter where a tile
-/// took more samples, as in the paper's Figure 2(a)).
+/// Writes importance.png and tiles.png (the tile map, lighter where a tile
+/// took more samples, as in the paper's Figure 2(a)) of an adaptive frame.
 fn write_adaptive_maps(
     gpu: &Gpu,
     pipeline: &ssgi::Pipeline,
     out: &Path,
     width: u32,
     height: u32,
-) -> Result<AdaptiveSummary, Error> {
-    let missing = |what: &str| Error::Gpu(format!("adaptive frame without its {what}"));
-    let importance = gpu.read_texture(pipeline.target(Target::Importance).ok_or_else(|| missing("importance map"))?)?;
-    let words =
-        gpu.read_buffer(pipeline.adaptive_buffer(AdaptiveBuffer::TileLists).ok_or_else(|| missing("tile lists"))?)?;
-    let lists = pipeline.decode_tile_lists(&words);
+) -> Result<AdaptiveFrame, Error> {
+    let frame = ssgi::frame::read_adaptive(gpu, pipeline)?;
+    let (importance, level_of) = (&frame.importance, &frame.level_of);
     let counts = pipeline.config().samples.counts();
     let (tx, ty) = pipeline.tiles();
-    let (cw, ch) = pipeline.compute_size();
     let tile = pipeline.tile_size();
-    let mut level_of = vec![0usize; (tx * ty) as usize];
-    let mut levels = Vec::new();
-    let (mut covered_pixels, mut covered_samples, mut empty_tiles) = (0u64, 0u64, 0usize);
-    for (l, list) in lists.iter().enumerate() {
-        let mut pixels = 0u64;
-        for &t in list {
-            let (x, y) = (t & 0xffff, t >> 16);
-            let area = u64::from((cw - x * tile).min(tile)) * u64::from((ch - y * tile).min(tile));
-            level_of[(y * tx + x) as usize] = l;
-            if importance[(y * tx + x) as usize] < 0.0 {
-                empty_tiles += 1;
-            } else {
-                pixels += area;
-                covered_samples += area * u64::from(counts[l]);
-            }
-        }
-        covered_pixels += pixels;
-        levels.push(Level {
-            samples: counts[l],
-            variant: ssgi::variant_key::occlusion(pipeline.config().method.name(), counts[l], tile),
-            tiles: list.len(),
-            pixels,
-        });
-    }
     // Frame pixel (x, y) → its tile.
     let scale = pipeline.config().scale;
     let tile_of = |i: usize| {
@@ -525,14 +476,5 @@ fn write_adaptive_maps(
             counts[level_of[t]] as f32 / max
         }
     })?;
-    Ok(AdaptiveSummary {
-        variants_used: levels.iter().filter(|l| l.tiles > 0).map(|l| l.variant.clone()).collect(),
-        levels,
-        empty_tiles,
-        mean_samples_per_covered_pixel: if covered_pixels > 0 {
-            covered_samples as f64 / covered_pixels as f64
-        } else {
-            0.0
-        },
-    })
+    Ok(frame)
 }
