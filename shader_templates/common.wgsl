@@ -64,6 +64,33 @@ fn environment_radiance(frame: FrameUniforms, w: vec3<f32>) -> vec3<f32> {
     return mix(frame.ground.rgb, frame.sky.rgb, t);
 }
 
+// Where sample point s lands on screen: xy its uv, z its view distance,
+// w 1 when a visible surface there can occlude it. Off screen is unknown and
+// counted as open; so is the pixel's own texel, where only the surface itself
+// can be (no self-occlusion, and a radius far below a pixel gives exactly no
+// occlusion).
+fn project_sample(frame: FrameUniforms, s: vec3<f32>, pixel: vec2<u32>) -> vec4<f32> {
+    let clip = frame.view_proj * vec4<f32>(s, 1.0);
+    if (!(clip.w > 0.0)) {
+        return vec4<f32>(0.0);
+    }
+    let ndc = clip.xy / clip.w;
+    let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
+    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0))) || all(vec2<u32>(uv * frame.sizes.zw) == pixel)) {
+        return vec4<f32>(0.0);
+    }
+    return vec4<f32>(uv, clip.w, 1.0);
+}
+
+// Occlusion weight of a sample `delta` behind the visible surface: 0 within
+// the bias (or NaN), fading out for occluders farther than the radius.
+fn occlusion_weight(delta: f32, radius: f32, bias: f32) -> f32 {
+    if (!(delta > bias)) {
+        return 0.0;
+    }
+    return smoothstep(0.0, 1.0, radius / delta);
+}
+
 // Integer hash (PCG output permutation); the CPU reference uses the same one.
 fn hash_u32(v: u32) -> u32 {
     let state = v * 747796405u + 2891336453u;

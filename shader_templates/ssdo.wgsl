@@ -24,24 +24,12 @@ const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
 // The sample's screen position (xy), occlusion weight (z, as in ssao.wgsl)
 // and the hardware depth of the visible surface there (w).
 fn sample_occluder(s: vec3<f32>, pixel: vec2<u32>, radius: f32, bias: f32) -> vec4<f32> {
-    let clip = frame.view_proj * vec4<f32>(s, 1.0);
-    if (!(clip.w > 0.0)) {
+    let q = project_sample(frame, s, pixel);
+    if (q.w == 0.0) {
         return vec4<f32>(0.0);
     }
-    let ndc = clip.xy / clip.w;
-    let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
-    // Off screen: unknown, counted as open. In the pixel's own texel: only
-    // the surface itself can be there, so it is open too (no self-occlusion,
-    // and a radius far below a pixel gives exactly no occlusion).
-    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0))) || all(vec2<u32>(uv * frame.sizes.zw) == pixel)) {
-        return vec4<f32>(0.0);
-    }
-    let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
-    let delta = clip.w - view_distance(frame, depth);
-    if (!(delta > bias)) {
-        return vec4<f32>(uv, 0.0, depth);
-    }
-    return vec4<f32>(uv, smoothstep(0.0, 1.0, radius / delta), depth);
+    let depth = textureSampleLevel(depth_tex, point_sampler, q.xy, 0.0).r;
+    return vec4<f32>(q.xy, occlusion_weight(q.z - view_distance(frame, depth), radius, bias), depth);
 }
 
 // Irradiance at p (normal n) from the occluder seen at `uv`: its direct

@@ -20,24 +20,12 @@ const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
 // visible surface, off screen, or behind the camera), up to 1 when a surface
 // within the radius hides it. The range check fades far occluders out.
 fn sample_occlusion(s: vec3<f32>, pixel: vec2<u32>, radius: f32, bias: f32) -> f32 {
-    let clip = frame.view_proj * vec4<f32>(s, 1.0);
-    if (!(clip.w > 0.0)) {
+    let q = project_sample(frame, s, pixel);
+    if (q.w == 0.0) {
         return 0.0;
     }
-    let ndc = clip.xy / clip.w;
-    let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
-    // Off screen: unknown, counted as open. In the pixel's own texel: only
-    // the surface itself can be there, so it is open too (no self-occlusion,
-    // and a radius far below a pixel gives exactly no occlusion).
-    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0))) || all(vec2<u32>(uv * frame.sizes.zw) == pixel)) {
-        return 0.0;
-    }
-    let scene = view_distance(frame, textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r);
-    let delta = clip.w - scene;
-    if (!(delta > bias)) {
-        return 0.0;
-    }
-    return smoothstep(0.0, 1.0, radius / delta);
+    let scene = view_distance(frame, textureSampleLevel(depth_tex, point_sampler, q.xy, 0.0).r);
+    return occlusion_weight(q.z - scene, radius, bias);
 }
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
