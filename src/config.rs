@@ -188,6 +188,12 @@ pub struct Config {
     /// Whether to run the composite into [`Pipeline::lighting`](crate::Pipeline::lighting);
     /// it needs the albedo and direct-light inputs. Default true.
     pub composite: bool,
+    /// Most bytes of GPU memory the pipeline may allocate; a frame size that
+    /// needs more is an [`Error::OutOfMemory`](crate::Error::OutOfMemory),
+    /// before anything is allocated. `None`: on a CPU adapter the host's
+    /// available memory, on a GPU whatever the driver grants. Default `None`.
+    #[serde(default)]
+    pub memory_budget: Option<u64>,
 }
 
 impl Default for Config {
@@ -207,6 +213,7 @@ impl Default for Config {
             environment: EnvironmentLight::default(),
             filter_2d: false,
             composite: true,
+            memory_budget: None,
         }
     }
 }

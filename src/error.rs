@@ -37,6 +37,13 @@ pub enum Error {
     #[error("GPU error: {0}")]
     Gpu(String),
 
+    #[error(
+        "out of memory: {what} at {width}x{height} needs {} MiB, but {limit}; \
+         use a smaller frame or a larger scale (Config::scale), or free memory",
+        needed / (1 << 20)
+    )]
+    OutOfMemory { what: &'static str, width: u32, height: u32, needed: u64, limit: String },
+
     #[error("the GPU device was lost ({0}); create a new device and pipeline to continue")]
     DeviceLost(String),
 

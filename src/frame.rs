@@ -32,6 +32,16 @@ impl SceneFrame {
         }
         config.environment = scene.environment;
         let pipeline = Pipeline::new(&gpu.device, &gpu.queue, registry, config, width, height)?;
+        // On a CPU adapter the pipeline's memory is not touched yet, so count it here.
+        let gbuffer = crate::scenes::GBuffer::bytes(width, height);
+        crate::memory::check(
+            &gpu.device,
+            "the scene's G-buffer",
+            (width, height),
+            gbuffer,
+            None,
+            pipeline.allocated_bytes(),
+        )?;
         let renderer = Renderer::new(&gpu.device, &gpu.queue, registry, &scene, width, height)?;
         let camera = scene.camera(width, height);
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());

@@ -90,20 +90,64 @@ impl Gpu {
         let (w, h) = (texture.width(), texture.height());
         let row = w * bytes_per_texel;
         let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        // In strips of rows, so that a large texture fits the adapter's largest buffer.
+        let max_rows = (self.device.limits().max_buffer_size / u64::from(padded)).clamp(1, u64::from(h)) as u32;
+        let mut out = Vec::with_capacity(w as usize * h as usize * bytes_per_texel as usize / format_bytes(format));
+        for y0 in (0..h).step_by(max_rows as usize) {
+            let rows = max_rows.min(h - y0);
+            let data = self.read_rows(texture, aspect, y0, rows, padded)?;
+            for line in data.chunks_exact(padded as usize).map(|l| &l[..row as usize]) {
+                match format {
+                    wgpu::TextureFormat::Rgba16Float => {
+                        out.extend(line.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32()))
+                    }
+                    wgpu::TextureFormat::Rgba8Unorm => out.extend(line.iter().map(|&b| f32::from(b) / 255.0)),
+                    _ => out.extend(line.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))),
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Bytes of one channel as stored (for sizing the f32 output).
+fn format_bytes(format: wgpu::TextureFormat) -> usize {
+    match format {
+        wgpu::TextureFormat::Rgba16Float => 2,
+        wgpu::TextureFormat::Rgba8Unorm => 1,
+        _ => 4,
+    }
+}
+
+impl Gpu {
+    /// Copies `rows` rows from `y0` of `texture` into host memory, each row
+    /// `padded` bytes.
+    fn read_rows(
+        &self,
+        texture: &wgpu::Texture,
+        aspect: wgpu::TextureAspect,
+        y0: u32,
+        rows: u32,
+        padded: u32,
+    ) -> Result<Vec<u8>, Error> {
         let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
-            size: u64::from(padded) * u64::from(h),
+            size: u64::from(padded) * u64::from(rows),
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
         let mut encoder = self.device.create_command_encoder(&Default::default());
         encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo { texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect },
+            wgpu::TexelCopyTextureInfo { texture, mip_level: 0, origin: wgpu::Origin3d { x: 0, y: y0, z: 0 }, aspect },
             wgpu::TexelCopyBufferInfo {
                 buffer: &buffer,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(h) },
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(rows),
+                },
             },
-            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            wgpu::Extent3d { width: texture.width(), height: rows, depth_or_array_layers: 1 },
         );
         self.queue.submit([encoder.finish()]);
         let (tx, rx) = std::sync::mpsc::channel();
@@ -116,22 +160,9 @@ impl Gpu {
             .map_err(|e| Error::Gpu(format!("mapping the read-back buffer: {e}")))?;
         let data = buffer.get_mapped_range(..).map_err(|e| Error::Gpu(e.to_string()))?.to_vec();
         buffer.unmap();
-        let mut out = Vec::new();
-        for y in 0..h as usize {
-            let line = &data[y * padded as usize..][..row as usize];
-            match format {
-                wgpu::TextureFormat::Rgba16Float => {
-                    out.extend(line.chunks_exact(2).map(|c| half::f16::from_le_bytes([c[0], c[1]]).to_f32()))
-                }
-                wgpu::TextureFormat::Rgba8Unorm => out.extend(line.iter().map(|&b| f32::from(b) / 255.0)),
-                _ => out.extend(line.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))),
-            }
-        }
-        Ok(out)
+        Ok(data)
     }
-}
 
-impl Gpu {
     /// Reads a buffer (with COPY_SRC usage) back as u32 words.
     pub fn read_buffer(&self, source: &wgpu::Buffer) -> Result<Vec<u32>, Error> {
         let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {

@@ -16,6 +16,7 @@ pub mod frame;
 pub mod gpu;
 pub mod ground_truth;
 pub mod halton;
+pub mod memory;
 pub mod metrics;
 pub mod output;
 pub mod passes;

@@ -121,6 +121,10 @@ struct RenderArgs {
     /// Frame size, WIDTHxHEIGHT.
     #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
     size: (u32, u32),
+    /// Most MiB of GPU memory the GI pipeline may allocate (default: no
+    /// budget; on a CPU adapter the host's available memory).
+    #[arg(long)]
+    memory_budget_mib: Option<u64>,
     #[arg(long, default_value = "out")]
     out: PathBuf,
     /// Print per-pass wall times (median of 20 frames after warm-up; the
@@ -320,11 +324,22 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         filter_kernel: args.filter,
         upsample_kernel: args.upsample,
         filter_2d: args.filter_2d,
+        memory_budget: args.memory_budget_mib.map(|m| m << 20),
         ..Config::default()
     };
     let gpu = Gpu::new()?;
     let scene = Scene::load(&args.scene)?;
     let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.radius.is_none(), width, height)?;
+    // The read-back below holds up to 24 f32s a pixel at once (the G-buffer's
+    // depth, distance, normals and direct light, then an output and its EXR
+    // copy); on a CPU adapter the device's textures share the host's memory.
+    let device_in_host = if gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+        frame.pipeline.allocated_bytes() + ssgi::scenes::GBuffer::bytes(width, height)
+    } else {
+        0
+    };
+    let readback = 24 * 4 * u64::from(width) * u64::from(height);
+    ssgi::memory::check_host("the render's read-back", (width, height), readback, device_in_host)?;
     // Timing renders the frame too; its first run is the cold one (pipeline compiles).
     let timings = if args.timings {
         let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);

@@ -231,3 +231,103 @@ fn a_lost_device_is_a_typed_error_not_a_panic() {
         other => panic!("expected DeviceLost, got {other:?}"),
     }
 }
+
+fn pipeline(gpu: &ssgi::Gpu, config: Config, (w, h): (u32, u32)) -> Result<ssgi::Pipeline, Error> {
+    ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, w, h)
+}
+
+#[test]
+fn a_frame_over_the_memory_budget_is_out_of_memory_before_allocating() {
+    let gpu = common::gpu();
+    for config in [Config::default(), Config { samples: Samples::Adaptive(Default::default()), ..Config::default() }] {
+        let needed = pipeline(&gpu, config, (256, 192)).unwrap_or_else(|e| panic!("{e}")).allocated_bytes();
+        // The estimate made before allocating is exact: the budget it names admits it, one byte less does not.
+        assert!(pipeline(&gpu, Config { memory_budget: Some(needed), ..config }, (256, 192)).is_ok());
+        match pipeline(&gpu, Config { memory_budget: Some(needed - 1), ..config }, (256, 192)) {
+            Err(Error::OutOfMemory { needed: n, width: 256, height: 192, .. }) => assert_eq!(n, needed),
+            other => panic!("expected OutOfMemory, got {:?}", other.map(|p| p.allocated_bytes())),
+        }
+    }
+    // The largest frame the adapter allows, against a 1 GiB budget.
+    let max = gpu.device.limits().max_texture_dimension_2d;
+    let config = Config { scale: 1, memory_budget: Some(1 << 30), ..Config::default() };
+    let message = match pipeline(&gpu, config, (max, max)) {
+        Err(e @ Error::OutOfMemory { .. }) => e.to_string(),
+        other => panic!("expected OutOfMemory, got {:?}", other.map(|p| p.allocated_bytes())),
+    };
+    let size = format!("{max}x{max}");
+    for needle in [size.as_str(), "MiB", "Config::memory_budget", "smaller frame"] {
+        assert!(message.contains(needle), "`{message}` should mention `{needle}`");
+    }
+    gpu.finish().unwrap_or_else(|e| panic!("no wgpu error: {e}"));
+}
+
+#[test]
+fn a_resize_over_the_memory_budget_keeps_the_previous_frame() {
+    let gpu = common::gpu();
+    let g = common::synthetic::SyntheticGBuffer::new(64, 48, common::synthetic::standard_camera(64, 48));
+    let mut p = pipeline(&gpu, Config { radius: 0.5, memory_budget: Some(64 << 20), ..Config::default() }, (64, 48))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let bytes = p.allocated_bytes();
+    assert!(matches!(p.resize(8192, 8192), Err(Error::OutOfMemory { .. })));
+    assert_eq!((p.size(), p.allocated_bytes()), ((64, 48), bytes));
+    // Still a working pipeline at its old size.
+    let textures = g.upload(&gpu);
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    p.encode(&mut encoder, &textures.inputs(g.camera)).unwrap_or_else(|e| panic!("{e}"));
+    gpu.queue.submit([encoder.finish()]);
+    let occlusion = p.occlusion().map(|t| gpu.read_texture(t));
+    let values = occlusion.unwrap_or_else(|| panic!("SSDO has an occlusion output")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(values.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn the_host_memory_limit_of_cpu_adapters_is_read_from_meminfo() {
+    let meminfo = "MemTotal:       24573820 kB\nMemFree:        21000000 kB\nMemAvailable:   23456789 kB\n";
+    assert_eq!(ssgi::memory::parse_mem_available(meminfo), Some(23456789 * 1024));
+    assert_eq!(ssgi::memory::parse_mem_available("MemTotal: 1 kB\n"), None);
+    // CI runs on Linux, where the limit must be known.
+    assert!(ssgi::memory::host_available().is_some_and(|b| b > 0));
+}
+
+#[test]
+fn render_over_the_memory_budget_fails_cleanly() {
+    let dir = std::env::temp_dir().join(format!("ssgi-oom-render-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args(["render", "--scene", "boxes", "--size", "8192x8192", "--memory-budget-mib", "256", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
+    assert!(stderr.contains("out of memory") && stderr.contains("8192x8192"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let files: Vec<_> = std::fs::read_dir(&dir).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
+    assert!(files.is_empty(), "left behind: {files:?}");
+}
+
+/// A real refusal by the driver: under a 2 GB address-space limit lavapipe's
+/// allocation fails, and the error scope around it turns that into the same
+/// typed error (the host-memory check passes, since /proc/meminfo does not
+/// see the limit).
+#[test]
+fn a_driver_that_refuses_the_allocation_is_out_of_memory() {
+    let dir = std::env::temp_dir().join(format!("ssgi-oom-driver-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = std::process::Command::new("sh")
+        .arg("-c")
+        .arg(r#"ulimit -v 2000000 && exec "$0" render --scene boxes --size 8192x8192 --scale 1 --out "$1""#)
+        .arg(env!("CARGO_BIN_EXE_ssgi"))
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
+    assert!(
+        stderr.contains("out of memory: the GI pipeline at 8192x8192") && stderr.contains("driver refused"),
+        "{stderr}"
+    );
+    let files: Vec<_> = std::fs::read_dir(&dir).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
+    assert!(files.is_empty(), "left behind: {files:?}");
+}

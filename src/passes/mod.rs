@@ -184,6 +184,69 @@ fn ceil_div(a: u32, b: u32) -> u32 {
     a.div_ceil(b)
 }
 
+/// The sizes that follow from a configuration and a frame size: what
+/// [`Pipeline::resize`] allocates, known before it allocates anything.
+struct Layout {
+    full: (u32, u32),
+    compute: (u32, u32),
+    tiles: (u32, u32),
+    /// Words from one level's tile list to the next (adaptive; lists start
+    /// on the storage offset alignment, so each binds at an offset).
+    list_stride: u32,
+}
+
+impl Layout {
+    fn new(config: &Config, width: u32, height: u32, limits: &wgpu::Limits) -> Self {
+        let compute = (ceil_div(width, config.scale), ceil_div(height, config.scale));
+        let tiles = (ceil_div(compute.0, config.tile_size), ceil_div(compute.1, config.tile_size));
+        let align = limits.min_storage_buffer_offset_alignment.max(4) / 4;
+        let list_stride = (tiles.0 * tiles.1 + 1).div_ceil(align) * align;
+        Layout { full: (width, height), compute, tiles, list_stride }
+    }
+
+    fn extent(&self, extent: Extent) -> (u32, u32) {
+        match extent {
+            Extent::Full => self.full,
+            Extent::Compute => self.compute,
+            Extent::Tiles => self.tiles,
+        }
+    }
+
+    fn tile_count(&self) -> u32 {
+        self.tiles.0 * self.tiles.1
+    }
+
+    fn all_tiles_bytes(&self) -> u64 {
+        (u64::from(self.tile_count()) + 1) * 4
+    }
+
+    fn tile_lists_bytes(&self, levels: u64) -> u64 {
+        levels * u64::from(self.list_stride) * 4
+    }
+
+    /// Bytes of the textures in `specs` and of the buffers (not the frame uniforms).
+    fn bytes(&self, config: &Config, specs: &[(Target, wgpu::TextureFormat, Extent)]) -> u64 {
+        let textures: u64 = specs
+            .iter()
+            .map(|&(_, format, extent)| {
+                let (w, h) = self.extent(extent);
+                crate::memory::texture_bytes(format, w, h)
+            })
+            .sum();
+        let adaptive = match config.samples {
+            Samples::Adaptive(a) => {
+                let levels = a.counts.counts().len() as u64;
+                std::mem::size_of::<AdaptiveUniforms>() as u64
+                    + 2 * HISTOGRAM_BINS * 4
+                    + self.tile_lists_bytes(levels)
+                    + levels * 12
+            }
+            Samples::Uniform(_) => 0,
+        };
+        textures + self.all_tiles_bytes() + adaptive
+    }
+}
+
 impl Pipeline {
     /// Builds the passes `config` needs from `registry`'s variants, for a
     /// `width` × `height` G-buffer. Fails if the configuration is out of range
@@ -434,18 +497,29 @@ impl Pipeline {
     }
 
     /// Reallocates the pipeline's textures and buffers for a new frame size.
+    /// On an error the pipeline keeps its previous size and resources.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), Error> {
         check_size(&self.device, width, height)?;
-        let scale = self.config.scale;
-        self.full = (width, height);
-        self.compute = (ceil_div(width, scale), ceil_div(height, scale));
-        let tile = self.config.tile_size;
-        self.tiles = (ceil_div(self.compute.0, tile), ceil_div(self.compute.1, tile));
-        self.textures = self
+        let layout = Layout::new(&self.config, width, height, &self.device.limits());
+        let needed = layout.bytes(&self.config, &self.target_specs) + self.frame.size();
+        crate::memory::check(&self.device, "the GI pipeline", layout.full, needed, self.config.memory_budget, 0)?;
+        let (textures, buffers) =
+            crate::memory::allocate(&self.device, "the GI pipeline", layout.full, needed, || self.allocate(&layout))?;
+        self.full = layout.full;
+        self.compute = layout.compute;
+        self.tiles = layout.tiles;
+        self.list_stride = layout.list_stride;
+        self.textures = textures;
+        self.buffers = buffers;
+        Ok(())
+    }
+
+    fn allocate(&self, layout: &Layout) -> (Vec<Texture>, Buffers) {
+        let textures = self
             .target_specs
             .iter()
             .map(|&(target, format, extent)| {
-                let (w, h) = self.extent(extent);
+                let (w, h) = layout.extent(extent);
                 let texture = self.device.create_texture(&wgpu::TextureDescriptor {
                     label: Some(target.name()),
                     size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
@@ -464,11 +538,11 @@ impl Pipeline {
             .collect();
 
         // The list of every tile (uniform sampling, and the warm-up).
-        let tile_count = self.tiles.0 * self.tiles.1;
-        let mut words = Vec::with_capacity(tile_count as usize + 1);
-        words.push(tile_count);
-        for y in 0..self.tiles.1 {
-            words.extend((0..self.tiles.0).map(|x| x | (y << 16)));
+        let (tiles_x, tiles_y) = layout.tiles;
+        let mut words = Vec::with_capacity(layout.tile_count() as usize + 1);
+        words.push(layout.tile_count());
+        for y in 0..tiles_y {
+            words.extend((0..tiles_x).map(|x| x | (y << 16)));
         }
         let buffer = |label, size: u64, usage| {
             self.device.create_buffer(&wgpu::BufferDescriptor {
@@ -479,38 +553,31 @@ impl Pipeline {
             })
         };
         let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
-        let all_tiles = buffer("ssgi tile list (all tiles)", (words.len() * 4) as u64, storage);
+        let all_tiles = buffer("ssgi tile list (all tiles)", layout.all_tiles_bytes(), storage);
         self.queue.write_buffer(&all_tiles, 0, bytemuck::cast_slice(&words));
 
         let mut adaptive = Vec::new();
         if let Samples::Adaptive(a) = self.config.samples {
-            // Lists start on the storage offset alignment, so each binds at an offset.
-            let align = self.device.limits().min_storage_buffer_offset_alignment.max(4) / 4;
-            self.list_stride = (tile_count + 1).div_ceil(align) * align;
-            let levels = a.counts.counts().len() as u64;
             let uniforms = buffer(
                 "ssgi adaptive uniforms",
                 std::mem::size_of::<AdaptiveUniforms>() as u64,
                 wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             );
-            let values = AdaptiveUniforms::new(&a, self.tiles, self.list_stride);
+            let values = AdaptiveUniforms::new(&a, layout.tiles, layout.list_stride);
             self.queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&values));
+            let levels = a.counts.counts().len() as u64;
             adaptive = vec![
                 (AdaptiveBuffer::Uniforms, uniforms),
                 (AdaptiveBuffer::Histogram, buffer("ssgi importance histogram", HISTOGRAM_BINS * 4, storage)),
                 (AdaptiveBuffer::LevelTable, buffer("ssgi level table", HISTOGRAM_BINS * 4, storage)),
-                (
-                    AdaptiveBuffer::TileLists,
-                    buffer("ssgi tile lists", levels * u64::from(self.list_stride) * 4, storage),
-                ),
+                (AdaptiveBuffer::TileLists, buffer("ssgi tile lists", layout.tile_lists_bytes(levels), storage)),
                 (
                     AdaptiveBuffer::DispatchArgs,
                     buffer("ssgi dispatch args", levels * 12, storage | wgpu::BufferUsages::INDIRECT),
                 ),
             ];
         }
-        self.buffers = Buffers { all_tiles, adaptive };
-        Ok(())
+        (textures, Buffers { all_tiles, adaptive })
     }
 
     fn extent(&self, extent: Extent) -> (u32, u32) {
@@ -604,10 +671,7 @@ impl Pipeline {
         let textures: u64 = self
             .textures
             .iter()
-            .map(|t| {
-                let bytes = t.texture.format().block_copy_size(None).unwrap_or(4);
-                u64::from(t.texture.width()) * u64::from(t.texture.height()) * u64::from(bytes)
-            })
+            .map(|t| crate::memory::texture_bytes(t.texture.format(), t.texture.width(), t.texture.height()))
             .sum();
         let buffers: u64 = self.buffers.adaptive.iter().map(|(_, b)| b.size()).sum();
         textures + buffers + self.buffers.all_tiles.size() + self.frame.size()

@@ -38,6 +38,18 @@ pub struct GBuffer {
 }
 
 impl GBuffer {
+    const FORMATS: [wgpu::TextureFormat; 4] = [
+        wgpu::TextureFormat::Depth32Float,
+        wgpu::TextureFormat::Rgba16Float,
+        wgpu::TextureFormat::Rgba8Unorm,
+        wgpu::TextureFormat::Rgba16Float,
+    ];
+
+    /// Bytes of a `width` × `height` G-buffer.
+    pub fn bytes(width: u32, height: u32) -> u64 {
+        Self::FORMATS.iter().map(|&f| crate::memory::texture_bytes(f, width, height)).sum()
+    }
+
     fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
         let make = |label, format| {
             device.create_texture(&wgpu::TextureDescriptor {
@@ -53,11 +65,12 @@ impl GBuffer {
                 view_formats: &[],
             })
         };
+        let [depth, normals, albedo, direct] = Self::FORMATS;
         GBuffer {
-            depth: make("gbuffer depth", wgpu::TextureFormat::Depth32Float),
-            normals: make("gbuffer normals", wgpu::TextureFormat::Rgba16Float),
-            albedo: make("gbuffer albedo", wgpu::TextureFormat::Rgba8Unorm),
-            direct: make("gbuffer direct light", wgpu::TextureFormat::Rgba16Float),
+            depth: make("gbuffer depth", depth),
+            normals: make("gbuffer normals", normals),
+            albedo: make("gbuffer albedo", albedo),
+            direct: make("gbuffer direct light", direct),
         }
     }
 }
@@ -219,7 +232,13 @@ impl Renderer {
             light_view_proj,
             light_dir,
             light_color: scene.light_color,
-            gbuffer: GBuffer::new(device, width, height),
+            gbuffer: crate::memory::allocate(
+                device,
+                "the scene's G-buffer",
+                (width, height),
+                GBuffer::bytes(width, height),
+                || GBuffer::new(device, width, height),
+            )?,
         })
     }
 

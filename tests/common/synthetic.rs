@@ -144,25 +144,48 @@ fn upload(gpu: &Gpu, w: u32, h: u32, format: wgpu::TextureFormat, bytes: &[u8], 
     t.create_view(&Default::default())
 }
 
+/// The G-buffer's textures on the GPU.
+pub struct Uploaded {
+    depth: wgpu::TextureView,
+    normals: wgpu::TextureView,
+    albedo: wgpu::TextureView,
+    direct: wgpu::TextureView,
+}
+
+impl Uploaded {
+    pub fn inputs(&self, camera: Camera) -> Inputs<'_> {
+        Inputs {
+            depth: &self.depth,
+            normals: &self.normals,
+            albedo: Some(&self.albedo),
+            direct_light: Some(&self.direct),
+            camera,
+        }
+    }
+}
+
+impl SyntheticGBuffer {
+    pub fn upload(&self, gpu: &Gpu) -> Uploaded {
+        let (w, h) = (self.width, self.height);
+        let depth: Vec<f32> = self.texels.iter().map(|t| t.depth).collect();
+        let rgba = |f: fn(&Texel) -> [f32; 4]| self.texels.iter().flat_map(f).collect::<Vec<f32>>();
+        let f32x4 = wgpu::TextureFormat::Rgba32Float;
+        Uploaded {
+            depth: upload(gpu, w, h, wgpu::TextureFormat::R32Float, bytemuck::cast_slice(&depth), 4),
+            normals: upload(gpu, w, h, f32x4, bytemuck::cast_slice(&rgba(|t| t.normal)), 16),
+            albedo: upload(gpu, w, h, f32x4, bytemuck::cast_slice(&rgba(|t| t.albedo)), 16),
+            direct: upload(gpu, w, h, f32x4, bytemuck::cast_slice(&rgba(|t| t.direct)), 16),
+        }
+    }
+}
+
 /// Runs `config` on the G-buffer and reads every output back; panics with the
 /// error on any failure, wgpu validation errors included.
 pub fn run(gpu: &Gpu, registry: &Registry, config: Config, g: &SyntheticGBuffer) -> Outputs {
     let (w, h) = (g.width, g.height);
-    let depth: Vec<f32> = g.texels.iter().map(|t| t.depth).collect();
-    let rgba = |f: fn(&Texel) -> [f32; 4]| g.texels.iter().flat_map(f).collect::<Vec<f32>>();
-    let f32x4 = wgpu::TextureFormat::Rgba32Float;
-    let depth_v = upload(gpu, w, h, wgpu::TextureFormat::R32Float, bytemuck::cast_slice(&depth), 4);
-    let normal_v = upload(gpu, w, h, f32x4, bytemuck::cast_slice(&rgba(|t| t.normal)), 16);
-    let albedo_v = upload(gpu, w, h, f32x4, bytemuck::cast_slice(&rgba(|t| t.albedo)), 16);
-    let direct_v = upload(gpu, w, h, f32x4, bytemuck::cast_slice(&rgba(|t| t.direct)), 16);
+    let textures = g.upload(gpu);
+    let inputs = textures.inputs(g.camera);
     let pipeline = Pipeline::new(&gpu.device, &gpu.queue, registry, config, w, h).unwrap_or_else(|e| panic!("{e}"));
-    let inputs = Inputs {
-        depth: &depth_v,
-        normals: &normal_v,
-        albedo: Some(&albedo_v),
-        direct_light: Some(&direct_v),
-        camera: g.camera,
-    };
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     pipeline.encode(&mut encoder, &inputs).unwrap_or_else(|e| panic!("{e}"));
     gpu.queue.submit([encoder.finish()]);
