@@ -6,7 +6,12 @@
 // the separable approximation (each pass weighs against its own centre).
 //#include common.wgsl
 
+//#if generic
+//#include generic.wgsl
+var<private> KERNEL: i32;
+//#else
 const KERNEL: i32 = 7; //#param
+//#endif
 const AXIS: u32 = 2u; //#param
 const TILE_SIZE: u32 = 8u; //#param
 
@@ -25,6 +30,9 @@ const TILE_SIZE: u32 = 8u; //#param
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    //#if generic
+    KERNEL = i32(generic.counts.y);
+    //#endif
     let size = vec2<i32>(frame.sizes.zw);
     let pixel = vec2<i32>(id.xy);
     if (pixel.x >= size.x || pixel.y >= size.y) {

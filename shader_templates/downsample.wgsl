@@ -5,7 +5,15 @@
 // a geometry edge.
 //#include common.wgsl
 
+//#if generic
+//#include generic.wgsl
+var<private> SCALE: u32;
+// Room for the largest block (scale 4).
+const BLOCK: u32 = 16u;
+//#else
 const SCALE: u32 = 2u; //#param
+const BLOCK: u32 = SCALE * SCALE;
+//#endif
 const TILE_SIZE: u32 = 8u; //#param
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -16,13 +24,16 @@ const TILE_SIZE: u32 = 8u; //#param
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    //#if generic
+    SCALE = generic.counts.w;
+    //#endif
     let low_size = vec2<u32>(frame.sizes.zw);
     if (id.x >= low_size.x || id.y >= low_size.y) {
         return;
     }
     let full_max = vec2<u32>(frame.sizes.xy) - 1u;
     let origin = id.xy * SCALE;
-    var depths: array<f32, SCALE * SCALE>;
+    var depths: array<f32, BLOCK>;
     for (var i = 0u; i < SCALE * SCALE; i++) {
         let q = min(origin + vec2<u32>(i % SCALE, i / SCALE), full_max);
         let d = textureLoad(full_depth_tex, q, 0).r;

@@ -3,7 +3,12 @@
 // construction of the sample set.
 //#include common.wgsl
 
+//#if generic
+//#include generic.wgsl
+var<private> SAMPLE_COUNT: u32;
+//#else
 const SAMPLE_COUNT: u32 = 10u; //#param
+//#endif
 const TILE_SIZE: u32 = 8u; //#param
 // One sample of the unrolled loop: tangent-space direction (xyz) and distance
 // as a fraction of the radius (w). The generator redefines it per iteration.
@@ -34,6 +39,9 @@ fn main(
     @builtin(num_workgroups) groups: vec3<u32>,
     @builtin(local_invocation_id) local: vec3<u32>,
 ) {
+    //#if generic
+    SAMPLE_COUNT = generic.counts.x;
+    //#endif
     let slot = wg.y * groups.x + wg.x;
     if (slot >= tile_list.count) {
         return;

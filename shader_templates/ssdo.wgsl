@@ -5,7 +5,12 @@
 // irradiance (modulation) terms that are filtered afterwards, not shading.
 //#include common.wgsl
 
+//#if generic
+//#include generic.wgsl
+var<private> SAMPLE_COUNT: u32;
+//#else
 const SAMPLE_COUNT: u32 = 10u; //#param
+//#endif
 const TILE_SIZE: u32 = 8u; //#param
 // One sample of the unrolled loop (see ssao.wgsl).
 const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
@@ -56,6 +61,9 @@ fn main(
     @builtin(num_workgroups) groups: vec3<u32>,
     @builtin(local_invocation_id) local: vec3<u32>,
 ) {
+    //#if generic
+    SAMPLE_COUNT = generic.counts.x;
+    //#endif
     let slot = wg.y * groups.x + wg.x;
     if (slot >= tile_list.count) {
         return;

@@ -5,8 +5,14 @@
 // is used, never 0/0.
 //#include common.wgsl
 
+//#if generic
+//#include generic.wgsl
+var<private> KERNEL: i32;
+var<private> SCALE: u32;
+//#else
 const KERNEL: i32 = 3; //#param
 const SCALE: u32 = 2u; //#param
+//#endif
 const TILE_SIZE: u32 = 8u; //#param
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -26,6 +32,10 @@ const TILE_SIZE: u32 = 8u; //#param
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    //#if generic
+    KERNEL = i32(generic.counts.z);
+    SCALE = generic.counts.w;
+    //#endif
     let full_size = vec2<i32>(frame.sizes.xy);
     let pixel = vec2<i32>(id.xy);
     if (pixel.x >= full_size.x || pixel.y >= full_size.y) {

@@ -65,6 +65,28 @@ impl Default for EnvironmentLight {
     }
 }
 
+/// Which kind of variant runs the passes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shader {
+    /// One variant per configuration, its sample count, kernels, scale and
+    /// Halton set baked in as constants and unrolled (ssgi's way).
+    #[default]
+    Specialised,
+    /// One variant per pass that reads them from a uniform, as most engines
+    /// ship SSAO; generated with `generic: true`, for comparison.
+    Generic,
+}
+
+impl Shader {
+    pub fn name(self) -> &'static str {
+        match self {
+            Shader::Specialised => "specialised",
+            Shader::Generic => "generic",
+        }
+    }
+}
+
 /// A set of sample counts (10, 20, 30, 40, 50): bit k stands for 10·(k + 1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(into = "Vec<u32>", try_from = "Vec<u32>")]
@@ -194,6 +216,10 @@ pub struct Config {
     /// available memory, on a GPU whatever the driver grants. Default `None`.
     #[serde(default)]
     pub memory_budget: Option<u64>,
+    /// Specialised variants, or the generic ones (uniform sampling only;
+    /// needs a grid with `generic: true`). Default specialised.
+    #[serde(default)]
+    pub shader: Shader,
 }
 
 impl Default for Config {
@@ -214,6 +240,7 @@ impl Default for Config {
             filter_2d: false,
             composite: true,
             memory_budget: None,
+            shader: Shader::Specialised,
         }
     }
 }
@@ -303,6 +330,20 @@ impl Config {
         }
 
         let grid = &registry.grid;
+        if self.shader == Shader::Generic {
+            if matches!(self.samples, Samples::Adaptive(_)) {
+                return Err(invalid("shader", "generic", "uniform samples (the generic shader has no adaptive path)"));
+            }
+            if !grid.generic {
+                return Err(Error::NotInGrid {
+                    field: "shader",
+                    value: "generic".into(),
+                    generated: "no generic variants (`generic: true`)".into(),
+                });
+            }
+        }
+        // The generic variants read samples, kernels and scale at run time.
+        let specialised = self.shader == Shader::Specialised;
         let not_in_grid =
             |field, value: u32, generated: String| Error::NotInGrid { field, value: value.to_string(), generated };
         if self.method != Method::None && !grid.methods.contains(&self.method) {
@@ -313,7 +354,7 @@ impl Config {
             });
         }
         for n in self.samples.counts() {
-            if !grid.samples.contains(&n) {
+            if specialised && !grid.samples.contains(&n) {
                 return Err(not_in_grid("samples", n, list(grid.samples)));
             }
         }
@@ -324,13 +365,13 @@ impl Config {
                 generated: "no adaptive passes (`adaptive: true`)".into(),
             });
         }
-        if !grid.scales.contains(&self.scale) {
+        if specialised && !grid.scales.contains(&self.scale) {
             return Err(not_in_grid("scale", self.scale, list(grid.scales)));
         }
         if self.method != Method::None && !grid.tile_sizes.contains(&self.tile_size) {
             return Err(not_in_grid("tile_size", self.tile_size, list(grid.tile_sizes)));
         }
-        if self.filter_kernel > 1 && !grid.filter_kernels.contains(&self.filter_kernel) {
+        if specialised && self.filter_kernel > 1 && !grid.filter_kernels.contains(&self.filter_kernel) {
             return Err(not_in_grid(
                 "filter_kernel",
                 self.filter_kernel,
@@ -344,7 +385,7 @@ impl Config {
                 generated: "no 2D filter (`filter_2d: true`)".into(),
             });
         }
-        if self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
+        if specialised && self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
             return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(grid.upsample_kernels)));
         }
         Ok(())

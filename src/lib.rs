@@ -26,7 +26,7 @@ pub mod scenes;
 pub mod timing;
 pub mod variant_key;
 
-pub use config::{Adaptive, Config, EnvironmentLight, Method, SampleSet, Samples};
+pub use config::{Adaptive, Config, EnvironmentLight, Method, SampleSet, Samples, Shader};
 pub use error::{Error, Result};
 pub use gpu::Gpu;
 pub use passes::{AdaptiveBuffer, Camera, Inputs, Pipeline, Target};
@@ -48,4 +48,5 @@ pub static DEFAULT_VARIANTS: Registry = variants! {
     adaptive: true,
     gbuffer: true,
     filter_2d: true,
+    generic: true,
 };

@@ -121,6 +121,8 @@ pub struct Grid {
     pub adaptive: bool,
     pub gbuffer: bool,
     pub filter_2d: bool,
+    /// Whether the generic variants were generated (`generic: true`).
+    pub generic: bool,
 }
 
 /// The variants one `ssgi::variants!` invocation generated.

@@ -54,6 +54,30 @@ pub fn composite(method: &str) -> String {
     format!("composite_{method}")
 }
 
+/// The generic occlusion pass (sample count and Halton set in a uniform):
+/// `ssao_generic`, `ssao_generic_t16`.
+pub fn occlusion_generic(method: &str, tile: u32) -> String {
+    format!("{method}_generic{}", tile_suffix(tile))
+}
+
+/// The generic filter (kernel in a uniform), one pass of the separable
+/// filter (`axis` "x" or "y") or the 2D kernel (`axis` ""): `filter_ssao_generic_x`.
+pub fn filter_generic(method: &str, axis: &str) -> String {
+    if axis.is_empty() {
+        format!("filter_{method}_generic")
+    } else {
+        format!("filter_{method}_generic_{axis}")
+    }
+}
+
+/// The generic joint bilateral upsampling (kernel and scale in a uniform).
+pub fn upsample_generic(method: &str) -> String {
+    format!("upsample_{method}_generic")
+}
+
+/// The generic downsampling (scale in a uniform).
+pub const DOWNSAMPLE_GENERIC: &str = "downsample_generic";
+
 /// The budget's table from importance bins to sample-count levels.
 pub const CLASSIFY_LEVELS: &str = "classify_levels";
 /// Tile classification into one list per sample count.

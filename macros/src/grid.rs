@@ -19,6 +19,9 @@ pub struct Grid {
     /// Also generate the 2D filter (the separable x and y passes are the
     /// default filter), for comparison.
     pub filter_2d: bool,
+    /// Also generate the generic variants (sample count, kernels and scale
+    /// read from a uniform at run time), for comparison with the specialised ones.
+    pub generic: bool,
     /// Directory (relative to the invoking source file) whose templates replace
     /// the bundled ones of the same name.
     pub template_dir: Option<(String, Span)>,
@@ -106,6 +109,7 @@ impl Parse for Grid {
             adaptive: false,
             gbuffer: false,
             filter_2d: false,
+            generic: false,
             template_dir: None,
         };
         let mut seen: Vec<String> = Vec::new();
@@ -151,6 +155,7 @@ impl Parse for Grid {
                 "adaptive" => grid.adaptive = flag(&key, value)?,
                 "gbuffer" => grid.gbuffer = flag(&key, value)?,
                 "filter_2d" => grid.filter_2d = flag(&key, value)?,
+                "generic" => grid.generic = flag(&key, value)?,
                 "template_dir" => match value {
                     Value::Str(s) => grid.template_dir = Some((s.value(), s.span())),
                     _ => return Err(syn::Error::new(key.span(), "`template_dir` takes a string")),
@@ -159,7 +164,7 @@ impl Parse for Grid {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d or template_dir"
+                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic or template_dir"
                         ),
                     ))
                 }

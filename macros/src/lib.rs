@@ -41,6 +41,7 @@ const BUNDLED: &[(&str, &str)] = bundled!(
     "importance.wgsl",
     "classify.wgsl",
     "gbuffer.wgsl",
+    "generic.wgsl",
 );
 
 /// Bundled templates, with those of `template_dir` taking precedence.
@@ -151,6 +152,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
     let adaptive = grid.adaptive;
     let gbuffer = grid.gbuffer;
     let filter_2d = grid.filter_2d;
+    let generic = grid.generic;
     let tracked = tracked.iter().map(|p| p.to_string_lossy().into_owned());
     Ok(quote! {
         {
@@ -167,6 +169,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
                     adaptive: #adaptive,
                     gbuffer: #gbuffer,
                     filter_2d: #filter_2d,
+                    generic: #generic,
                 },
                 variants: &[#(#variants),*],
             }

@@ -113,11 +113,52 @@ pub fn specs(grid: &Grid) -> Vec<Spec> {
             }
         }
     }
+    if grid.generic {
+        out.extend(generic_specs(grid));
+    }
     // Composite for each method, and without GI ("none") for comparison.
     for flag in std::iter::once("none").chain(grid.methods.iter().map(|m| method_flag(m))) {
         let mut s = spec(key::composite(flag), "Composite", "composite.wgsl");
         s.flags.push(flag);
         out.push(s);
+    }
+    out
+}
+
+/// One variant per pass for every sample count, kernel and scale, which it
+/// reads from the `generic` uniform (only the tile size, which is the
+/// workgroup size, and the filter axis stay constants).
+fn generic_specs(grid: &Grid) -> Vec<Spec> {
+    let mut out = Vec::new();
+    let generic = |key: String, pass, template, flags: &[&'static str]| {
+        let mut s = spec(key, pass, template);
+        s.flags.push("generic");
+        s.flags.extend(flags);
+        s
+    };
+    if grid.scales.iter().any(|&s| s > 1) {
+        out.push(generic(key::DOWNSAMPLE_GENERIC.to_string(), "Downsample", "downsample.wgsl", &[]));
+    }
+    for method in &grid.methods {
+        let flag = method_flag(method);
+        let (pass, template) = if flag == "ssao" { ("Ssao", "ssao.wgsl") } else { ("Ssdo", "ssdo.wgsl") };
+        for &tile in &grid.tile_sizes {
+            let mut s = generic(key::occlusion_generic(method, tile), pass, template, &[]);
+            s.params.insert("TILE_SIZE", format!("{tile}u"));
+            out.push(s);
+        }
+        let mut axes = vec![(0, "x"), (1, "y")];
+        if grid.filter_2d {
+            axes.push((2, ""));
+        }
+        for (axis, name) in axes {
+            let mut s = generic(key::filter_generic(method, name), "Filter", "bilateral.wgsl", &[flag]);
+            s.params.insert("AXIS", format!("{axis}u"));
+            out.push(s);
+        }
+        if grid.scales.iter().any(|&s| s > 1) {
+            out.push(generic(key::upsample_generic(method), "Upsample", "upsample.wgsl", &[flag]));
+        }
     }
     out
 }

@@ -5,7 +5,9 @@
 //! - `//#if FLAG`, `//#else`, `//#endif` keep or drop lines by the variant's flags;
 //! - `const NAME: T = DEFAULT; //#param` takes the variant's value of NAME;
 //! - `//#unroll COUNT` … `//#endunroll` repeats its body once per sample, each
-//!   copy in its own block that redefines `SAMPLE` as that sample's literal.
+//!   copy in its own block that redefines `SAMPLE` as that sample's literal;
+//!   in a generic variant (flag `generic`) it is one loop over the uniform
+//!   `generic.samples` instead (see generic.wgsl).
 
 use std::collections::BTreeMap;
 
@@ -108,6 +110,20 @@ pub fn expand(templates: &dyn Templates, file: &str, subs: &Substitutions) -> Re
         }
         if trimmed == "//#endunroll" {
             let (body, _) = unroll.take().ok_or_else(|| error(origin, "`//#endunroll` without `//#unroll`"))?;
+            if subs.flags.contains(&"generic") {
+                // The generic variant: one loop over the sample set in the uniform.
+                push(
+                    &mut out,
+                    "    for (var sample_index = 0u; sample_index < SAMPLE_COUNT; sample_index++) {",
+                    origin,
+                );
+                push(&mut out, "    let SAMPLE = generic.samples[sample_index];", origin);
+                for (text, o) in &body {
+                    push(&mut out, text, o);
+                }
+                push(&mut out, "    }", origin);
+                continue;
+            }
             if subs.samples.is_empty() {
                 return Err(error(origin, "`//#unroll` in a pass that has no sample set"));
             }

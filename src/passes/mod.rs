@@ -18,11 +18,11 @@ mod bind;
 mod uniforms;
 
 pub use bind::{bind_group, compute_pipeline, group_layout, shader_module, Resource};
-pub use uniforms::{AdaptiveUniforms, Camera, FrameUniforms};
+pub use uniforms::{AdaptiveUniforms, Camera, FrameUniforms, GenericUniforms};
 
 use crate::registry::{Registry, Variant};
 use crate::variant_key as key;
-use crate::{Config, Error, Method, Samples};
+use crate::{Config, Error, Method, Samples, Shader};
 
 /// The app's G-buffer, at the pipeline's full resolution.
 pub struct Inputs<'a> {
@@ -105,6 +105,8 @@ const HISTOGRAM_BINS: u64 = 64;
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Slot {
     Frame,
+    /// The generic variants' `GenericUniforms`.
+    Generic,
     Sampler,
     /// The list of every tile.
     AllTiles,
@@ -172,6 +174,8 @@ pub struct Pipeline {
     /// Words from one level's tile list to the next.
     list_stride: u32,
     frame: wgpu::Buffer,
+    /// `GenericUniforms`, with the generic shader.
+    generic: Option<wgpu::Buffer>,
     sampler: wgpu::Sampler,
     passes: Vec<Pass>,
     /// (target, format, extent) of each texture, fixed by the configuration.
@@ -265,6 +269,7 @@ impl Pipeline {
         let signal = if ssdo { wgpu::TextureFormat::Rgba16Float } else { wgpu::TextureFormat::R32Float };
         let method = config.method.name();
         let scale = config.scale;
+        let generic = config.shader == Shader::Generic;
 
         let mut passes = Vec::new();
         let mut specs: Vec<(Target, wgpu::TextureFormat, Extent)> = Vec::new();
@@ -276,7 +281,7 @@ impl Pipeline {
         };
         use AdaptiveBuffer as B;
         use Slot::{Buffer, Depth, DirectLight, Frame, Normals, Sampler, Target as T};
-        let common = [("frame", Frame), ("point_sampler", Sampler)];
+        let common = [("frame", Frame), ("point_sampler", Sampler), ("generic", Slot::Generic)];
 
         if matches!(config.samples, Samples::Adaptive(_)) && config.method != Method::None {
             specs.push((Target::Importance, wgpu::TextureFormat::R32Float, Extent::Tiles));
@@ -288,6 +293,7 @@ impl Pipeline {
                 specs.push((Target::LowNormals, wgpu::TextureFormat::Rgba16Float, Extent::Compute));
                 let wiring = vec![
                     ("frame", Frame),
+                    ("generic", Slot::Generic),
                     ("full_depth_tex", Depth),
                     ("full_normal_tex", Normals),
                     ("depth_out", T(Target::LowDepth)),
@@ -295,7 +301,7 @@ impl Pipeline {
                 ];
                 passes.push(make(
                     Some("downsample"),
-                    key::downsample(scale),
+                    if generic { key::DOWNSAMPLE_GENERIC.into() } else { key::downsample(scale) },
                     wiring,
                     Dispatch::Texels(Extent::Compute),
                 )?);
@@ -333,12 +339,12 @@ impl Pipeline {
                 Samples::Uniform(n) => {
                     let mut wiring = occlusion_wiring;
                     wiring.push(("tile_list", Slot::AllTiles));
-                    passes.push(make(
-                        Some(method),
-                        key::occlusion(method, n, config.tile_size),
-                        wiring,
-                        Dispatch::AllTiles,
-                    )?);
+                    let key = if generic {
+                        key::occlusion_generic(method, config.tile_size)
+                    } else {
+                        key::occlusion(method, n, config.tile_size)
+                    };
+                    passes.push(make(Some(method), key, wiring, Dispatch::AllTiles)?);
                 }
                 Samples::Adaptive(adaptive) => {
                     // The paper's preprocessing at one value per tile, then the
@@ -407,32 +413,29 @@ impl Pipeline {
                 allocate(between);
                 allocate(filtered);
                 let k = config.filter_kernel;
+                let axis_key =
+                    |axis| if generic { key::filter_generic(method, axis) } else { key::filter_axis(method, k, axis) };
                 let wiring = stage_wiring(previous, between, &[]);
-                passes.push(make(
-                    Some("filter_x"),
-                    key::filter_axis(method, k, "x"),
-                    wiring,
-                    Dispatch::Texels(between.2),
-                )?);
+                passes.push(make(Some("filter_x"), axis_key("x"), wiring, Dispatch::Texels(between.2))?);
                 let wiring = stage_wiring(between, filtered, &[]);
-                passes.push(make(
-                    Some("filter_y"),
-                    key::filter_axis(method, k, "y"),
-                    wiring,
-                    Dispatch::Texels(filtered.2),
-                )?);
+                passes.push(make(Some("filter_y"), axis_key("y"), wiring, Dispatch::Texels(filtered.2))?);
                 previous = filtered;
             } else if filter {
                 allocate(filtered);
                 let wiring = stage_wiring(previous, filtered, &[]);
-                let key = key::filter(method, config.filter_kernel);
+                let key =
+                    if generic { key::filter_generic(method, "") } else { key::filter(method, config.filter_kernel) };
                 passes.push(make(Some("filter"), key, wiring, Dispatch::Texels(filtered.2))?);
                 previous = filtered;
             }
             if upsample {
                 allocate(output);
                 let wiring = stage_wiring(previous, output, &[("full_depth_tex", Depth), ("full_normal_tex", Normals)]);
-                let key = key::upsample(method, config.upsample_kernel, scale);
+                let key = if generic {
+                    key::upsample_generic(method)
+                } else {
+                    key::upsample(method, config.upsample_kernel, scale)
+                };
                 passes.push(make(Some("upsample"), key, wiring, Dispatch::Texels(Extent::Full))?);
             }
         }
@@ -461,6 +464,20 @@ impl Pipeline {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        let generic = match config.samples {
+            Samples::Uniform(n) if generic => {
+                let values = GenericUniforms::new(&config, n);
+                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("ssgi generic uniforms"),
+                    size: std::mem::size_of::<GenericUniforms>() as u64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                queue.write_buffer(&buffer, 0, bytemuck::bytes_of(&values));
+                Some(buffer)
+            }
+            _ => None,
+        };
         // Nearest, clamped: textureSampleLevel through it is exact and faster
         // than textureLoad on llvmpipe, and off-frame reads clamp to the edge.
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -486,6 +503,7 @@ impl Pipeline {
             tiles: (0, 0),
             list_stride: 0,
             frame,
+            generic,
             sampler,
             passes,
             target_specs: specs,
@@ -501,7 +519,7 @@ impl Pipeline {
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), Error> {
         check_size(&self.device, width, height)?;
         let layout = Layout::new(&self.config, width, height, &self.device.limits());
-        let needed = layout.bytes(&self.config, &self.target_specs) + self.frame.size();
+        let needed = layout.bytes(&self.config, &self.target_specs) + self.uniform_bytes();
         crate::memory::check(&self.device, "the GI pipeline", layout.full, needed, self.config.memory_budget, 0)?;
         let (textures, buffers) =
             crate::memory::allocate(&self.device, "the GI pipeline", layout.full, needed, || self.allocate(&layout))?;
@@ -674,7 +692,11 @@ impl Pipeline {
             .map(|t| crate::memory::texture_bytes(t.texture.format(), t.texture.width(), t.texture.height()))
             .sum();
         let buffers: u64 = self.buffers.adaptive.iter().map(|(_, b)| b.size()).sum();
-        textures + buffers + self.buffers.all_tiles.size() + self.frame.size()
+        textures + buffers + self.buffers.all_tiles.size() + self.uniform_bytes()
+    }
+
+    fn uniform_bytes(&self) -> u64 {
+        self.frame.size() + self.generic.as_ref().map_or(0, |b| b.size())
     }
 
     /// The uniforms every pass reads for a frame seen by `camera`.
@@ -762,6 +784,7 @@ impl Pipeline {
             let slot = pass.wiring.iter().find(|(n, _)| *n == name)?.1;
             Some(match slot {
                 Slot::Frame => Resource::Buffer(&self.frame),
+                Slot::Generic => Resource::Buffer(self.generic.as_ref()?),
                 Slot::Sampler => Resource::Sampler(&self.sampler),
                 Slot::AllTiles => Resource::Buffer(&self.buffers.all_tiles),
                 Slot::LevelTiles(_) if warm_level => Resource::Buffer(&self.buffers.all_tiles),

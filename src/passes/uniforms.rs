@@ -93,3 +93,31 @@ impl AdaptiveUniforms {
         }
     }
 }
+
+/// Most samples a generic variant's uniform holds (shader_templates/generic.wgsl).
+pub const GENERIC_MAX_SAMPLES: usize = 50;
+
+/// CPU side of `GenericUniforms` in shader_templates/generic.wgsl: the
+/// parameters a generic variant reads at run time.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GenericUniforms {
+    /// Samples per pixel, filter kernel, upsampling kernel, scale.
+    pub counts: [u32; 4],
+    /// The Halton set the specialised variant of the same count bakes in.
+    pub samples: [[f32; 4]; GENERIC_MAX_SAMPLES],
+}
+
+impl GenericUniforms {
+    /// For a configuration with uniform sampling of `samples` per pixel.
+    pub fn new(config: &Config, samples: u32) -> Self {
+        let mut u = GenericUniforms {
+            counts: [samples, config.filter_kernel, config.upsample_kernel, config.scale],
+            samples: [[0.0; 4]; GENERIC_MAX_SAMPLES],
+        };
+        for (slot, s) in u.samples.iter_mut().zip(crate::halton::hemisphere_samples(samples)) {
+            *slot = [s.dir[0], s.dir[1], s.dir[2], s.radius];
+        }
+        u
+    }
+}
