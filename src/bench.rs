@@ -8,9 +8,22 @@ use crate::ground_truth::{self, GroundTruth, Setup, Tracer};
 use crate::metrics::{self, Errors};
 use crate::scenes::Scene;
 use crate::timing::time_passes;
-use crate::{Adaptive, Config, Error, Gpu, Method, SampleSet, Samples, DEFAULT_VARIANTS};
+use crate::{Adaptive, Config, Error, Gpu, Method, SampleSet, Samples, Shader, DEFAULT_VARIANTS};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
+
+/// Which configurations a run sweeps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sweep {
+    /// Samples × scale, filter and upsampling kernels, adaptive budgets, and
+    /// the generic shader at the paper's settings.
+    All,
+    /// Only the filter comparison: 2D against separable at every kernel.
+    Filters,
+    /// Only the shader comparison: specialised against generic at every
+    /// sample count, filter kernel and scale, side by side.
+    Shaders,
+}
 
 /// What to sweep.
 #[derive(Clone, Debug)]
@@ -25,8 +38,8 @@ pub struct Options {
     pub warmup: usize,
     pub frames: usize,
     pub quick: bool,
-    /// Only the filter comparison: 2D against separable at every kernel.
-    pub filters: bool,
+    /// Which configurations.
+    pub sweep: Sweep,
     /// Where ground truths are cached.
     pub cache: PathBuf,
 }
@@ -43,7 +56,7 @@ impl Options {
             warmup: 3,
             frames: 20,
             quick: false,
-            filters: false,
+            sweep: Sweep::All,
             cache,
         }
     }
@@ -59,7 +72,7 @@ impl Options {
             warmup: 1,
             frames: 5,
             quick: true,
-            filters: false,
+            sweep: Sweep::All,
             cache,
         }
     }
@@ -84,7 +97,8 @@ pub struct Record {
     #[serde(default = "two_d")]
     pub filter_mode: String,
     pub upsample: u32,
-    /// "specialised" (generated variants).
+    /// "specialised" (one variant per configuration) or "generic" (samples,
+    /// kernels and scale in a uniform).
     pub shader: String,
     /// Total of the GI passes, median ms per pass summed.
     pub ms: f64,
@@ -142,6 +156,7 @@ struct Case {
     filter: u32,
     upsample: u32,
     separable: bool,
+    shader: Shader,
 }
 
 fn adaptive(counts: &[u32], budget: f32) -> Samples {
@@ -152,7 +167,15 @@ fn adaptive(counts: &[u32], budget: f32) -> Samples {
 
 /// The paper's settings: 10 samples, 7×7 filter, 3×3 upsampling (at half resolution).
 fn paper(method: Method) -> Case {
-    Case { method, samples: Samples::Uniform(10), scale: 2, filter: 7, upsample: 3, separable: true }
+    Case {
+        method,
+        samples: Samples::Uniform(10),
+        scale: 2,
+        filter: 7,
+        upsample: 3,
+        separable: true,
+        shader: Shader::Specialised,
+    }
 }
 
 /// The paper's SSDOv: 20 to 50 samples per tile.
@@ -161,7 +184,26 @@ fn paper_adaptive() -> Case {
 }
 
 fn converged(method: Method) -> Case {
-    Case { method, samples: Samples::Uniform(50), scale: 1, filter: 1, upsample: 3, separable: false }
+    Case { samples: Samples::Uniform(50), scale: 1, filter: 1, separable: false, ..paper(method) }
+}
+
+/// The shader comparison: each configuration specialised, then generic,
+/// over every sample count, every filter kernel and every scale (one at a
+/// time from the paper's settings).
+fn shader_cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    for method in [Method::Ssao, Method::Ssdo] {
+        out.push(converged(method));
+        let base = paper(method);
+        let mut varied: Vec<Case> = [10, 20, 30, 40, 50].map(|n| Case { samples: Samples::Uniform(n), ..base }).into();
+        varied.extend([1, 3, 5, 9].map(|filter| Case { filter, ..base }));
+        varied.extend([1, 4].map(|scale| Case { scale, ..base }));
+        for case in varied {
+            out.push(case);
+            out.push(Case { shader: Shader::Generic, ..case });
+        }
+    }
+    out
 }
 
 /// The filter comparison: each kernel in 2D, then separable.
@@ -183,9 +225,11 @@ fn cases(quick: bool) -> Vec<Case> {
     for method in [Method::Ssao, Method::Ssdo] {
         out.push(converged(method));
         let base = paper(method);
+        let generic50 = Case { samples: Samples::Uniform(50), shader: Shader::Generic, ..base };
         if quick {
             out.push(base);
             out.push(Case { samples: Samples::Uniform(50), ..base });
+            out.push(generic50);
             out.push(Case { scale: 1, ..base });
             out.push(Case { samples: adaptive(&[10, 20, 30, 40, 50], 30.0), ..base });
             continue;
@@ -199,6 +243,8 @@ fn cases(quick: bool) -> Vec<Case> {
             out.push(Case { filter, ..base });
         }
         out.push(Case { upsample: 5, ..base });
+        out.push(Case { shader: Shader::Generic, ..base });
+        out.push(generic50);
         for budget in [20.0, 30.0, 40.0] {
             out.push(Case { samples: adaptive(&[10, 20, 30, 40, 50], budget), ..base });
         }
@@ -293,7 +339,11 @@ fn ground_truth(setup: &Setup, cache: &Path) -> Result<(GroundTruth, TruthInfo),
 pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
     let mut records = Vec::new();
     let mut truths = Vec::new();
-    let all = if options.filters { filter_cases() } else { cases(options.quick) };
+    let all = match options.sweep {
+        Sweep::All => cases(options.quick),
+        Sweep::Filters => filter_cases(),
+        Sweep::Shaders => shader_cases(),
+    };
     for name in &options.scenes {
         let scene = Scene::load(name)?;
         let (w, h) = (options.width, options.height);
@@ -354,6 +404,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 filter_kernel: case.filter,
                 upsample_kernel: case.upsample,
                 filter_2d: !case.separable,
+                shader: case.shader,
                 ..Config::default()
             };
             let frame = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), config, true, w, h)?;
@@ -367,7 +418,9 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             let reference = if case.method == Method::Ssao { &gt.ao } else { &gt_ssdo };
             let errors: Errors = metrics::compare(&values, reference, w, h);
             let twin = |c: &Case| (c.method, format!("{:?}", c.samples), c.scale, c.filter, c.upsample);
-            let rmse_vs_2d = if case.separable {
+            let rmse_vs_2d = if case.shader == Shader::Generic {
+                None
+            } else if case.separable {
                 two_d_values
                     .iter()
                     .find(|(k, _)| *k == twin(case))
@@ -411,7 +464,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                     (_, false) => "2d".into(),
                 },
                 upsample: case.upsample,
-                shader: "specialised".into(),
+                shader: case.shader.name().into(),
                 ms: times.total_ms(&["gbuffer"]),
                 gbuffer_ms: passes.iter().find(|(n, _)| n == "gbuffer").map(|p| p.1).unwrap_or(0.0),
                 passes,
@@ -424,7 +477,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 gpu_bytes: p.allocated_bytes(),
             };
             eprintln!(
-                "[{}/{}] {name} {} samples {} scale {} filter {} ({}) upsample {}: {:.1} ms, rmse {:.4}",
+                "[{}/{}] {name} {} samples {} scale {} filter {} ({}) upsample {} {}: {:.1} ms, rmse {:.4}",
                 k + 1,
                 all.len(),
                 record.method,
@@ -433,6 +486,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 record.filter,
                 record.filter_mode,
                 record.upsample,
+                record.shader,
                 record.ms,
                 record.rmse
             );
@@ -486,6 +540,7 @@ fn find<'a>(results: &'a Results, scene: &str, case: Case) -> Option<&'a Record>
             && r.scale == case.scale
             && r.filter == case.filter
             && r.upsample == case.upsample
+            && r.shader == case.shader.name()
             && (r.filter_mode == "separable") == (case.separable && case.filter > 1)
             && match case.samples {
                 Samples::Uniform(n) => r.samples == serde_json::json!(n),
@@ -608,7 +663,7 @@ pub fn markdown(results: &Results, command: &str) -> String {
         }
         md.push('\n');
     }
-    md.push_str("Not measured in this run: the generic-shader comparison and the fetch-bound microbenchmark (see the README).\n\n");
+    md.push_str(&shader_comparison(results));
 
     md.push_str("## All configurations\n\n| scene | method | samples | mean spp | scale | filter | upsample | GI ms | RMSE | bias | p99 | SSIM | RMSE vs converged | GPU MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in &results.records {
@@ -634,6 +689,124 @@ pub fn markdown(results: &Results, command: &str) -> String {
             r.gpu_bytes as f64 / 1e6
         ));
     }
+    md
+}
+
+/// Median ms of the passes of `r` whose names start with `prefix`, summed.
+fn pass_ms(r: &Record, prefix: &str) -> f64 {
+    r.passes.iter().filter(|(n, _)| n.starts_with(prefix)).map(|(_, t)| t).sum()
+}
+
+/// Each generic record beside its specialised twin, then the ratios per
+/// sample count, kernel and scale (medians over scenes and methods).
+fn shader_comparison(results: &Results) -> String {
+    let pairs: Vec<(&Record, &Record)> = results
+        .records
+        .iter()
+        .filter(|g| g.shader == "generic")
+        .filter_map(|g| {
+            let twin = results.records.iter().find(|s| {
+                s.shader == "specialised"
+                    && (&s.scene, &s.method, &s.samples, s.scale, s.filter, s.upsample, &s.filter_mode)
+                        == (&g.scene, &g.method, &g.samples, g.scale, g.filter, g.upsample, &g.filter_mode)
+            })?;
+            Some((twin, g))
+        })
+        .collect();
+    if pairs.is_empty() {
+        return String::new();
+    }
+    let ratio = |s: f64, g: f64| if s > 0.0 { g / s } else { f64::NAN };
+    let mut md = String::from(
+        "## Specialised against generic\n\nThe same passes as one generic shader per pass (sample count, Halton set, kernels and scale in a uniform), timed in the same run, each right after its specialised twin. Ratio = generic ms / specialised ms (how many times faster the specialised variant is), for the whole GI and for the pass the parameter lives in.\n\n| scene | method | samples | filter | scale | specialised GI ms | generic GI ms | GI ratio | occlusion pass ratio | filter ratio | upsample ratio | RMSE specialised / generic |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (s, g) in &pairs {
+        let pass = |prefix: &str| {
+            let (a, b) = (pass_ms(s, prefix), pass_ms(g, prefix));
+            if a > 0.0 {
+                format!("{:.2}", ratio(a, b))
+            } else {
+                "–".into()
+            }
+        };
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | 1/{} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {:.4} / {:.4} |\n",
+            s.scene,
+            s.method,
+            s.samples,
+            s.filter,
+            s.scale,
+            s.ms,
+            g.ms,
+            ratio(s.ms, g.ms),
+            pass(&s.method),
+            pass("filter"),
+            pass("upsample"),
+            s.rmse,
+            g.rmse
+        ));
+    }
+    // Medians over scenes and methods of each parameter's own pass.
+    let median = |mut v: Vec<f64>| {
+        v.retain(|x| x.is_finite());
+        v.sort_by(f64::total_cmp);
+        if v.is_empty() {
+            f64::NAN
+        } else {
+            v[v.len() / 2]
+        }
+    };
+    let paper_rest = |r: &Record| r.filter == 7 && r.scale == 2;
+    md.push_str("\nMedians over scenes and methods (the paper's settings but the one parameter):\n\n| parameter | value | GI ratio | its pass's ratio |\n|---|---|---|---|\n");
+    for n in [10u64, 20, 30, 40, 50] {
+        let sel: Vec<_> = pairs.iter().filter(|(s, _)| s.samples == serde_json::json!(n) && paper_rest(s)).collect();
+        if !sel.is_empty() {
+            md.push_str(&format!(
+                "| samples | {n} | {:.2} | {:.2} (occlusion) |\n",
+                median(sel.iter().map(|(s, g)| ratio(s.ms, g.ms)).collect()),
+                median(sel.iter().map(|(s, g)| ratio(pass_ms(s, &s.method), pass_ms(g, &g.method))).collect())
+            ));
+        }
+    }
+    for k in [1u32, 3, 5, 7, 9] {
+        let sel: Vec<_> =
+            pairs.iter().filter(|(s, _)| s.filter == k && s.scale == 2 && s.samples == serde_json::json!(10)).collect();
+        if !sel.is_empty() {
+            let filter = if k > 1 {
+                format!(
+                    "{:.2} (filter)",
+                    median(sel.iter().map(|(s, g)| ratio(pass_ms(s, "filter"), pass_ms(g, "filter"))).collect())
+                )
+            } else {
+                "– (no filter)".into()
+            };
+            md.push_str(&format!(
+                "| filter kernel | {k} | {:.2} | {filter} |\n",
+                median(sel.iter().map(|(s, g)| ratio(s.ms, g.ms)).collect())
+            ));
+        }
+    }
+    for scale in [1u32, 2, 4] {
+        let sel: Vec<_> = pairs
+            .iter()
+            .filter(|(s, _)| s.scale == scale && s.filter == 7 && s.samples == serde_json::json!(10))
+            .collect();
+        if !sel.is_empty() {
+            let up = if scale > 1 {
+                format!(
+                    "{:.2} (upsample)",
+                    median(sel.iter().map(|(s, g)| ratio(pass_ms(s, "upsample"), pass_ms(g, "upsample"))).collect())
+                )
+            } else {
+                "– (no upsampling)".into()
+            };
+            md.push_str(&format!(
+                "| scale | 1/{scale} | {:.2} | {up} |\n",
+                median(sel.iter().map(|(s, g)| ratio(s.ms, g.ms)).collect())
+            ));
+        }
+    }
+    md.push('\n');
     md
 }
 
@@ -728,8 +901,13 @@ where
 }
 
 /// The most accurate record of `scene` whose GI time fits `budget_ms`.
+/// Generic records are left out: they are measured only for comparison.
 pub fn tune<'a>(results: &'a Results, scene: &str, budget_ms: f64) -> Option<&'a Record> {
-    results.records.iter().filter(|r| r.scene == scene && r.ms <= budget_ms).min_by(|a, b| a.rmse.total_cmp(&b.rmse))
+    results
+        .records
+        .iter()
+        .filter(|r| r.scene == scene && r.ms <= budget_ms && r.shader == "specialised")
+        .min_by(|a, b| a.rmse.total_cmp(&b.rmse))
 }
 
 /// The `ssgi::variants!` grid that generates exactly the variants of `record`.
@@ -774,6 +952,8 @@ pub fn config_for(record: &Record) -> Result<Config, Error> {
         scale: record.scale,
         filter_kernel: record.filter,
         upsample_kernel: record.upsample,
+        filter_2d: record.filter_mode == "2d",
+        shader: if record.shader == "generic" { Shader::Generic } else { Shader::Specialised },
         ..Config::default()
     })
 }

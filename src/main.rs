@@ -35,8 +35,12 @@ struct BenchArgs {
     #[arg(long)]
     quick: bool,
     /// Only the filter comparison: every kernel as two separable passes and as one 2D pass.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "shaders")]
     filters: bool,
+    /// Only the shader comparison: specialised against generic at every
+    /// sample count, filter kernel and scale.
+    #[arg(long)]
+    shaders: bool,
     #[arg(long, default_value = "bench/out")]
     out: PathBuf,
     /// Scenes to sweep (default: all four; --quick: cornell, boxes).
@@ -201,7 +205,11 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     } else {
         ssgi::bench::Options::full(args.cache.clone())
     };
-    options.filters = args.filters;
+    options.sweep = match (args.filters, args.shaders) {
+        (true, _) => ssgi::bench::Sweep::Filters,
+        (_, true) => ssgi::bench::Sweep::Shaders,
+        _ => ssgi::bench::Sweep::All,
+    };
     if let Some(s) = &args.scenes {
         options.scenes = s.clone();
     }

@@ -34,14 +34,14 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
             .unwrap_or_else(|e| panic!("results.json: {e}"));
     let records = json["records"].as_array().unwrap_or_else(|| panic!("no records"));
     let scenes = ["cornell", "boxes"];
-    assert_eq!(records.len(), 2 * 11, "11 configurations per scene");
+    assert_eq!(records.len(), 2 * 13, "13 configurations per scene");
     for r in records {
         assert!(scenes.contains(&field(r, "scene").as_str().unwrap_or("")), "{r}");
         assert!(["ssao", "ssdo"].contains(&field(r, "method").as_str().unwrap_or("")), "{r}");
         let samples = field(r, "samples");
         assert!(samples.as_u64().is_some_and(|n| [10, 50].contains(&n)) || samples == "adaptive", "{r}");
         assert_eq!(field(r, "budget").is_null(), samples != "adaptive", "{r}");
-        assert_eq!(field(r, "shader"), "specialised");
+        assert!(["specialised", "generic"].contains(&field(r, "shader").as_str().unwrap_or("")), "{r}");
         for key in ["scale", "filter", "upsample"] {
             assert!(field(r, key).as_u64().is_some_and(|v| (1..=9).contains(&v)), "{key}: {r}");
         }
@@ -62,6 +62,18 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
             records.iter().find(|r| r["scene"] == scene && r["samples"] == 50 && r["scale"] == 1 && r["filter"] == 1);
         assert!(converged.is_some_and(|r| r["rmse_vs_converged"] == 0.0), "{scene}: converged record");
     }
+    // Each generic record has a specialised twin that computes the same thing.
+    let same = |a: &serde_json::Value, b: &serde_json::Value| {
+        ["scene", "method", "samples", "scale", "filter", "upsample", "filter_mode"].iter().all(|k| a[k] == b[k])
+    };
+    let generic: Vec<_> = records.iter().filter(|r| r["shader"] == "generic").collect();
+    assert_eq!(generic.len(), 2 * 2, "one generic record per scene and method");
+    for g in generic {
+        let twin = records.iter().find(|s| s["shader"] == "specialised" && same(s, g));
+        let twin = twin.unwrap_or_else(|| panic!("no specialised twin of {g}"));
+        let (a, b) = (twin["rmse"].as_f64().unwrap_or(-1.0), g["rmse"].as_f64().unwrap_or(1.0));
+        assert!((a - b).abs() < 1e-4, "generic RMSE {b} against specialised {a}: {g}");
+    }
     for t in json["ground_truth"].as_array().unwrap_or_else(|| panic!("no ground truth")) {
         let noise = t["ao_noise"].as_f64().unwrap_or(-1.0);
         assert!(noise > 0.0 && noise < 0.2, "ground-truth noise: {t}");
@@ -69,6 +81,7 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
     }
     let md = std::fs::read_to_string(out.join("results.md")).unwrap_or_else(|e| panic!("{e}"));
     assert!(md.contains("## Table 1") && md.contains("| cornell |") && md.contains("## All configurations"), "{md}");
+    assert!(md.contains("## Specialised against generic") && md.contains("| samples | 50 |"), "{md}");
     for scene in scenes {
         for ext in ["png", "svg"] {
             let chart = out.join(format!("pareto-{scene}.{ext}"));
