@@ -49,4 +49,5 @@ pub static DEFAULT_VARIANTS: Registry = variants! {
     gbuffer: true,
     filter_2d: true,
     generic: true,
+    fetch_rate: true,
 };

@@ -26,6 +26,8 @@ pub enum PassKind {
     Upsample,
     /// Final lighting.
     Composite,
+    /// The texture fetch rate microbenchmark (bench only).
+    FetchRate,
 }
 
 impl PassKind {
@@ -42,6 +44,7 @@ impl PassKind {
             PassKind::Filter => "filter",
             PassKind::Upsample => "upsample",
             PassKind::Composite => "composite",
+            PassKind::FetchRate => "fetch_rate",
         }
     }
 }

@@ -78,6 +78,16 @@ pub fn upsample_generic(method: &str) -> String {
 /// The generic downsampling (scale in a uniform).
 pub const DOWNSAMPLE_GENERIC: &str = "downsample_generic";
 
+/// Fetches per invocation of the fetch rate microbenchmark.
+pub const FETCH_RATE_FETCHES: u32 = 32;
+
+/// The fetch rate microbenchmark: `fetch_rate_coherent`,
+/// `fetch_rate_scattered`, and their `_alu` twins without the fetch.
+pub fn fetch_rate(scattered: bool, fetch: bool) -> String {
+    let pattern = if scattered { "scattered" } else { "coherent" };
+    format!("fetch_rate_{pattern}{}", if fetch { "" } else { "_alu" })
+}
+
 /// The budget's table from importance bins to sample-count levels.
 pub const CLASSIFY_LEVELS: &str = "classify_levels";
 /// Tile classification into one list per sample count.

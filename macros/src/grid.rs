@@ -22,6 +22,8 @@ pub struct Grid {
     /// Also generate the generic variants (sample count, kernels and scale
     /// read from a uniform at run time), for comparison with the specialised ones.
     pub generic: bool,
+    /// Also generate the texture fetch rate microbenchmark (for `ssgi bench`).
+    pub fetch_rate: bool,
     /// Directory (relative to the invoking source file) whose templates replace
     /// the bundled ones of the same name.
     pub template_dir: Option<(String, Span)>,
@@ -110,6 +112,7 @@ impl Parse for Grid {
             gbuffer: false,
             filter_2d: false,
             generic: false,
+            fetch_rate: false,
             template_dir: None,
         };
         let mut seen: Vec<String> = Vec::new();
@@ -156,6 +159,7 @@ impl Parse for Grid {
                 "gbuffer" => grid.gbuffer = flag(&key, value)?,
                 "filter_2d" => grid.filter_2d = flag(&key, value)?,
                 "generic" => grid.generic = flag(&key, value)?,
+                "fetch_rate" => grid.fetch_rate = flag(&key, value)?,
                 "template_dir" => match value {
                     Value::Str(s) => grid.template_dir = Some((s.value(), s.span())),
                     _ => return Err(syn::Error::new(key.span(), "`template_dir` takes a string")),
@@ -164,7 +168,7 @@ impl Parse for Grid {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic or template_dir"
+                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate or template_dir"
                         ),
                     ))
                 }

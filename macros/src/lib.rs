@@ -42,6 +42,7 @@ const BUNDLED: &[(&str, &str)] = bundled!(
     "classify.wgsl",
     "gbuffer.wgsl",
     "generic.wgsl",
+    "fetch_rate.wgsl",
 );
 
 /// Bundled templates, with those of `template_dir` taking precedence.

@@ -116,6 +116,17 @@ pub fn specs(grid: &Grid) -> Vec<Spec> {
     if grid.generic {
         out.extend(generic_specs(grid));
     }
+    if grid.fetch_rate {
+        for scattered in [false, true] {
+            for fetch in [true, false] {
+                let mut s = spec(key::fetch_rate(scattered, fetch), "FetchRate", "fetch_rate.wgsl");
+                s.params.insert("FETCHES", format!("{}u", key::FETCH_RATE_FETCHES));
+                s.params.insert("SCATTERED", scattered.to_string());
+                s.params.insert("FETCH", fetch.to_string());
+                out.push(s);
+            }
+        }
+    }
     // Composite for each method, and without GI ("none") for comparison.
     for flag in std::iter::once("none").chain(grid.methods.iter().map(|m| method_flag(m))) {
         let mut s = spec(key::composite(flag), "Composite", "composite.wgsl");

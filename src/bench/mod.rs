@@ -3,6 +3,8 @@
 //! ray-traced ground truth, per scene; results as JSON, Markdown (with the
 //! paper's Table 1) and Pareto charts.
 
+pub mod fetch;
+
 use crate::frame::SceneFrame;
 use crate::ground_truth::{self, GroundTruth, Setup, Tracer};
 use crate::metrics::{self, Errors};
@@ -117,6 +119,9 @@ pub struct Record {
     #[serde(default)]
     pub rmse_vs_2d: Option<f32>,
     pub gpu_bytes: u64,
+    /// Each pass against the time its texture fetches take at the measured rate.
+    #[serde(default)]
+    pub fetch_bounds: Vec<fetch::PassBound>,
 }
 
 fn two_d() -> String {
@@ -141,6 +146,9 @@ pub struct Results {
     pub height: u32,
     pub frames: usize,
     pub ground_truth: Vec<TruthInfo>,
+    /// The adapter's texture fetch rates, measured in the same run.
+    #[serde(default)]
+    pub fetch_rates: Vec<fetch::FetchRate>,
     pub records: Vec<Record>,
 }
 
@@ -339,6 +347,11 @@ fn ground_truth(setup: &Setup, cache: &Path) -> Result<(GroundTruth, TruthInfo),
 pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
     let mut records = Vec::new();
     let mut truths = Vec::new();
+    let size = (options.width, options.height);
+    let fetch_rates = fetch::measure(gpu, &DEFAULT_VARIANTS, size, options.warmup, options.frames)?;
+    for r in &fetch_rates {
+        eprintln!("fetch rate {:?} {:?}: {:.0} M/s", r.pattern, r.texel, r.per_ms / 1e3);
+    }
     let all = match options.sweep {
         Sweep::All => cases(options.quick),
         Sweep::Filters => filter_cases(),
@@ -354,6 +367,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         let normals = gpu.read_texture(&probe.renderer.gbuffer.normals)?;
         let far = probe.camera.far_depth();
         let covered: Vec<bool> = depth.iter().map(|&d| d != far && d.is_finite()).collect();
+        let covered_fraction = covered.iter().filter(|&&c| c).count() as f64 / covered.len().max(1) as f64;
         let setup = Setup {
             scene: &scene,
             camera: probe.camera,
@@ -448,6 +462,8 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             };
             let passes: Vec<(String, f64)> =
                 times.passes.iter().cloned().zip(times.median_ms.iter().copied()).collect();
+            let fetch_bounds =
+                fetch::bounds(&config, p.size(), p.compute_size(), covered_fraction, &passes, &fetch_rates);
             let record = Record {
                 scene: name.clone(),
                 faces: scene.object_faces,
@@ -475,6 +491,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 rmse_vs_converged: vs_converged,
                 rmse_vs_2d,
                 gpu_bytes: p.allocated_bytes(),
+                fetch_bounds,
             };
             eprintln!(
                 "[{}/{}] {name} {} samples {} scale {} filter {} ({}) upsample {} {}: {:.1} ms, rmse {:.4}",
@@ -499,6 +516,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         height: options.height,
         frames: options.frames,
         ground_truth: truths,
+        fetch_rates,
         records,
     })
 }
@@ -625,6 +643,16 @@ pub fn markdown(results: &Results, command: &str) -> String {
                     )),
                 }
             }
+            let fifty = Case { samples: Samples::Uniform(50), ..paper(method) };
+            if let (Some(sp), Some(g)) =
+                (find(results, s, fifty), find(results, s, Case { shader: Shader::Generic, ..fifty }))
+            {
+                md.push_str(&format!(
+                    "- {m}: specialised is {:.2}× faster than generic at 50 samples over the whole GI, {:.2}× in the occlusion pass (target ≥ 2)\n",
+                    g.ms / sp.ms,
+                    pass_ms(g, m) / pass_ms(sp, m)
+                ));
+            }
             if let Some(c) = find(results, s, converged(method)) {
                 md.push_str(&format!(
                     "- {m}: the method's own error (50 samples, full resolution, unfiltered, against the ground truth): RMSE {:.4}, bias {:+.4}\n",
@@ -664,6 +692,7 @@ pub fn markdown(results: &Results, command: &str) -> String {
         md.push('\n');
     }
     md.push_str(&shader_comparison(results));
+    md.push_str(&fetch_limit(results));
 
     md.push_str("## All configurations\n\n| scene | method | samples | mean spp | scale | filter | upsample | GI ms | RMSE | bias | p99 | SSIM | RMSE vs converged | GPU MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in &results.records {
@@ -689,6 +718,57 @@ pub fn markdown(results: &Results, command: &str) -> String {
             r.gpu_bytes as f64 / 1e6
         ));
     }
+    md
+}
+
+/// The fetch rates, then each pass of the paper's configurations against its fetch bound.
+fn fetch_limit(results: &Results) -> String {
+    if results.fetch_rates.is_empty() {
+        return String::new();
+    }
+    let mut md = format!(
+        "## The limit: texture fetch rate\n\nMicrobenchmark (shader_templates/fetch_rate.wgsl): {} point-sampled `textureSampleLevel` fetches per invocation over a {}×{} texture, minus the same kernel without the fetches; median of {} runs.\n\n| pattern | texel | fetches/s | ms with fetches | ms without |\n|---|---|---|---|---|\n",
+        crate::variant_key::FETCH_RATE_FETCHES,
+        results.width,
+        results.height,
+        results.frames
+    );
+    for r in &results.fetch_rates {
+        md.push_str(&format!(
+            "| {:?} | {:?} | {:.0} M | {:.2} | {:.2} |\n",
+            r.pattern,
+            r.texel,
+            r.per_ms / 1e3,
+            r.fetch_ms,
+            r.alu_ms
+        ));
+    }
+    md.push_str("\nEach pass at the paper's settings against the time its fetches alone take at those rates (a lower bound: conditional reads are not counted). Target: ms / bound ≤ 2.\n\n| scene | method | pass | ms | M fetches | bound ms | ms / bound |\n|---|---|---|---|---|---|---|\n");
+    let mut within = (0, 0);
+    for method in [Method::Ssao, Method::Ssdo] {
+        for r in results.records.iter().filter(|r| {
+            r.method == method.name()
+                && r.shader == "specialised"
+                && r.samples == serde_json::json!(10)
+                && r.scale == 2
+                && r.filter == 7
+                && r.upsample == 3
+                && r.filter_mode == "separable"
+        }) {
+            for b in &r.fetch_bounds {
+                let ratio = b.ms / b.bound_ms;
+                within.1 += 1;
+                if ratio <= 2.0 {
+                    within.0 += 1;
+                }
+                md.push_str(&format!(
+                    "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.1} |\n",
+                    r.scene, r.method, b.pass, b.ms, b.mfetches, b.bound_ms, ratio
+                ));
+            }
+        }
+    }
+    md.push_str(&format!("\n{} of {} passes are within 2× of their fetch bound.\n\n", within.0, within.1));
     md
 }
 
@@ -813,7 +893,7 @@ fn shader_comparison(results: &Results) -> String {
 /// A Pareto chart per scene (x = GI ms, log; y = RMSE), as PNG and SVG.
 pub fn charts(results: &Results, out: &Path) -> Result<Vec<PathBuf>, Error> {
     use plotters::prelude::*;
-    static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+    static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
     let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     let mut written = Vec::new();
     let scenes: std::collections::BTreeSet<String> = results.records.iter().map(|r| r.scene.clone()).collect();

@@ -1,0 +1,235 @@
+//! The limit: the adapter's texture fetch rate (a microbenchmark of
+//! shader_templates/fetch_rate.wgsl), and each pass's time against the time
+//! its fetches alone would take at that rate (its fetch bound).
+
+use crate::passes::{bind_group, compute_pipeline, Resource};
+use crate::timing::{median, time_submission};
+use crate::variant_key as key;
+use crate::{Config, Error, Gpu, Method, Registry};
+
+/// Where a pass's reads land.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Pattern {
+    /// A small neighbourhood of the pixel (filter, upsampling, composite).
+    Coherent,
+    /// Spread over tens of pixels (the occlusion samples).
+    Scattered,
+}
+
+/// The texel sizes the passes read: 32 bits (R32Float depth and SSAO signal,
+/// Rgba8Unorm albedo) and 64 bits (Rgba16Float normals, SSDO signals, light).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Texel {
+    Bits32,
+    Bits64,
+}
+
+/// One measured fetch rate.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct FetchRate {
+    pub pattern: Pattern,
+    pub texel: Texel,
+    /// Point-sampled fetches per millisecond (`textureSampleLevel`).
+    pub per_ms: f64,
+    /// Median ms of the kernel with its fetches, and of its twin without them.
+    pub fetch_ms: f64,
+    pub alu_ms: f64,
+}
+
+/// Measures the four rates on `width` × `height` textures: median of
+/// `frames` runs after `warmup`, the fetch and address-only kernels interleaved.
+pub fn measure(
+    gpu: &Gpu,
+    registry: &Registry,
+    (width, height): (u32, u32),
+    warmup: usize,
+    frames: usize,
+) -> Result<Vec<FetchRate>, Error> {
+    let device = &gpu.device;
+    let texture = |format, usage| {
+        device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("fetch rate"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        })
+    };
+    let sum = texture(wgpu::TextureFormat::R32Float, wgpu::TextureUsages::STORAGE_BINDING);
+    let sum_view = sum.create_view(&Default::default());
+    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("fetch rate"),
+        address_mode_u: wgpu::AddressMode::ClampToEdge,
+        address_mode_v: wgpu::AddressMode::ClampToEdge,
+        ..Default::default()
+    });
+    let texels = u64::from(width) * u64::from(height);
+    let mut rates = Vec::new();
+    for (texel, format, bytes) in
+        [(Texel::Bits32, wgpu::TextureFormat::R32Float, 4u32), (Texel::Bits64, wgpu::TextureFormat::Rgba16Float, 8)]
+    {
+        let source = texture(format, wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST);
+        // Any finite contents: a ramp of small values (0x3c00 is 1.0 in f16).
+        let data: Vec<u8> = (0..texels * u64::from(bytes))
+            .map(|i| if bytes == 4 { [0u8, 0, 0x80, 0x3f][(i % 4) as usize] } else { [0u8, 0x3c][(i % 2) as usize] })
+            .collect();
+        gpu.queue.write_texture(
+            source.as_image_copy(),
+            &data,
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(width * bytes), rows_per_image: None },
+            source.size(),
+        );
+        let source_view = source.create_view(&Default::default());
+        for pattern in [Pattern::Coherent, Pattern::Scattered] {
+            let scattered = pattern == Pattern::Scattered;
+            let kernels =
+                [key::fetch_rate(scattered, true), key::fetch_rate(scattered, false)].map(|k| -> Result<_, Error> {
+                    let variant = registry.get(&k)?;
+                    let (pipeline, layout) = compute_pipeline(device, variant);
+                    let group = bind_group(device, &layout, &[variant], |name| match name {
+                        "source" => Some(Resource::View(&source_view)),
+                        "point_sampler" => Some(Resource::Sampler(&sampler)),
+                        "sum_out" => Some(Resource::View(&sum_view)),
+                        _ => None,
+                    })?;
+                    Ok((pipeline, group, variant.workgroup_size))
+                });
+            let [fetch, alu] = kernels;
+            let (fetch, alu) = (fetch?, alu?);
+            let run = |(pipeline, group, size): &(wgpu::ComputePipeline, wgpu::BindGroup, [u32; 3])| {
+                time_submission(gpu, |encoder| {
+                    let mut pass = encoder.begin_compute_pass(&Default::default());
+                    pass.set_pipeline(pipeline);
+                    pass.set_bind_group(0, group, &[]);
+                    pass.dispatch_workgroups(width.div_ceil(size[0]), height.div_ceil(size[1]), 1);
+                    Ok(())
+                })
+            };
+            for _ in 0..warmup {
+                run(&fetch)?;
+                run(&alu)?;
+            }
+            let (mut with, mut without) = (Vec::new(), Vec::new());
+            for _ in 0..frames {
+                with.push(run(&fetch)?);
+                without.push(run(&alu)?);
+            }
+            let (fetch_ms, alu_ms) = (median(&mut with), median(&mut without));
+            let fetches = (texels * u64::from(key::FETCH_RATE_FETCHES)) as f64;
+            // A difference within the noise leaves the rate unknown (NaN), not infinite.
+            let per_ms = if fetch_ms > alu_ms { fetches / (fetch_ms - alu_ms) } else { f64::NAN };
+            rates.push(FetchRate { pattern, texel, per_ms, fetch_ms, alu_ms });
+        }
+    }
+    Ok(rates)
+}
+
+fn rate(rates: &[FetchRate], pattern: Pattern, texel: Texel) -> f64 {
+    rates.iter().find(|r| r.pattern == pattern && r.texel == texel).map_or(f64::NAN, |r| r.per_ms)
+}
+
+/// Fetches per pixel of a pass, by access pattern and texel size.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Fetches {
+    coherent32: f64,
+    coherent64: f64,
+    scattered32: f64,
+}
+
+/// One pass's time against its fetch bound.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct PassBound {
+    pub pass: String,
+    pub ms: f64,
+    /// Fetches of the whole pass, in millions.
+    pub mfetches: f64,
+    /// The time those fetches take at the measured rates.
+    pub bound_ms: f64,
+}
+
+/// Each pass of a uniform-sampling configuration against its fetch bound,
+/// from the fetches its template performs per pixel. Covered pixels (a
+/// fraction `covered` of the frame) do the whole pass; background pixels
+/// stop after reading their depth. Conditional reads (SSDO's occluder normal
+/// and light, neighbours skipped as background) are not counted, so the
+/// bound is a lower one. Passes without a model (the adaptive path's) are
+/// left out.
+pub fn bounds(
+    config: &Config,
+    full: (u32, u32),
+    compute: (u32, u32),
+    covered: f64,
+    passes: &[(String, f64)],
+    rates: &[FetchRate],
+) -> Vec<PassBound> {
+    let ssdo = config.method == Method::Ssdo;
+    let pixels = |(w, h): (u32, u32)| f64::from(w) * f64::from(h);
+    // The method's signal: SSAO one r32float; SSDO visibility and bounce, rgba16float each.
+    let signal = |n: f64| {
+        if ssdo {
+            Fetches { coherent64: 2.0 * n, ..Default::default() }
+        } else {
+            Fetches { coherent32: n, ..Default::default() }
+        }
+    };
+    let add = |a: Fetches, b: Fetches| Fetches {
+        coherent32: a.coherent32 + b.coherent32,
+        coherent64: a.coherent64 + b.coherent64,
+        scattered32: a.scattered32 + b.scattered32,
+    };
+    let scale = |a: Fetches, k: f64| Fetches {
+        coherent32: a.coherent32 * k,
+        coherent64: a.coherent64 * k,
+        scattered32: a.scattered32 * k,
+    };
+    let depth = Fetches { coherent32: 1.0, ..Default::default() };
+    let normal = Fetches { coherent64: 1.0, ..Default::default() };
+    // Depth always; the rest on covered pixels.
+    let pass = |rest: Fetches| add(depth, scale(rest, covered));
+    let neighbour = add(add(depth, normal), signal(1.0));
+    let samples = match config.samples {
+        crate::Samples::Uniform(n) => f64::from(n),
+        crate::Samples::Adaptive(_) => f64::NAN,
+    };
+    let k = f64::from(config.filter_kernel);
+    let model = |name: &str| -> Option<(Fetches, (u32, u32))> {
+        Some(match name {
+            "downsample" => {
+                let s = f64::from(config.scale);
+                (add(scale(depth, s * s), normal), compute)
+            }
+            "ssao" | "ssdo" if samples.is_finite() => {
+                (pass(add(normal, Fetches { scattered32: samples, ..Default::default() })), compute)
+            }
+            "filter_x" | "filter_y" => (add(signal(1.0), pass(add(normal, scale(neighbour, k)))), compute),
+            "filter" => (add(signal(1.0), pass(add(normal, scale(neighbour, k * k)))), compute),
+            "upsample" => {
+                let u = f64::from(config.upsample_kernel);
+                (pass(add(normal, scale(neighbour, u * u))), full)
+            }
+            // Normal, albedo (rgba8: 32 bits), direct light, the method's outputs.
+            "composite" => (
+                pass(add(add(normal, Fetches { coherent32: 1.0, coherent64: 1.0, ..Default::default() }), signal(1.0))),
+                full,
+            ),
+            _ => return None,
+        })
+    };
+    passes
+        .iter()
+        .filter_map(|(name, ms)| {
+            let (f, extent) = model(name)?;
+            let n = pixels(extent);
+            let bound_ms = n
+                * (f.coherent32 / rate(rates, Pattern::Coherent, Texel::Bits32)
+                    + f.coherent64 / rate(rates, Pattern::Coherent, Texel::Bits64)
+                    + f.scattered32 / rate(rates, Pattern::Scattered, Texel::Bits32));
+            let mfetches = n * (f.coherent32 + f.coherent64 + f.scattered32) / 1e6;
+            Some(PassBound { pass: name.clone(), ms: *ms, mfetches, bound_ms })
+        })
+        .collect()
+}
