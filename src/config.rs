@@ -78,6 +78,17 @@ pub enum Shader {
     Generic,
 }
 
+impl std::str::FromStr for Shader {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "specialised" => Ok(Shader::Specialised),
+            "generic" => Ok(Shader::Generic),
+            _ => Err(format!("unknown shader `{s}`: expected specialised or generic")),
+        }
+    }
+}
+
 impl Shader {
     pub fn name(self) -> &'static str {
         match self {

@@ -55,6 +55,9 @@ struct BenchArgs {
     /// Where ground truths are cached, keyed by everything they depend on.
     #[arg(long, default_value = "bench/cache")]
     cache: PathBuf,
+    /// Run nothing: rewrite results.md and the charts in --out from its results.json.
+    #[arg(long)]
+    report: bool,
 }
 
 #[derive(Args)]
@@ -125,6 +128,11 @@ struct RenderArgs {
     /// Frame size, WIDTHxHEIGHT.
     #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
     size: (u32, u32),
+    /// `specialised` (the generated variant of each pass) or `generic` (one
+    /// variant per pass reading samples, kernels and scale from a uniform,
+    /// for comparison; uniform sampling only).
+    #[arg(long, default_value = "specialised", value_parser = str::parse::<ssgi::Shader>)]
+    shader: ssgi::Shader,
     /// Most MiB of GPU memory the GI pipeline may allocate (default: no
     /// budget; on a CPU adapter the host's available memory).
     #[arg(long)]
@@ -200,6 +208,13 @@ fn write_text(path: &Path, text: &str) -> Result<(), Error> {
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {
+    if args.report {
+        let path = args.out.join("results.json");
+        let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
+        let results: ssgi::bench::Results = serde_json::from_str(&text)
+            .map_err(|e| Error::Output { path: path.clone(), message: format!("not a bench results file: {e}") })?;
+        return write_report(&results, &args.out);
+    }
     let mut options = if args.quick {
         ssgi::bench::Options::quick(args.cache.clone())
     } else {
@@ -221,20 +236,28 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     }
     options.images = Some(args.out.clone());
     let gpu = Gpu::new()?;
-    let results = ssgi::bench::run(&gpu, &options)?;
+    let mut results = ssgi::bench::run(&gpu, &options)?;
+    let command: Vec<String> = std::env::args().skip(1).collect();
+    results.command = format!("ssgi {}", command.join(" "));
     std::fs::create_dir_all(&args.out).map_err(|source| Error::Io { path: args.out.clone(), source })?;
     let json = serde_json::to_string_pretty(&results)
         .map_err(|e| Error::Output { path: args.out.join("results.json"), message: e.to_string() })?;
     write_text(&args.out.join("results.json"), &json)?;
-    let command: Vec<String> = std::env::args().skip(1).collect();
-    write_text(&args.out.join("results.md"), &ssgi::bench::markdown(&results, &format!("ssgi {}", command.join(" "))))?;
-    let charts = ssgi::bench::charts(&results, &args.out)?;
+    println!("wrote {}", args.out.join("results.json").display());
+    write_report(&results, &args.out)
+}
+
+/// results.md and the Pareto charts of `results`, into `out`.
+fn write_report(results: &ssgi::bench::Results, out: &Path) -> Result<(), Error> {
+    write_text(&out.join("results.md"), &ssgi::bench::markdown(results))?;
+    let charts = ssgi::bench::charts(results, out)?;
+    let scenes: std::collections::BTreeSet<_> = results.records.iter().map(|r| &r.scene).collect();
     println!(
-        "{} configurations on {} scenes; wrote results.json, results.md and {} charts to {}",
+        "{} configurations on {} scenes; wrote results.md and {} charts to {}",
         results.records.len(),
-        options.scenes.len(),
+        scenes.len(),
         charts.len(),
-        args.out.display()
+        out.display()
     );
     Ok(())
 }
@@ -306,8 +329,7 @@ struct Summary<'a> {
     timings: Option<ssgi::timing::PassTimes>,
 }
 
-/// Exposure of the PNG previews (the EXR and the summary hold linear values).
-const EXPOSURE: f32 = 0.6;
+use output::PREVIEW_EXPOSURE as EXPOSURE;
 
 fn render(args: &RenderArgs) -> Result<(), Error> {
     let (width, height) = args.size;
@@ -333,6 +355,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         upsample_kernel: args.upsample,
         filter_2d: args.filter_2d,
         memory_budget: args.memory_budget_mib.map(|m| m << 20),
+        shader: args.shader,
         ..Config::default()
     };
     let gpu = Gpu::new()?;

@@ -85,3 +85,19 @@ pub fn ssim(x: &[f32], y: &[f32], width: u32, height: u32) -> f32 {
         (total / count as f64) as f32
     }
 }
+
+/// Mean FLIP (NVIDIA's perceptual difference; 0 identical, 1 the largest) of
+/// the linear RGB image `test` against `reference`, both `width` × `height`,
+/// seen as the PNG previews are (tonemapped at `exposure`, sRGB, 8 bits:
+/// the binding has LDR-FLIP only), at FLIP's default viewing distance.
+pub fn flip(reference: &[[f32; 3]], test: &[[f32; 3]], width: u32, height: u32, exposure: f32) -> f32 {
+    let ldr = |image: &[[f32; 3]]| {
+        let bytes: Vec<u8> = image
+            .iter()
+            .flat_map(|p| p.map(|c| (crate::output::tonemap(c, exposure) * 255.0 + 0.5).clamp(0.0, 255.0) as u8))
+            .collect();
+        nv_flip::FlipImageRgb8::with_data(width, height, &bytes)
+    };
+    let error = nv_flip::flip(ldr(reference), ldr(test), nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    nv_flip::FlipPool::from_image(&error).mean()
+}

@@ -71,6 +71,9 @@ pub fn srgb(v: f32) -> f32 {
 }
 
 /// Filmic tone mapping of linear radiance (Narkowicz's ACES fit), then sRGB.
+/// Exposure of the PNG previews (the EXR and the summaries hold linear values).
+pub const PREVIEW_EXPOSURE: f32 = 0.6;
+
 pub fn tonemap(v: f32, exposure: f32) -> f32 {
     let x = (v * exposure).max(0.0);
     srgb((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14))

@@ -18,19 +18,21 @@ fn every_default_variant_translates_to_all_five_formats() {
 #[test]
 fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     let count = |pass| DEFAULT_VARIANTS.variants.iter().filter(|v| v.pass == pass).count();
-    // 5 counts × tile sizes 8 and 16.
-    assert_eq!(count(PassKind::Ssao), 10);
-    assert_eq!(count(PassKind::Ssdo), 10);
-    // The separable x and y passes, and the 2D kernel (`filter_2d: true`).
-    assert_eq!(count(PassKind::Filter), 2 * 4 * 3);
-    assert_eq!(count(PassKind::Upsample), 2 * 2 * 2);
-    assert_eq!(count(PassKind::Downsample), 2);
-    // 3 raster + 2 downsample + 2 importance + 3 classify + 20 occlusion + 24 filter + 8 upsample + 3 composite.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 65);
+    // 5 counts × tile sizes 8 and 16, and one generic variant per tile size.
+    assert_eq!(count(PassKind::Ssao), 10 + 2);
+    assert_eq!(count(PassKind::Ssdo), 10 + 2);
+    // The separable x and y passes, and the 2D kernel (`filter_2d: true`); generic: one of each.
+    assert_eq!(count(PassKind::Filter), 2 * 4 * 3 + 2 * 3);
+    assert_eq!(count(PassKind::Upsample), 2 * 2 * 2 + 2);
+    assert_eq!(count(PassKind::Downsample), 2 + 1);
+    assert_eq!(count(PassKind::FetchRate), 4);
+    // 3 raster + 2 downsample + 2 importance + 3 classify + 20 occlusion + 24 filter + 8 upsample
+    // + 3 composite = 65 for the GI, 13 generic, 4 fetch rate kernels.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 65 + 13 + 4);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.keys().collect();
     keys.sort_unstable();
     keys.dedup();
-    assert_eq!(keys.len(), 65, "keys are unique");
+    assert_eq!(keys.len(), 82, "keys are unique");
 }
 
 #[test]
@@ -41,6 +43,17 @@ fn samples_are_baked_as_unrolled_literals() {
     assert_eq!(v.workgroup_size, [8, 8, 1]);
     let names: Vec<_> = v.bindings.iter().map(|b| b.name).collect();
     assert_eq!(names, ["frame", "depth_tex", "normal_tex", "point_sampler", "tile_list", "occlusion_out"]);
+}
+
+#[test]
+fn the_generic_variant_loops_over_the_sample_set_in_its_uniform() {
+    let v = DEFAULT_VARIANTS.get("ssao_generic").unwrap_or_else(|e| panic!("{e}"));
+    assert!(!v.wgsl.contains("let SAMPLE = vec4<f32>("), "no baked samples");
+    assert_eq!(v.wgsl.matches("let SAMPLE = generic.samples[sample_index];").count(), 1);
+    let names: Vec<_> = v.bindings.iter().map(|b| b.name).collect();
+    assert!(names.contains(&"generic"), "{names:?}");
+    let layout = std::mem::size_of::<ssgi::passes::GenericUniforms>();
+    assert_eq!(layout, 16 + 50 * 16, "GenericUniforms mirrors generic.wgsl");
 }
 
 #[test]

@@ -122,6 +122,10 @@ pub struct Record {
     /// Each pass against the time its texture fetches take at the measured rate.
     #[serde(default)]
     pub fetch_bounds: Vec<fetch::PassBound>,
+    /// Mean FLIP of the final image (the composite) against the composite
+    /// of the ground truth's ambient light, as the PNG previews show them.
+    #[serde(default)]
+    pub flip: Option<f32>,
 }
 
 fn two_d() -> String {
@@ -141,6 +145,9 @@ pub struct TruthInfo {
 
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Results {
+    /// The command line that made these results.
+    #[serde(default)]
+    pub command: String,
     pub device: String,
     pub width: u32,
     pub height: u32,
@@ -398,6 +405,27 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                     / luminance(ground_truth::environment_irradiance(&scene.environment, n)).max(1e-6)
             })
             .collect();
+        // The composite (composite.wgsl) with the ground truth's ambient light;
+        // None on the background, where both images show the environment.
+        let albedo = gpu.read_texture(&probe.renderer.gbuffer.albedo)?;
+        let direct = gpu.read_texture(&probe.renderer.gbuffer.direct)?;
+        let truth_lighting = |method: Method| -> Vec<Option<[f32; 3]>> {
+            (0..covered.len())
+                .map(|i| {
+                    if !covered[i] {
+                        return None;
+                    }
+                    let n = Vec3::new(normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]).normalize_or(Vec3::Y);
+                    let ambient = match method {
+                        Method::Ssdo => Vec3::from(gt.ambient[i]),
+                        _ => ground_truth::environment_irradiance(&scene.environment, n) * gt.ao[i],
+                    };
+                    let [a, d] = [&albedo, &direct].map(|t| Vec3::new(t[4 * i], t[4 * i + 1], t[4 * i + 2]));
+                    Some((d.max(Vec3::ZERO) + a * std::f32::consts::FRAC_1_PI * ambient).to_array())
+                })
+                .collect()
+        };
+        let truth_final = [Method::Ssao, Method::Ssdo].map(truth_lighting);
         drop(probe);
         if let Some(dir) = &options.images {
             std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
@@ -462,6 +490,16 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             };
             let passes: Vec<(String, f64)> =
                 times.passes.iter().cloned().zip(times.median_ms.iter().copied()).collect();
+            let flip = match p.lighting() {
+                Some(lighting) => {
+                    let test: Vec<[f32; 3]> =
+                        gpu.read_texture(lighting)?.chunks_exact(4).map(|c| [c[0], c[1], c[2]]).collect();
+                    let truth = &truth_final[usize::from(case.method == Method::Ssdo)];
+                    let reference: Vec<[f32; 3]> = truth.iter().zip(&test).map(|(t, x)| t.unwrap_or(*x)).collect();
+                    Some(metrics::flip(&reference, &test, w, h, crate::output::PREVIEW_EXPOSURE))
+                }
+                None => None,
+            };
             let fetch_bounds =
                 fetch::bounds(&config, p.size(), p.compute_size(), covered_fraction, &passes, &fetch_rates);
             let record = Record {
@@ -492,6 +530,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 rmse_vs_2d,
                 gpu_bytes: p.allocated_bytes(),
                 fetch_bounds,
+                flip,
             };
             eprintln!(
                 "[{}/{}] {name} {} samples {} scale {} filter {} ({}) upsample {} {}: {:.1} ms, rmse {:.4}",
@@ -511,6 +550,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         }
     }
     Ok(Results {
+        command: String::new(),
         device: gpu.describe(),
         width: options.width,
         height: options.height,
@@ -570,7 +610,8 @@ fn find<'a>(results: &'a Results, scene: &str, case: Case) -> Option<&'a Record>
 }
 
 /// The Markdown report: Table 1, the targets, and every record per scene.
-pub fn markdown(results: &Results, command: &str) -> String {
+pub fn markdown(results: &Results) -> String {
+    let command = if results.command.is_empty() { "(not recorded)" } else { results.command.as_str() };
     let mut md = String::new();
     let fps = |ms: f64| if ms > 0.0 { 1000.0 / ms } else { 0.0 };
     md.push_str(&format!(
@@ -623,7 +664,8 @@ pub fn markdown(results: &Results, command: &str) -> String {
                 ));
             }
             let uniform50 = find(results, s, Case { samples: Samples::Uniform(50), ..paper(method) });
-            if let Some(u) = uniform50 {
+            let swept_adaptive = results.records.iter().any(|r| r.scene == s && r.method == m && r.budget.is_some());
+            if let Some(u) = uniform50.filter(|_| swept_adaptive) {
                 let best = results
                     .records
                     .iter()
@@ -662,7 +704,7 @@ pub fn markdown(results: &Results, command: &str) -> String {
         }
         md.push('\n');
     }
-    if results.records.iter().any(|r| r.filter_mode == "separable") {
+    if results.records.iter().any(|r| r.filter_mode == "2d" && r.filter > 1) {
         md.push_str("## Separable against 2D filter\n\nFilter ms: the filter passes' medians (2D: one pass; separable: x + y). RMSE against the ground truth; the last column is the RMSE between the two filters' outputs.\n\n| scene | method | kernel | 2D filter ms | separable ms | 2D RMSE | separable RMSE | separable vs 2D |\n|---|---|---|---|---|---|---|---|\n");
         let filter_ms =
             |r: &Record| r.passes.iter().filter(|(n, _)| n.starts_with("filter")).map(|(_, t)| t).sum::<f64>();
@@ -694,14 +736,14 @@ pub fn markdown(results: &Results, command: &str) -> String {
     md.push_str(&shader_comparison(results));
     md.push_str(&fetch_limit(results));
 
-    md.push_str("## All configurations\n\n| scene | method | samples | mean spp | scale | filter | upsample | GI ms | RMSE | bias | p99 | SSIM | RMSE vs converged | GPU MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    md.push_str("## All configurations\n\n| scene | method | samples | mean spp | scale | filter | upsample | shader | GI ms | RMSE | bias | p99 | SSIM | FLIP (final image) | RMSE vs converged | GPU MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in &results.records {
         let samples = match r.budget {
             Some(b) => format!("adaptive {:?} budget {b}", r.counts.clone().unwrap_or_default()),
             None => r.samples.to_string(),
         };
         md.push_str(&format!(
-            "| {} | {} | {} | {:.1} | 1/{} | {} | {} | {:.2} | {:.4} | {:+.4} | {:.4} | {:.3} | {:.4} | {:.2} |\n",
+            "| {} | {} | {} | {:.1} | 1/{} | {} | {} | {} | {:.2} | {:.4} | {:+.4} | {:.4} | {:.3} | {} | {:.4} | {:.2} |\n",
             r.scene,
             r.method,
             samples,
@@ -709,11 +751,13 @@ pub fn markdown(results: &Results, command: &str) -> String {
             r.scale,
             r.filter,
             r.upsample,
+            r.shader,
             r.ms,
             r.rmse,
             r.bias,
             r.p99,
             r.ssim,
+            r.flip.map_or("–".into(), |f| format!("{f:.4}")),
             r.rmse_vs_converged,
             r.gpu_bytes as f64 / 1e6
         ));
@@ -798,7 +842,7 @@ fn shader_comparison(results: &Results) -> String {
     }
     let ratio = |s: f64, g: f64| if s > 0.0 { g / s } else { f64::NAN };
     let mut md = String::from(
-        "## Specialised against generic\n\nThe same passes as one generic shader per pass (sample count, Halton set, kernels and scale in a uniform), timed in the same run, each right after its specialised twin. Ratio = generic ms / specialised ms (how many times faster the specialised variant is), for the whole GI and for the pass the parameter lives in.\n\n| scene | method | samples | filter | scale | specialised GI ms | generic GI ms | GI ratio | occlusion pass ratio | filter ratio | upsample ratio | RMSE specialised / generic |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "## Specialised against generic\n\nThe same passes as one generic shader per pass (sample count, Halton set, kernels and scale in a uniform), timed in the same run, each right after its specialised twin. Ratio = generic ms / specialised ms (how many times faster the specialised variant is), for the whole GI and for the pass the parameter lives in. The composite is the same variant in both runs, so its ratio shows the run-to-run noise of one pair.\n\n| scene | method | samples | filter | scale | specialised GI ms | generic GI ms | GI ratio | occlusion pass ratio | filter ratio | upsample ratio | composite ratio (control) | RMSE specialised / generic |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (s, g) in &pairs {
         let pass = |prefix: &str| {
@@ -810,7 +854,7 @@ fn shader_comparison(results: &Results) -> String {
             }
         };
         md.push_str(&format!(
-            "| {} | {} | {} | {} | 1/{} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {:.4} / {:.4} |\n",
+            "| {} | {} | {} | {} | 1/{} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} | {:.4} / {:.4} |\n",
             s.scene,
             s.method,
             s.samples,
@@ -822,6 +866,7 @@ fn shader_comparison(results: &Results) -> String {
             pass(&s.method),
             pass("filter"),
             pass("upsample"),
+            pass("composite"),
             s.rmse,
             g.rmse
         ));
@@ -837,6 +882,21 @@ fn shader_comparison(results: &Results) -> String {
         }
     };
     let paper_rest = |r: &Record| r.filter == 7 && r.scale == 2;
+    md.push_str("\nPer scene and method, over the sample counts 10 to 50 (the paper's settings otherwise): the median occlusion pass ratio, and the median composite ratio as the control:\n\n| scene | method | occlusion pass ratio | composite ratio (control) |\n|---|---|---|---|\n");
+    let mut seen = Vec::new();
+    for (s, _) in &pairs {
+        if seen.contains(&(&s.scene, &s.method)) {
+            continue;
+        }
+        seen.push((&s.scene, &s.method));
+        let sel: Vec<_> = pairs
+            .iter()
+            .filter(|(x, _)| x.scene == s.scene && x.method == s.method && paper_rest(x) && x.samples.is_u64())
+            .collect();
+        let of =
+            |prefix: &str| median(sel.iter().map(|(a, b)| ratio(pass_ms(a, prefix), pass_ms(b, prefix))).collect());
+        md.push_str(&format!("| {} | {} | {:.2} | {:.2} |\n", s.scene, s.method, of(&s.method), of("composite")));
+    }
     md.push_str("\nMedians over scenes and methods (the paper's settings but the one parameter):\n\n| parameter | value | GI ratio | its pass's ratio |\n|---|---|---|---|\n");
     for n in [10u64, 20, 30, 40, 50] {
         let sel: Vec<_> = pairs.iter().filter(|(s, _)| s.samples == serde_json::json!(n) && paper_rest(s)).collect();
