@@ -898,53 +898,32 @@ fn shader_comparison(results: &Results) -> String {
         md.push_str(&format!("| {} | {} | {:.2} | {:.2} |\n", s.scene, s.method, of(&s.method), of("composite")));
     }
     md.push_str("\nMedians over scenes and methods (the paper's settings but the one parameter):\n\n| parameter | value | GI ratio | its pass's ratio |\n|---|---|---|---|\n");
+    // One row per value of one parameter: the GI ratio, and the ratio of the pass it lives in.
+    let mut row = |parameter: &str, value: String, pass: Option<&str>, keep: &dyn Fn(&Record) -> bool| {
+        let sel: Vec<_> = pairs.iter().filter(|(s, _)| keep(s)).collect();
+        if sel.is_empty() {
+            return;
+        }
+        // "occlusion" is the method's own pass.
+        let own = |r: &Record, p: &str| pass_ms(r, if p == "occlusion" { &r.method } else { p });
+        let gi = median(sel.iter().map(|(s, g)| ratio(s.ms, g.ms)).collect());
+        let its = match pass {
+            Some(p) => format!("{:.2} ({p})", median(sel.iter().map(|(s, g)| ratio(own(s, p), own(g, p))).collect())),
+            None => "–".into(),
+        };
+        md.push_str(&format!("| {parameter} | {value} | {gi:.2} | {its} |\n"));
+    };
     for n in [10u64, 20, 30, 40, 50] {
-        let sel: Vec<_> = pairs.iter().filter(|(s, _)| s.samples == serde_json::json!(n) && paper_rest(s)).collect();
-        if !sel.is_empty() {
-            md.push_str(&format!(
-                "| samples | {n} | {:.2} | {:.2} (occlusion) |\n",
-                median(sel.iter().map(|(s, g)| ratio(s.ms, g.ms)).collect()),
-                median(sel.iter().map(|(s, g)| ratio(pass_ms(s, &s.method), pass_ms(g, &g.method))).collect())
-            ));
-        }
+        row("samples", n.to_string(), Some("occlusion"), &|s| s.samples == serde_json::json!(n) && paper_rest(s));
     }
+    let ten = |s: &Record| s.samples == serde_json::json!(10);
     for k in [1u32, 3, 5, 7, 9] {
-        let sel: Vec<_> =
-            pairs.iter().filter(|(s, _)| s.filter == k && s.scale == 2 && s.samples == serde_json::json!(10)).collect();
-        if !sel.is_empty() {
-            let filter = if k > 1 {
-                format!(
-                    "{:.2} (filter)",
-                    median(sel.iter().map(|(s, g)| ratio(pass_ms(s, "filter"), pass_ms(g, "filter"))).collect())
-                )
-            } else {
-                "– (no filter)".into()
-            };
-            md.push_str(&format!(
-                "| filter kernel | {k} | {:.2} | {filter} |\n",
-                median(sel.iter().map(|(s, g)| ratio(s.ms, g.ms)).collect())
-            ));
-        }
+        let pass = (k > 1).then_some("filter");
+        row("filter kernel", k.to_string(), pass, &|s| s.filter == k && s.scale == 2 && ten(s));
     }
     for scale in [1u32, 2, 4] {
-        let sel: Vec<_> = pairs
-            .iter()
-            .filter(|(s, _)| s.scale == scale && s.filter == 7 && s.samples == serde_json::json!(10))
-            .collect();
-        if !sel.is_empty() {
-            let up = if scale > 1 {
-                format!(
-                    "{:.2} (upsample)",
-                    median(sel.iter().map(|(s, g)| ratio(pass_ms(s, "upsample"), pass_ms(g, "upsample"))).collect())
-                )
-            } else {
-                "– (no upsampling)".into()
-            };
-            md.push_str(&format!(
-                "| scale | 1/{scale} | {:.2} | {up} |\n",
-                median(sel.iter().map(|(s, g)| ratio(s.ms, g.ms)).collect())
-            ));
-        }
+        let pass = (scale > 1).then_some("upsample");
+        row("scale", format!("1/{scale}"), pass, &|s| s.scale == scale && s.filter == 7 && ten(s));
     }
     md.push('\n');
     md
