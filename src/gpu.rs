@@ -4,6 +4,26 @@
 use crate::Error;
 use std::sync::{Arc, Mutex};
 
+/// A `width` × `height` 2D texture of one mip level and one sample.
+pub fn texture_2d(
+    device: &wgpu::Device,
+    label: &str,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
+}
+
 /// A headless device, with wgpu errors collected rather than panicking.
 pub struct Gpu {
     pub adapter: wgpu::Adapter,
@@ -81,10 +101,11 @@ impl Gpu {
     /// R32Float, Rgba16Float, Rgba8Unorm and Depth32Float are supported.
     pub fn read_texture(&self, texture: &wgpu::Texture) -> Result<Vec<f32>, Error> {
         let format = texture.format();
-        let (bytes_per_texel, aspect) = match format {
-            wgpu::TextureFormat::R32Float | wgpu::TextureFormat::Rgba8Unorm => (4, wgpu::TextureAspect::All),
-            wgpu::TextureFormat::Depth32Float => (4, wgpu::TextureAspect::DepthOnly),
-            wgpu::TextureFormat::Rgba16Float => (8, wgpu::TextureAspect::All),
+        let (bytes_per_texel, channels, aspect) = match format {
+            wgpu::TextureFormat::R32Float => (4, 1, wgpu::TextureAspect::All),
+            wgpu::TextureFormat::Rgba8Unorm => (4, 4, wgpu::TextureAspect::All),
+            wgpu::TextureFormat::Depth32Float => (4, 1, wgpu::TextureAspect::DepthOnly),
+            wgpu::TextureFormat::Rgba16Float => (8, 4, wgpu::TextureAspect::All),
             other => return Err(Error::Gpu(format!("read-back of {other:?} is not supported"))),
         };
         let (w, h) = (texture.width(), texture.height());
@@ -92,10 +113,28 @@ impl Gpu {
         let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         // In strips of rows, so that a large texture fits the adapter's largest buffer.
         let max_rows = (self.device.limits().max_buffer_size / u64::from(padded)).clamp(1, u64::from(h)) as u32;
-        let mut out = Vec::with_capacity(w as usize * h as usize * bytes_per_texel as usize / format_bytes(format));
+        let mut out = Vec::with_capacity(w as usize * h as usize * channels);
         for y0 in (0..h).step_by(max_rows as usize) {
             let rows = max_rows.min(h - y0);
-            let data = self.read_rows(texture, aspect, y0, rows, padded)?;
+            let data = self.read_back(u64::from(padded) * u64::from(rows), |encoder, buffer| {
+                encoder.copy_texture_to_buffer(
+                    wgpu::TexelCopyTextureInfo {
+                        texture,
+                        mip_level: 0,
+                        origin: wgpu::Origin3d { x: 0, y: y0, z: 0 },
+                        aspect,
+                    },
+                    wgpu::TexelCopyBufferInfo {
+                        buffer,
+                        layout: wgpu::TexelCopyBufferLayout {
+                            offset: 0,
+                            bytes_per_row: Some(padded),
+                            rows_per_image: Some(rows),
+                        },
+                    },
+                    wgpu::Extent3d { width: w, height: rows, depth_or_array_layers: 1 },
+                );
+            })?;
             for line in data.chunks_exact(padded as usize).map(|l| &l[..row as usize]) {
                 match format {
                     wgpu::TextureFormat::Rgba16Float => {
@@ -108,47 +147,29 @@ impl Gpu {
         }
         Ok(out)
     }
-}
 
-/// Bytes of one channel as stored (for sizing the f32 output).
-fn format_bytes(format: wgpu::TextureFormat) -> usize {
-    match format {
-        wgpu::TextureFormat::Rgba16Float => 2,
-        wgpu::TextureFormat::Rgba8Unorm => 1,
-        _ => 4,
+    /// Reads a buffer (with COPY_SRC usage) back as u32 words.
+    pub fn read_buffer(&self, source: &wgpu::Buffer) -> Result<Vec<u32>, Error> {
+        let data = self.read_back(source.size(), |encoder, buffer| {
+            encoder.copy_buffer_to_buffer(source, 0, buffer, 0, source.size())
+        })?;
+        Ok(data.chunks_exact(4).map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
     }
-}
 
-impl Gpu {
-    /// Copies `rows` rows from `y0` of `texture` into host memory, each row
-    /// `padded` bytes.
-    fn read_rows(
+    /// The `size` bytes that `copy` writes into a mappable buffer, once the GPU is done.
+    fn read_back(
         &self,
-        texture: &wgpu::Texture,
-        aspect: wgpu::TextureAspect,
-        y0: u32,
-        rows: u32,
-        padded: u32,
+        size: u64,
+        copy: impl FnOnce(&mut wgpu::CommandEncoder, &wgpu::Buffer),
     ) -> Result<Vec<u8>, Error> {
         let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
-            size: u64::from(padded) * u64::from(rows),
+            size,
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo { texture, mip_level: 0, origin: wgpu::Origin3d { x: 0, y: y0, z: 0 }, aspect },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &buffer,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(padded),
-                    rows_per_image: Some(rows),
-                },
-            },
-            wgpu::Extent3d { width: texture.width(), height: rows, depth_or_array_layers: 1 },
-        );
+        copy(&mut encoder, &buffer);
         self.queue.submit([encoder.finish()]);
         let (tx, rx) = std::sync::mpsc::channel();
         buffer.map_async(wgpu::MapMode::Read, .., move |r| {
@@ -161,23 +182,5 @@ impl Gpu {
         let data = buffer.get_mapped_range(..).map_err(|e| Error::Gpu(e.to_string()))?.to_vec();
         buffer.unmap();
         Ok(data)
-    }
-
-    /// Reads a buffer (with COPY_SRC usage) back as u32 words.
-    pub fn read_buffer(&self, source: &wgpu::Buffer) -> Result<Vec<u32>, Error> {
-        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: source.size(),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        let mut encoder = self.device.create_command_encoder(&Default::default());
-        encoder.copy_buffer_to_buffer(source, 0, &buffer, 0, source.size());
-        self.queue.submit([encoder.finish()]);
-        buffer.map_async(wgpu::MapMode::Read, .., |_| {});
-        self.finish()?;
-        let words = bytemuck::cast_slice(&buffer.get_mapped_range(..).map_err(|e| Error::Gpu(e.to_string()))?).to_vec();
-        buffer.unmap();
-        Ok(words)
     }
 }

@@ -4,7 +4,7 @@
 use clap::{Args, Parser, Subcommand};
 use ssgi::emit::Format;
 use ssgi::frame::{AdaptiveFrame, SceneFrame};
-use ssgi::output::{self, Stats};
+use ssgi::output::{self, Stats, PREVIEW_EXPOSURE as EXPOSURE};
 use ssgi::scenes::Scene;
 use ssgi::{Adaptive, Config, Error, Gpu, Method, SampleSet, Samples, DEFAULT_VARIANTS};
 use std::path::{Path, PathBuf};
@@ -329,8 +329,6 @@ struct Summary<'a> {
     timings: Option<ssgi::timing::PassTimes>,
 }
 
-use output::PREVIEW_EXPOSURE as EXPOSURE;
-
 fn render(args: &RenderArgs) -> Result<(), Error> {
     let (width, height) = args.size;
     let samples = match args.samples.as_str() {
@@ -364,7 +362,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     // The read-back below holds up to 24 f32s a pixel at once (the G-buffer's
     // depth, distance, normals and direct light, then an output and its EXR
     // copy); on a CPU adapter the device's textures share the host's memory.
-    let device_in_host = if gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+    let device_in_host = if ssgi::memory::in_host_memory(&gpu.device) {
         frame.pipeline.allocated_bytes() + ssgi::scenes::GBuffer::bytes(width, height)
     } else {
         0

@@ -31,66 +31,64 @@ pub fn parse_mem_available(meminfo: &str) -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// What `what` may allocate on `device`, besides `already` bytes held
-/// elsewhere, and why: the budget if given, else the host's available memory
-/// on a CPU adapter, else no limit known before allocating.
-fn limit(device: &wgpu::Device, budget: Option<u64>, already: u64) -> Option<(u64, String)> {
-    let mib = |b: u64| b / (1 << 20);
-    if let Some(b) = budget {
-        return Some((b, format!("the memory budget is {} MiB (Config::memory_budget)", mib(b))));
-    }
-    let info = device.adapter_info();
-    if info.device_type != wgpu::DeviceType::Cpu {
-        return None;
-    }
+/// The host's available memory less `already` bytes allocated there but not
+/// yet touched, and how to say so.
+fn host_limit(already: u64) -> Option<(u64, String)> {
     let available = host_available()?;
-    Some((
-        available.saturating_sub(already),
-        format!(
-            "the host has {} MiB available{}, and the software adapter `{}` allocates host memory",
-            mib(available),
-            besides(already),
-            info.name
-        ),
-    ))
+    let besides =
+        if already == 0 { String::new() } else { format!(" of which {} MiB are already allocated", already >> 20) };
+    Some((available.saturating_sub(already), format!("the host has {} MiB available{besides}", available >> 20)))
 }
 
-fn besides(already: u64) -> String {
-    if already == 0 {
-        String::new()
-    } else {
-        format!(" of which {} MiB are already allocated", already >> 20)
+/// Whether `device` keeps its resources in host memory (a CPU adapter).
+pub fn in_host_memory(device: &wgpu::Device) -> bool {
+    device.adapter_info().device_type == wgpu::DeviceType::Cpu
+}
+
+/// What may be allocated on `device`, and why: the budget if given, else the
+/// host's memory on a CPU adapter, else no limit known before allocating.
+fn device_limit(device: &wgpu::Device, budget: Option<u64>, already: u64) -> Option<(u64, String)> {
+    if let Some(b) = budget {
+        return Some((b, format!("the memory budget is {} MiB (Config::memory_budget)", b >> 20)));
+    }
+    if !in_host_memory(device) {
+        return None;
+    }
+    let (bytes, why) = host_limit(already)?;
+    let name = device.adapter_info().name;
+    Some((bytes, format!("{why}, and the software adapter `{name}` allocates host memory")))
+}
+
+fn within(
+    what: &'static str,
+    (width, height): (u32, u32),
+    needed: u64,
+    limit: Option<(u64, String)>,
+) -> Result<(), Error> {
+    match limit {
+        Some((bytes, why)) if needed > bytes => Err(Error::OutOfMemory { what, width, height, needed, limit: why }),
+        _ => Ok(()),
     }
 }
 
 /// Fails with [`Error::OutOfMemory`] if `needed` bytes of host memory for
 /// `what`, besides `already` bytes allocated but not yet touched, exceed the
 /// host's available memory (no check where that is unknown).
-pub fn check_host(what: &'static str, (width, height): (u32, u32), needed: u64, already: u64) -> Result<(), Error> {
-    let Some(available) = host_available() else {
-        return Ok(());
-    };
-    if needed > available.saturating_sub(already) {
-        let limit = format!("the host has {} MiB available{}", available >> 20, besides(already));
-        return Err(Error::OutOfMemory { what, width, height, needed, limit });
-    }
-    Ok(())
+pub fn check_host(what: &'static str, size: (u32, u32), needed: u64, already: u64) -> Result<(), Error> {
+    within(what, size, needed, host_limit(already))
 }
 
-/// Fails with [`Error::OutOfMemory`] if `needed` bytes for `what` at
-/// `width` × `height` exceed the limit.
+/// Fails with [`Error::OutOfMemory`] if `needed` bytes for `what` at `size`
+/// exceed the budget, or on a CPU adapter the host's memory besides `already`.
 pub fn check(
     device: &wgpu::Device,
     what: &'static str,
-    (width, height): (u32, u32),
+    size: (u32, u32),
     needed: u64,
     budget: Option<u64>,
     already: u64,
 ) -> Result<(), Error> {
-    match limit(device, budget, already) {
-        Some((limit, why)) if needed > limit => Err(Error::OutOfMemory { what, width, height, needed, limit: why }),
-        _ => Ok(()),
-    }
+    within(what, size, needed, device_limit(device, budget, already))
 }
 
 /// Runs `allocate` in an out-of-memory error scope: a driver that refuses an

@@ -168,17 +168,7 @@ fn ssdo_without_direct_light_is_a_missing_input_error() {
     let pipeline =
         ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 8, 8).unwrap_or_else(|e| panic!("{e}"));
     let tex = |format| {
-        gpu.device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: None,
-                size: wgpu::Extent3d { width: 8, height: 8, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            })
+        ssgi::gpu::texture_2d(&gpu.device, "input", (8, 8), format, wgpu::TextureUsages::TEXTURE_BINDING)
             .create_view(&Default::default())
     };
     let (depth, normals) = (tex(wgpu::TextureFormat::R32Float), tex(wgpu::TextureFormat::Rgba16Float));
@@ -204,19 +194,33 @@ fn no_adapter_says_how_to_install_software_vulkan() {
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
-#[test]
-fn a_failed_render_leaves_no_output_file() {
-    let dir = std::env::temp_dir().join(format!("ssgi-failed-render-{}", std::process::id()));
+/// Runs `ssgi render ARGS --out DIR`, under `ulimit -v KIB` if given, and
+/// returns its stderr after checking that it failed (exit code 1) and left
+/// nothing in DIR.
+fn failed_render(name: &str, args: &[&str], address_space_kib: Option<u64>) -> String {
+    let dir = std::env::temp_dir().join(format!("ssgi-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ssgi"))
-        .args(["render", "--scene", "/nonexistent.obj", "--size", "8x8", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent.obj"));
+    let ssgi = env!("CARGO_BIN_EXE_ssgi");
+    let mut command = match address_space_kib {
+        Some(kib) => {
+            let mut sh = std::process::Command::new("sh");
+            sh.arg("-c").arg(format!(r#"ulimit -v {kib} && exec "$0" "$@""#)).arg(ssgi);
+            sh
+        }
+        None => std::process::Command::new(ssgi),
+    };
+    let out = command.arg("render").args(args).arg("--out").arg(&dir).output().unwrap_or_else(|e| panic!("{e}"));
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
     let files: Vec<_> = std::fs::read_dir(&dir).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
     assert!(files.is_empty(), "left behind: {files:?}");
+    stderr
+}
+
+#[test]
+fn a_failed_render_leaves_no_output_file() {
+    let stderr = failed_render("failed-render", &["--scene", "/nonexistent.obj", "--size", "8x8"], None);
+    assert!(stderr.contains("/nonexistent.obj"));
 }
 
 #[test]
@@ -292,19 +296,10 @@ fn the_host_memory_limit_of_cpu_adapters_is_read_from_meminfo() {
 
 #[test]
 fn render_over_the_memory_budget_fails_cleanly() {
-    let dir = std::env::temp_dir().join(format!("ssgi-oom-render-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ssgi"))
-        .args(["render", "--scene", "boxes", "--size", "8192x8192", "--memory-budget-mib", "256", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap_or_else(|e| panic!("{e}"));
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
+    let args = ["--scene", "boxes", "--size", "8192x8192", "--memory-budget-mib", "256"];
+    let stderr = failed_render("oom-render", &args, None);
     assert!(stderr.contains("out of memory") && stderr.contains("8192x8192"), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
-    let files: Vec<_> = std::fs::read_dir(&dir).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
-    assert!(files.is_empty(), "left behind: {files:?}");
 }
 
 /// A real refusal by the driver: under a 2 GB address-space limit lavapipe's
@@ -313,21 +308,10 @@ fn render_over_the_memory_budget_fails_cleanly() {
 /// see the limit).
 #[test]
 fn a_driver_that_refuses_the_allocation_is_out_of_memory() {
-    let dir = std::env::temp_dir().join(format!("ssgi-oom-driver-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let out = std::process::Command::new("sh")
-        .arg("-c")
-        .arg(r#"ulimit -v 2000000 && exec "$0" render --scene boxes --size 8192x8192 --scale 1 --out "$1""#)
-        .arg(env!("CARGO_BIN_EXE_ssgi"))
-        .arg(&dir)
-        .output()
-        .unwrap_or_else(|e| panic!("{e}"));
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
+    let args = ["--scene", "boxes", "--size", "8192x8192", "--scale", "1"];
+    let stderr = failed_render("oom-driver", &args, Some(2_000_000));
     assert!(
         stderr.contains("out of memory: the GI pipeline at 8192x8192") && stderr.contains("driver refused"),
         "{stderr}"
     );
-    let files: Vec<_> = std::fs::read_dir(&dir).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
-    assert!(files.is_empty(), "left behind: {files:?}");
 }

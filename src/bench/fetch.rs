@@ -47,18 +47,7 @@ pub fn measure(
     frames: usize,
 ) -> Result<Vec<FetchRate>, Error> {
     let device = &gpu.device;
-    let texture = |format, usage| {
-        device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("fetch rate"),
-            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage,
-            view_formats: &[],
-        })
-    };
+    let texture = |format, usage| crate::gpu::texture_2d(device, "fetch rate", (width, height), format, usage);
     let sum = texture(wgpu::TextureFormat::R32Float, wgpu::TextureUsages::STORAGE_BINDING);
     let sum_view = sum.create_view(&Default::default());
     let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -140,6 +129,24 @@ struct Fetches {
     scattered32: f64,
 }
 
+impl std::ops::Add for Fetches {
+    type Output = Fetches;
+    fn add(self, b: Fetches) -> Fetches {
+        Fetches {
+            coherent32: self.coherent32 + b.coherent32,
+            coherent64: self.coherent64 + b.coherent64,
+            scattered32: self.scattered32 + b.scattered32,
+        }
+    }
+}
+
+impl std::ops::Mul<f64> for Fetches {
+    type Output = Fetches;
+    fn mul(self, k: f64) -> Fetches {
+        Fetches { coherent32: self.coherent32 * k, coherent64: self.coherent64 * k, scattered32: self.scattered32 * k }
+    }
+}
+
 /// One pass's time against its fetch bound.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct PassBound {
@@ -176,21 +183,11 @@ pub fn bounds(
             Fetches { coherent32: n, ..Default::default() }
         }
     };
-    let add = |a: Fetches, b: Fetches| Fetches {
-        coherent32: a.coherent32 + b.coherent32,
-        coherent64: a.coherent64 + b.coherent64,
-        scattered32: a.scattered32 + b.scattered32,
-    };
-    let scale = |a: Fetches, k: f64| Fetches {
-        coherent32: a.coherent32 * k,
-        coherent64: a.coherent64 * k,
-        scattered32: a.scattered32 * k,
-    };
     let depth = Fetches { coherent32: 1.0, ..Default::default() };
     let normal = Fetches { coherent64: 1.0, ..Default::default() };
     // Depth always; the rest on covered pixels.
-    let pass = |rest: Fetches| add(depth, scale(rest, covered));
-    let neighbour = add(add(depth, normal), signal(1.0));
+    let pass = |rest: Fetches| depth + rest * covered;
+    let neighbour = depth + normal + signal(1.0);
     let samples = match config.samples {
         crate::Samples::Uniform(n) => f64::from(n),
         crate::Samples::Adaptive(_) => f64::NAN,
@@ -200,22 +197,22 @@ pub fn bounds(
         Some(match name {
             "downsample" => {
                 let s = f64::from(config.scale);
-                (add(scale(depth, s * s), normal), compute)
+                (depth * (s * s) + normal, compute)
             }
             "ssao" | "ssdo" if samples.is_finite() => {
-                (pass(add(normal, Fetches { scattered32: samples, ..Default::default() })), compute)
+                (pass(normal + Fetches { scattered32: samples, ..Default::default() }), compute)
             }
-            "filter_x" | "filter_y" => (add(signal(1.0), pass(add(normal, scale(neighbour, k)))), compute),
-            "filter" => (add(signal(1.0), pass(add(normal, scale(neighbour, k * k)))), compute),
+            "filter_x" | "filter_y" => (signal(1.0) + pass(normal + neighbour * k), compute),
+            "filter" => (signal(1.0) + pass(normal + neighbour * (k * k)), compute),
             "upsample" => {
                 let u = f64::from(config.upsample_kernel);
-                (pass(add(normal, scale(neighbour, u * u))), full)
+                (pass(normal + neighbour * (u * u)), full)
             }
             // Normal, albedo (rgba8: 32 bits), direct light, the method's outputs.
-            "composite" => (
-                pass(add(add(normal, Fetches { coherent32: 1.0, coherent64: 1.0, ..Default::default() }), signal(1.0))),
-                full,
-            ),
+            "composite" => {
+                let albedo_and_light = Fetches { coherent32: 1.0, coherent64: 1.0, ..Default::default() };
+                (pass(normal + albedo_and_light + signal(1.0)), full)
+            }
             _ => return None,
         })
     };

@@ -168,11 +168,8 @@ pub struct Pipeline {
     device: wgpu::Device,
     queue: wgpu::Queue,
     config: Config,
-    full: (u32, u32),
-    compute: (u32, u32),
-    tiles: (u32, u32),
-    /// Words from one level's tile list to the next.
-    list_stride: u32,
+    /// The frame's sizes, as allocated.
+    layout: Layout,
     frame: wgpu::Buffer,
     /// `GenericUniforms`, with the generic shader.
     generic: Option<wgpu::Buffer>,
@@ -190,6 +187,7 @@ fn ceil_div(a: u32, b: u32) -> u32 {
 
 /// The sizes that follow from a configuration and a frame size: what
 /// [`Pipeline::resize`] allocates, known before it allocates anything.
+#[derive(Default)]
 struct Layout {
     full: (u32, u32),
     compute: (u32, u32),
@@ -251,6 +249,55 @@ impl Layout {
     }
 }
 
+/// The variant key of each GI pass: specialised on the configuration's
+/// values, or, with the generic shader, the variant that reads them from a
+/// uniform.
+struct PassKeys<'a> {
+    config: &'a Config,
+}
+
+impl PassKeys<'_> {
+    fn generic(&self) -> bool {
+        self.config.shader == Shader::Generic
+    }
+
+    fn downsample(&self) -> String {
+        if self.generic() {
+            key::DOWNSAMPLE_GENERIC.into()
+        } else {
+            key::downsample(self.config.scale)
+        }
+    }
+
+    fn occlusion(&self, samples: u32) -> String {
+        let (method, tile) = (self.config.method.name(), self.config.tile_size);
+        if self.generic() {
+            key::occlusion_generic(method, tile)
+        } else {
+            key::occlusion(method, samples, tile)
+        }
+    }
+
+    /// `axis` "x" or "y" for a pass of the separable filter, "" for the 2D kernel.
+    fn filter(&self, axis: &str) -> String {
+        let (method, kernel) = (self.config.method.name(), self.config.filter_kernel);
+        match (self.generic(), axis) {
+            (true, _) => key::filter_generic(method, axis),
+            (false, "") => key::filter(method, kernel),
+            (false, _) => key::filter_axis(method, kernel, axis),
+        }
+    }
+
+    fn upsample(&self) -> String {
+        let method = self.config.method.name();
+        if self.generic() {
+            key::upsample_generic(method)
+        } else {
+            key::upsample(method, self.config.upsample_kernel, self.config.scale)
+        }
+    }
+}
+
 impl Pipeline {
     /// Builds the passes `config` needs from `registry`'s variants, for a
     /// `width` × `height` G-buffer. Fails if the configuration is out of range
@@ -270,6 +317,7 @@ impl Pipeline {
         let method = config.method.name();
         let scale = config.scale;
         let generic = config.shader == Shader::Generic;
+        let keys = PassKeys { config: &config };
 
         let mut passes = Vec::new();
         let mut specs: Vec<(Target, wgpu::TextureFormat, Extent)> = Vec::new();
@@ -299,12 +347,7 @@ impl Pipeline {
                     ("depth_out", T(Target::LowDepth)),
                     ("normal_out", T(Target::LowNormals)),
                 ];
-                passes.push(make(
-                    Some("downsample"),
-                    if generic { key::DOWNSAMPLE_GENERIC.into() } else { key::downsample(scale) },
-                    wiring,
-                    Dispatch::Texels(Extent::Compute),
-                )?);
+                passes.push(make(Some("downsample"), keys.downsample(), wiring, Dispatch::Texels(Extent::Compute))?);
                 (T(Target::LowDepth), T(Target::LowNormals))
             } else {
                 (Depth, Normals)
@@ -339,12 +382,7 @@ impl Pipeline {
                 Samples::Uniform(n) => {
                     let mut wiring = occlusion_wiring;
                     wiring.push(("tile_list", Slot::AllTiles));
-                    let key = if generic {
-                        key::occlusion_generic(method, config.tile_size)
-                    } else {
-                        key::occlusion(method, n, config.tile_size)
-                    };
-                    passes.push(make(Some(method), key, wiring, Dispatch::AllTiles)?);
+                    passes.push(make(Some(method), keys.occlusion(n), wiring, Dispatch::AllTiles)?);
                 }
                 Samples::Adaptive(adaptive) => {
                     // The paper's preprocessing at one value per tile, then the
@@ -387,12 +425,7 @@ impl Pipeline {
                     for (level, n) in adaptive.counts.counts().into_iter().enumerate() {
                         let mut wiring = occlusion_wiring.clone();
                         wiring.push(("tile_list", Slot::LevelTiles(level as u32)));
-                        passes.push(make(
-                            None,
-                            key::occlusion(method, n, config.tile_size),
-                            wiring,
-                            Dispatch::Indirect(level as u32),
-                        )?);
+                        passes.push(make(None, keys.occlusion(n), wiring, Dispatch::Indirect(level as u32))?);
                     }
                 }
             }
@@ -412,31 +445,21 @@ impl Pipeline {
                 let between = (Target::FilteredX, Target::FilteredXBounce, Extent::Compute);
                 allocate(between);
                 allocate(filtered);
-                let k = config.filter_kernel;
-                let axis_key =
-                    |axis| if generic { key::filter_generic(method, axis) } else { key::filter_axis(method, k, axis) };
                 let wiring = stage_wiring(previous, between, &[]);
-                passes.push(make(Some("filter_x"), axis_key("x"), wiring, Dispatch::Texels(between.2))?);
+                passes.push(make(Some("filter_x"), keys.filter("x"), wiring, Dispatch::Texels(between.2))?);
                 let wiring = stage_wiring(between, filtered, &[]);
-                passes.push(make(Some("filter_y"), axis_key("y"), wiring, Dispatch::Texels(filtered.2))?);
+                passes.push(make(Some("filter_y"), keys.filter("y"), wiring, Dispatch::Texels(filtered.2))?);
                 previous = filtered;
             } else if filter {
                 allocate(filtered);
                 let wiring = stage_wiring(previous, filtered, &[]);
-                let key =
-                    if generic { key::filter_generic(method, "") } else { key::filter(method, config.filter_kernel) };
-                passes.push(make(Some("filter"), key, wiring, Dispatch::Texels(filtered.2))?);
+                passes.push(make(Some("filter"), keys.filter(""), wiring, Dispatch::Texels(filtered.2))?);
                 previous = filtered;
             }
             if upsample {
                 allocate(output);
                 let wiring = stage_wiring(previous, output, &[("full_depth_tex", Depth), ("full_normal_tex", Normals)]);
-                let key = if generic {
-                    key::upsample_generic(method)
-                } else {
-                    key::upsample(method, config.upsample_kernel, scale)
-                };
-                passes.push(make(Some("upsample"), key, wiring, Dispatch::Texels(Extent::Full))?);
+                passes.push(make(Some("upsample"), keys.upsample(), wiring, Dispatch::Texels(Extent::Full))?);
             }
         }
 
@@ -498,10 +521,7 @@ impl Pipeline {
             device: device.clone(),
             queue: queue.clone(),
             config,
-            full: (0, 0),
-            compute: (0, 0),
-            tiles: (0, 0),
-            list_stride: 0,
+            layout: Layout::default(),
             frame,
             generic,
             sampler,
@@ -523,10 +543,7 @@ impl Pipeline {
         crate::memory::check(&self.device, "the GI pipeline", layout.full, needed, self.config.memory_budget, 0)?;
         let (textures, buffers) =
             crate::memory::allocate(&self.device, "the GI pipeline", layout.full, needed, || self.allocate(&layout))?;
-        self.full = layout.full;
-        self.compute = layout.compute;
-        self.tiles = layout.tiles;
-        self.list_stride = layout.list_stride;
+        self.layout = layout;
         self.textures = textures;
         self.buffers = buffers;
         Ok(())
@@ -538,18 +555,10 @@ impl Pipeline {
             .iter()
             .map(|&(target, format, extent)| {
                 let (w, h) = layout.extent(extent);
-                let texture = self.device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some(target.name()),
-                    size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage: wgpu::TextureUsages::STORAGE_BINDING
-                        | wgpu::TextureUsages::TEXTURE_BINDING
-                        | wgpu::TextureUsages::COPY_SRC,
-                    view_formats: &[],
-                });
+                let usage = wgpu::TextureUsages::STORAGE_BINDING
+                    | wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::COPY_SRC;
+                let texture = crate::gpu::texture_2d(&self.device, target.name(), (w, h), format, usage);
                 let view = texture.create_view(&Default::default());
                 Texture { target, texture, view }
             })
@@ -598,26 +607,18 @@ impl Pipeline {
         (textures, Buffers { all_tiles, adaptive })
     }
 
-    fn extent(&self, extent: Extent) -> (u32, u32) {
-        match extent {
-            Extent::Full => self.full,
-            Extent::Compute => self.compute,
-            Extent::Tiles => self.tiles,
-        }
-    }
-
     pub fn config(&self) -> &Config {
         &self.config
     }
 
     /// Full resolution (width, height).
     pub fn size(&self) -> (u32, u32) {
-        self.full
+        self.layout.full
     }
 
     /// Compute resolution: the full resolution divided by the scale, rounded up.
     pub fn compute_size(&self) -> (u32, u32) {
-        self.compute
+        self.layout.compute
     }
 
     /// Tile edge in pixels at the compute resolution.
@@ -627,7 +628,7 @@ impl Pipeline {
 
     /// Tiles across and down at the compute resolution.
     pub fn tiles(&self) -> (u32, u32) {
-        self.tiles
+        self.layout.tiles
     }
 
     /// Names of the passes this configuration runs, in order (an adaptive
@@ -655,7 +656,7 @@ impl Pipeline {
     /// tile entries (x | y << 16) per level.
     pub fn decode_tile_lists(&self, words: &[u32]) -> Vec<Vec<u32>> {
         let levels = self.config.samples.counts().len();
-        let stride = self.list_stride as usize;
+        let stride = self.layout.list_stride as usize;
         (0..levels)
             .map(|l| {
                 let list = &words[l * stride..(l + 1) * stride];
@@ -701,7 +702,7 @@ impl Pipeline {
 
     /// The uniforms every pass reads for a frame seen by `camera`.
     pub fn frame_uniforms(&self, camera: &Camera) -> FrameUniforms {
-        FrameUniforms::new(&self.config, camera, self.full, self.compute)
+        FrameUniforms::new(&self.config, camera, self.layout.full, self.layout.compute)
     }
 
     /// Writes the frame's uniforms and encodes every pass.
@@ -731,11 +732,14 @@ impl Pipeline {
     pub fn prepare(&self, inputs: &Inputs) -> Result<(), Error> {
         let check = |input: &'static str, view: &wgpu::TextureView| {
             let t = view.texture();
-            if (t.width(), t.height()) != self.full {
+            if (t.width(), t.height()) != self.layout.full {
                 return Err(Error::InputMismatch {
                     input,
                     got: format!("{}x{}", t.width(), t.height()),
-                    expected: format!("{}x{} (the pipeline's size; call resize)", self.full.0, self.full.1),
+                    expected: format!(
+                        "{}x{} (the pipeline's size; call resize)",
+                        self.layout.full.0, self.layout.full.1
+                    ),
                 });
             }
             Ok(())
@@ -789,7 +793,7 @@ impl Pipeline {
                 Slot::AllTiles => Resource::Buffer(&self.buffers.all_tiles),
                 Slot::LevelTiles(_) if warm_level => Resource::Buffer(&self.buffers.all_tiles),
                 Slot::LevelTiles(level) => {
-                    let bytes = u64::from(self.list_stride) * 4;
+                    let bytes = u64::from(self.layout.list_stride) * 4;
                     Resource::BufferRange(adaptive(AdaptiveBuffer::TileLists)?, u64::from(level) * bytes, bytes)
                 }
                 Slot::Depth => Resource::View(inputs.depth),
@@ -813,12 +817,12 @@ impl Pipeline {
         match pass.dispatch {
             _ if warm_level => cpass.dispatch_workgroups(1, 1, 1),
             Dispatch::Texels(extent) => {
-                let (w, h) = self.extent(extent);
+                let (w, h) = self.layout.extent(extent);
                 let [gx, gy, _] = pass.variant.workgroup_size;
                 cpass.dispatch_workgroups(ceil_div(w, gx), ceil_div(h, gy), 1);
             }
             Dispatch::AllTiles => {
-                let (x, y) = tile_dispatch(self.tiles.0 * self.tiles.1);
+                let (x, y) = tile_dispatch(self.layout.tile_count());
                 cpass.dispatch_workgroups(x, y, 1);
             }
             Dispatch::Indirect(level) => {

@@ -125,16 +125,8 @@ pub struct Outputs {
 }
 
 fn upload(gpu: &Gpu, w: u32, h: u32, format: wgpu::TextureFormat, bytes: &[u8], texel: u32) -> wgpu::TextureView {
-    let t = gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("synthetic g-buffer"),
-        size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
+    let usage = wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST;
+    let t = ssgi::gpu::texture_2d(&gpu.device, "synthetic g-buffer", (w, h), format, usage);
     gpu.queue.write_texture(
         t.as_image_copy(),
         bytes,

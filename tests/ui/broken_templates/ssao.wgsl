@@ -1,69 +1,12 @@
-// Screen-space ambient occlusion: the fraction of Halton directions whose
-// sample point lies in front of the visible surface, cosine-weighted by
-// construction of the sample set.
+// Replaces shader_templates/ssao.wgsl for tests/ui/broken_template.rs: a
+// template whose one expression is cut short, so the build must fail with
+// naga's parse error at this file and line.
 //#include common.wgsl
 
 const SAMPLE_COUNT: u32 = 10u; //#param
 const TILE_SIZE: u32 = 8u; //#param
-// One sample of the unrolled loop: tangent-space direction (xyz) and distance
-// as a fraction of the radius (w). The generator redefines it per iteration.
-const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
-
-@group(0) @binding(0) var<uniform> frame: FrameUniforms;
-@group(0) @binding(1) var depth_tex: texture_2d<f32>;
-@group(0) @binding(2) var normal_tex: texture_2d<f32>;
-@group(0) @binding(3) var point_sampler: sampler;
-@group(0) @binding(4) var<storage, read> tile_list: TileList;
-@group(0) @binding(5) var occlusion_out: texture_storage_2d<r32float, write>;
-
-// Occlusion weight of one sample point: 0 when it is open (in front of the
-// visible surface, off screen, or behind the camera), up to 1 when a surface
-// within the radius hides it. The range check fades far occluders out.
-fn sample_occlusion(s: vec3<f32>, pixel: vec2<u32>, radius: f32, bias: f32) -> f32 {
-    let q = project_sample(frame, s, pixel);
-    if (q.w == 0.0) {
-        return 0.0;
-    }
-    let scene = view_distance(frame, textureSampleLevel(depth_tex, point_sampler, q.xy, 0.0).r);
-    return occlusion_weight(q.z - scene, radius, bias);
-}
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
-fn main(
-    @builtin(workgroup_id) wg: vec3<u32>,
-    @builtin(num_workgroups) groups: vec3<u32>,
-    @builtin(local_invocation_id) local: vec3<u32>,
-) {
-    let slot = wg.y * groups.x + wg.x;
-    if (slot >= tile_list.count) {
-        return;
-    }
-    let pixel = tile_origin(tile_list.tiles[slot], TILE_SIZE) + local.xy;
-    let size = vec2<u32>(frame.sizes.zw);
-    if (pixel.x >= size.x || pixel.y >= size.y) {
-        return;
-    }
-    let uv = (vec2<f32>(pixel) + 0.5) / frame.sizes.zw;
-    let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
-    if (is_background(frame, depth)) {
-        textureStore(occlusion_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 1.0));
-        return;
-    }
-    let p = world_position(frame, uv, depth);
-    let basis = tangent_frame(decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz));
-    let angle = pixel_rotation(pixel);
-    let c = cos(angle);
-    let s = sin(angle);
-    let radius = frame.params.x +;
-    let bias = frame.params.y * radius;
-
-    var occlusion = 0.0;
-    //#unroll SAMPLE_COUNT
-    {
-        let d = vec3<f32>(c * SAMPLE.x - s * SAMPLE.y, s * SAMPLE.x + c * SAMPLE.y, SAMPLE.z);
-        occlusion += sample_occlusion(p + basis * d * (SAMPLE.w * radius), pixel, radius, bias);
-    }
-    //#endunroll
-    let visibility = clamp(1.0 - occlusion / f32(SAMPLE_COUNT), 0.0, 1.0);
-    textureStore(occlusion_out, pixel, vec4<f32>(visibility, 0.0, 0.0, 1.0));
+fn main() {
+    let radius = 1.0 +;
 }
