@@ -57,7 +57,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 
     let half_kernel = KERNEL / 2;
     let sigma = 0.5 * f32(half_kernel) + 0.5;
-    let inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
+    // log2 of the spatial Gaussian's factor per squared texel of distance.
+    let spatial_log2 = -1.44269504 / (2.0 * sigma * sigma);
     var sum = vec4<f32>(0.0);
     //#if ssdo
     var bounce_sum = vec4<f32>(0.0);
@@ -77,8 +78,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 continue;
             }
             let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
-            let spatial = exp(-f32(dx * dx + dy * dy) * inv_two_sigma2);
-            let w = spatial * geometry_weight(frame, d0, n0, view_distance(frame, qd), qn);
+            let geometry = geometry_log2_weight(frame, d0, n0, view_distance(frame, qd), qn);
+            let w = bilateral_weight(f32(dx * dx + dy * dy) * spatial_log2 + geometry);
             sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
             //#if ssdo
             bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);

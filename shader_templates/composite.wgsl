@@ -1,8 +1,9 @@
-// Composite: outgoing radiance = direct + albedo / π · (ambient irradiance),
-// where the ambient term is the unoccluded environment (no GI), the
-// environment scaled by the SSAO visibility, or SSDO's directional
-// environment irradiance plus its bounce. Background pixels show the sky.
+// Composite: the lighting (see shade.wgsl) from the method's full-resolution
+// outputs. The paper's separate pass, run after upsample.wgsl when the app
+// also asks for the full-resolution occlusion or bounce, and at full
+// resolution (scale 1), where there is nothing to upsample.
 //#include common.wgsl
+//#include shade.wgsl
 
 const TILE_SIZE: u32 = 8u; //#param
 
@@ -30,25 +31,18 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let uv = (vec2<f32>(id.xy) + 0.5) / frame.sizes.xy;
     let depth = textureSampleLevel(full_depth_tex, point_sampler, uv, 0.0).r;
     if (is_background(frame, depth)) {
-        let far = world_position(frame, uv, frame.depth_params.z);
-        let near = world_position(frame, uv, 1.0 - frame.depth_params.z);
-        let view_dir = normalize(far - near);
-        textureStore(lighting_out, id.xy, vec4<f32>(environment_radiance(frame, view_dir), 1.0));
+        textureStore(lighting_out, id.xy, background_radiance(uv));
         return;
     }
     let n = decode_normal(textureSampleLevel(full_normal_tex, point_sampler, uv, 0.0).xyz);
-    let albedo = textureSampleLevel(albedo_tex, point_sampler, uv, 0.0).rgb;
-    let direct = textureSampleLevel(direct_tex, point_sampler, uv, 0.0).rgb;
-    var ambient = environment_irradiance(frame, n);
+    var occlusion = vec4<f32>(1.0);
+    var bounce = vec4<f32>(0.0);
     //#if ssao
-    ambient *= textureSampleLevel(occlusion_tex, point_sampler, uv, 0.0).r;
+    occlusion = textureSampleLevel(occlusion_tex, point_sampler, uv, 0.0);
     //#endif
     //#if ssdo
-    ambient = textureSampleLevel(occlusion_tex, point_sampler, uv, 0.0).rgb
-        + textureSampleLevel(bounce_tex, point_sampler, uv, 0.0).rgb;
+    occlusion = textureSampleLevel(occlusion_tex, point_sampler, uv, 0.0);
+    bounce = textureSampleLevel(bounce_tex, point_sampler, uv, 0.0);
     //#endif
-    let radiance = max(direct, vec3<f32>(0.0)) + albedo * (0.31830989 * ambient);
-    // Defined output for any input: NaN becomes 0, and values stay within f16 range.
-    let finite = clamp(radiance, vec3<f32>(0.0), vec3<f32>(65504.0));
-    textureStore(lighting_out, id.xy, vec4<f32>(select(vec3<f32>(0.0), finite, radiance == radiance), 1.0));
+    textureStore(lighting_out, id.xy, surface_radiance(uv, ambient_irradiance(n, occlusion, bounce)));
 }

@@ -49,19 +49,21 @@ struct GBufferOut {
     @location(2) direct: vec4<f32>,
 }
 
-// 3 × 3 percentage-closer filtering of the shadow map.
+// Percentage-closer filtering of the shadow map over 3 × 3 texels: four
+// bilinear comparisons half a texel off the centre (each the hardware's 2 × 2
+// filtered compare) weigh the 3 × 3 block with a tent, for four fetches in
+// place of nine.
 fn shadow(light_clip: vec4<f32>) -> f32 {
     let ndc = light_clip.xyz / light_clip.w;
     let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
     let texel = 1.0 / vec2<f32>(textureDimensions(shadow_map));
     let reference = ndc.z - scene.light_dir.w;
     var lit = 0.0;
-    for (var y = -1; y <= 1; y++) {
-        for (var x = -1; x <= 1; x++) {
-            lit += textureSampleCompareLevel(shadow_map, shadow_sampler, uv + vec2<f32>(f32(x), f32(y)) * texel, reference);
-        }
+    for (var i = 0; i < 4; i++) {
+        let offset = vec2<f32>(f32(i & 1), f32(i >> 1u)) - 0.5;
+        lit += textureSampleCompareLevel(shadow_map, shadow_sampler, uv + offset * texel, reference);
     }
-    return lit / 9.0;
+    return lit * 0.25;
 }
 
 @fragment

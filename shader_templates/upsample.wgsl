@@ -1,8 +1,7 @@
-// Joint bilateral upsampling (Kopf et al. 2007) of the reduced-resolution
-// result to full resolution, guided by the full-resolution depth and normals
-// with the same geometry weights as the bilateral filter. When every
-// neighbour is rejected (an isolated pixel) the nearest low-resolution value
-// is used, never 0/0.
+// Joint bilateral upsampling of the reduced-resolution result to full
+// resolution (see jbu.wgsl), stored as the method's full-resolution outputs:
+// the paper's separate pass, run when the app asks for the full-resolution
+// occlusion or bounce. The lighting alone takes the fused resolve.wgsl.
 //#include common.wgsl
 
 //#if generic
@@ -30,76 +29,33 @@ const TILE_SIZE: u32 = 8u; //#param
 @group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
 //#endif
 
+//#include jbu.wgsl
+
+// One invocation per compute-resolution texel: its block of full-resolution pixels.
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if generic
     KERNEL = i32(generic.counts.z);
     SCALE = generic.counts.w;
     //#endif
-    let full_size = vec2<i32>(frame.sizes.xy);
-    let pixel = vec2<i32>(id.xy);
-    if (pixel.x >= full_size.x || pixel.y >= full_size.y) {
+    if (any(vec2<f32>(id.xy) >= frame.sizes.zw)) {
         return;
     }
-    let full_uv = (vec2<f32>(pixel) + 0.5) / frame.sizes.xy;
-    let depth = textureSampleLevel(full_depth_tex, point_sampler, full_uv, 0.0).r;
-    if (is_background(frame, depth)) {
-        //#if ssao
-        textureStore(signal_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 1.0));
-        //#else
-        textureStore(signal_out, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
-        textureStore(bounce_out, pixel, vec4<f32>(0.0));
-        //#endif
-        return;
-    }
-    let d0 = view_distance(frame, depth);
-    let n0 = decode_normal(textureSampleLevel(full_normal_tex, point_sampler, full_uv, 0.0).xyz);
+    jbu_resolve_block(vec2<i32>(id.xy));
+}
 
-    let low_size = vec2<i32>(frame.sizes.zw);
-    let texel = 1.0 / frame.sizes.zw;
-    // Position of this pixel's centre in low-resolution texel units.
-    let low = (vec2<f32>(pixel) + 0.5) / f32(SCALE) - 0.5;
-    let nearest = clamp(vec2<i32>(floor(low + 0.5)), vec2<i32>(0), low_size - 1);
-    let nearest_uv = (vec2<f32>(nearest) + 0.5) * texel;
-    let half_kernel = KERNEL / 2;
-    let inv_two_sigma2 = 1.0 / (2.0 * 0.5 * 0.5 * f32(half_kernel * half_kernel + 1));
-
-    var sum = vec4<f32>(0.0);
+fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled) {
+    textureStore(signal_out, pixel, up.signal);
     //#if ssdo
-    var bounce_sum = vec4<f32>(0.0);
+    textureStore(bounce_out, pixel, up.bounce);
     //#endif
-    var weight_sum = 0.0;
-    for (var dy = -half_kernel; dy <= half_kernel; dy++) {
-        for (var dx = -half_kernel; dx <= half_kernel; dx++) {
-            let q = nearest + vec2<i32>(dx, dy);
-            if (q.x < 0 || q.y < 0 || q.x >= low_size.x || q.y >= low_size.y) {
-                continue;
-            }
-            let quv = (vec2<f32>(q) + 0.5) * texel;
-            let qd = textureSampleLevel(depth_tex, point_sampler, quv, 0.0).r;
-            if (is_background(frame, qd)) {
-                continue;
-            }
-            let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
-            let offset = vec2<f32>(q) - low;
-            let spatial = exp(-dot(offset, offset) * inv_two_sigma2);
-            let w = spatial * geometry_weight(frame, d0, n0, view_distance(frame, qd), qn);
-            sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
-            //#if ssdo
-            bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
-            //#endif
-            weight_sum += w;
-        }
-    }
-    if (weight_sum > 1.0e-6) {
-        textureStore(signal_out, pixel, sum / weight_sum);
-        //#if ssdo
-        textureStore(bounce_out, pixel, bounce_sum / weight_sum);
-        //#endif
-    } else {
-        textureStore(signal_out, pixel, textureSampleLevel(signal_in, point_sampler, nearest_uv, 0.0));
-        //#if ssdo
-        textureStore(bounce_out, pixel, textureSampleLevel(bounce_in, point_sampler, nearest_uv, 0.0));
-        //#endif
-    }
+}
+
+fn jbu_store_background(pixel: vec2<i32>, uv: vec2<f32>) {
+    //#if ssao
+    textureStore(signal_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 1.0));
+    //#else
+    textureStore(signal_out, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
+    textureStore(bounce_out, pixel, vec4<f32>(0.0));
+    //#endif
 }

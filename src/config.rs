@@ -98,6 +98,82 @@ impl Shader {
     }
 }
 
+/// The full-resolution results an app asks the pipeline for. The pipeline
+/// builds only the passes and textures these need ("model only what a scene
+/// requires"):
+///
+/// | asked for | full-resolution passes (scale > 1) | full-resolution textures |
+/// |---|---|---|
+/// | lighting only ([`Outputs::LIGHTING`]) | one fused resolve (upsampling into the composite) | the lighting |
+/// | occlusion and/or bounce | joint bilateral upsampling | occlusion (and SSDO's bounce) |
+/// | lighting and occlusion and/or bounce ([`Outputs::ALL`]) | upsampling, then the composite (the paper's) | all three |
+/// | nothing ([`Outputs::NONE`]) | none: the compute-resolution signals only ([`Pipeline::signal`](crate::Pipeline::signal)) | none |
+///
+/// SSDO's upsampling writes its occlusion and bounce together, so asking for
+/// either gives both. At scale 1 the last compute-resolution stage writes
+/// the occlusion (and bounce) and the composite reads them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub struct Outputs {
+    /// The lit composite, [`Pipeline::lighting`](crate::Pipeline::lighting);
+    /// needs the albedo and direct-light inputs.
+    pub lighting: bool,
+    /// Full-resolution occlusion, [`Pipeline::occlusion`](crate::Pipeline::occlusion).
+    pub occlusion: bool,
+    /// Full-resolution bounce (SSDO), [`Pipeline::bounce`](crate::Pipeline::bounce).
+    pub bounce: bool,
+}
+
+impl Outputs {
+    /// The lighting, the occlusion and the bounce (the paper's separate
+    /// upsampling and composite).
+    pub const ALL: Outputs = Outputs { lighting: true, occlusion: true, bounce: true };
+    /// The lighting alone, through the fused resolve.
+    pub const LIGHTING: Outputs = Outputs { lighting: true, occlusion: false, bounce: false };
+    /// No full-resolution output: the compute-resolution signals only.
+    pub const NONE: Outputs = Outputs { lighting: false, occlusion: false, bounce: false };
+
+    /// Whether any full-resolution signal (occlusion or bounce) is asked for.
+    pub fn signals(self) -> bool {
+        self.occlusion || self.bounce
+    }
+
+    /// The comma list `ssgi render --outputs` takes: `final`, `occlusion`, `bounce`.
+    pub fn names(self) -> Vec<&'static str> {
+        [(self.lighting, "final"), (self.occlusion, "occlusion"), (self.bounce, "bounce")]
+            .into_iter()
+            .filter_map(|(on, name)| on.then_some(name))
+            .collect()
+    }
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Outputs::ALL
+    }
+}
+
+impl std::str::FromStr for Outputs {
+    type Err = String;
+    /// A comma list of `final`, `occlusion` and `bounce`, or `none`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let mut outputs = Outputs::NONE;
+        for name in s.split(',').map(str::trim) {
+            match name {
+                "final" => outputs.lighting = true,
+                "occlusion" => outputs.occlusion = true,
+                "bounce" => outputs.bounce = true,
+                "none" => {}
+                _ => {
+                    return Err(format!(
+                        "unknown output `{name}`: expected a comma list of final, occlusion, bounce (or none)"
+                    ))
+                }
+            }
+        }
+        Ok(outputs)
+    }
+}
+
 /// A set of sample counts (10, 20, 30, 40, 50): bit k stands for 10·(k + 1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(into = "Vec<u32>", try_from = "Vec<u32>")]
@@ -218,9 +294,11 @@ pub struct Config {
     /// to 5.7× faster at kernels 7 and 9 at equal output (see the README).
     /// Needs a grid with `filter_2d: true`. Default false.
     pub filter_2d: bool,
-    /// Whether to run the composite into [`Pipeline::lighting`](crate::Pipeline::lighting);
-    /// it needs the albedo and direct-light inputs. Default true.
-    pub composite: bool,
+    /// The full-resolution results to produce (see [`Outputs`]). Default
+    /// [`Outputs::ALL`]; [`Outputs::LIGHTING`] is the fastest way to the lit
+    /// composite (one fused full-resolution pass).
+    #[serde(default)]
+    pub outputs: Outputs,
     /// Most bytes of GPU memory the pipeline may allocate; a frame size that
     /// needs more is an [`Error::OutOfMemory`](crate::Error::OutOfMemory),
     /// before anything is allocated. `None`: on a CPU adapter the host's
@@ -249,7 +327,7 @@ impl Default for Config {
             bounce_strength: 1.0,
             environment: EnvironmentLight::default(),
             filter_2d: false,
-            composite: true,
+            outputs: Outputs::ALL,
             memory_budget: None,
             shader: Shader::Specialised,
         }

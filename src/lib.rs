@@ -26,7 +26,7 @@ pub mod scenes;
 pub mod timing;
 pub mod variant_key;
 
-pub use config::{Adaptive, Config, EnvironmentLight, Method, SampleSet, Samples, Shader};
+pub use config::{Adaptive, Config, EnvironmentLight, Method, Outputs, SampleSet, Samples, Shader};
 pub use error::{Error, Result};
 pub use gpu::Gpu;
 pub use passes::{AdaptiveBuffer, Camera, Inputs, Pipeline, Target};

@@ -137,6 +137,12 @@ struct RenderArgs {
     /// budget; on a CPU adapter the host's available memory).
     #[arg(long)]
     memory_budget_mib: Option<u64>,
+    /// The full-resolution outputs to compute, a comma list of `final`,
+    /// `occlusion`, `bounce`: `--outputs final` runs the fused resolve
+    /// (upsampling and composite in one pass) and writes final.png alone of
+    /// the GI images.
+    #[arg(long, default_value = "final,occlusion,bounce", value_parser = str::parse::<ssgi::Outputs>)]
+    outputs: ssgi::Outputs,
     #[arg(long, default_value = "out")]
     out: PathBuf,
     /// Print per-pass wall times (median of 20 frames after warm-up; the
@@ -321,6 +327,8 @@ struct Summary<'a> {
     compute_size: [u32; 2],
     device: String,
     config: &'a Config,
+    /// What `--outputs` asked for.
+    outputs: Vec<&'static str>,
     passes: Vec<&'static str>,
     variants: Vec<&'static str>,
     adaptive: Option<AdaptiveFrame>,
@@ -354,6 +362,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         filter_2d: args.filter_2d,
         memory_budget: args.memory_budget_mib.map(|m| m << 20),
         shader: args.shader,
+        outputs: args.outputs,
         ..Config::default()
     };
     let gpu = Gpu::new()?;
@@ -454,6 +463,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         compute_size: pipeline.compute_size().into(),
         device: gpu.describe(),
         config: pipeline.config(),
+        outputs: pipeline.config().outputs.names(),
         passes: pipeline.pass_names(),
         variants: pipeline.variants().iter().map(|v| v.key).collect(),
         adaptive,

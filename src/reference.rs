@@ -112,6 +112,13 @@ impl Frame {
         self.ground.lerp(self.sky, t)
     }
 
+    /// Unoccluded irradiance of the environment on normal `n` (common.wgsl).
+    fn environment_irradiance(&self, n: Vec3) -> Vec3 {
+        let a = 0.5 * (self.sky + self.ground);
+        let b = 0.5 * (self.sky - self.ground);
+        std::f32::consts::PI * a + 2.094_395_1 * b * n.dot(self.up)
+    }
+
     fn geometry_weight(&self, d_center: f32, n_center: Vec3, d: f32, n: Vec3) -> f32 {
         let rel = (d - d_center).abs() / (self.depth_sigma * d_center);
         let w = (-rel * rel).exp() * n.dot(n_center).max(0.0).powf(self.normal_power);
@@ -383,6 +390,50 @@ pub fn upsample(
                 let v = if weight_sum > 1.0e-6 { sum / weight_sum } else { s.sample(nearest_uv) };
                 o.store(x, y, v);
             }
+        }
+    }
+    out
+}
+
+/// The method's full-resolution signals a composite lights with: SSAO's
+/// visibility, or SSDO's environment term and bounce.
+pub enum Ambient<'a> {
+    /// No GI: the unoccluded environment.
+    None,
+    Ssao {
+        visibility: &'a Image,
+    },
+    Ssdo {
+        occlusion: &'a Image,
+        bounce: &'a Image,
+    },
+}
+
+/// The composite (shade.wgsl): outgoing radiance = direct + albedo / π ·
+/// ambient irradiance at every full-resolution pixel; the background shows
+/// the sky. The fused resolve is this of [`upsample`]'s output.
+pub fn composite(f: &Frame, depth: &Image, normals: &Image, albedo: &Image, direct: &Image, ambient: Ambient) -> Image {
+    let mut out = Image::new(depth.width, depth.height, 4);
+    for y in 0..depth.height {
+        for x in 0..depth.width {
+            let uv = uv_of(x, y, f.full);
+            let d = depth.sample(uv).x;
+            if f.is_background(d) {
+                let far = f.world_position(uv, f.far_depth);
+                let near = f.world_position(uv, 1.0 - f.far_depth);
+                out.store(x, y, f.environment_radiance((far - near).normalize()).extend(1.0));
+                continue;
+            }
+            let n = decode_normal(normals.sample(uv).truncate());
+            let irradiance = match &ambient {
+                Ambient::None => f.environment_irradiance(n),
+                Ambient::Ssao { visibility } => f.environment_irradiance(n) * visibility.sample(uv).x,
+                Ambient::Ssdo { occlusion, bounce } => occlusion.sample(uv).truncate() + bounce.sample(uv).truncate(),
+            };
+            let radiance = direct.sample(uv).truncate().max(Vec3::ZERO)
+                + albedo.sample(uv).truncate() * (std::f32::consts::FRAC_1_PI * irradiance);
+            let finite = radiance.clamp(Vec3::ZERO, Vec3::splat(65504.0));
+            out.store(x, y, Vec3::select(radiance.cmpeq(radiance), finite, Vec3::ZERO).extend(1.0));
         }
     }
     out

@@ -24,8 +24,10 @@ pub enum PassKind {
     Filter,
     /// Joint bilateral upsampling.
     Upsample,
-    /// Final lighting.
+    /// Final lighting from the full-resolution outputs.
     Composite,
+    /// Joint bilateral upsampling fused with the final lighting.
+    Resolve,
     /// The texture fetch rate microbenchmark (bench only).
     FetchRate,
 }
@@ -44,6 +46,7 @@ impl PassKind {
             PassKind::Filter => "filter",
             PassKind::Upsample => "upsample",
             PassKind::Composite => "composite",
+            PassKind::Resolve => "resolve",
             PassKind::FetchRate => "fetch_rate",
         }
     }

@@ -44,6 +44,12 @@ pub fn upsample(method: &str, kernel: u32, scale: u32) -> String {
     format!("upsample_{method}_k{kernel}_x{scale}")
 }
 
+/// The fused resolve (joint bilateral upsampling into the composite, the
+/// lighting alone) from 1/`scale`: `resolve_ssdo_k3_x2`.
+pub fn resolve(method: &str, kernel: u32, scale: u32) -> String {
+    format!("resolve_{method}_k{kernel}_x{scale}")
+}
+
 /// Depth and normal downsampling to 1/`scale`: `downsample_x2`.
 pub fn downsample(scale: u32) -> String {
     format!("downsample_x{scale}")
@@ -73,6 +79,11 @@ pub fn filter_generic(method: &str, axis: &str) -> String {
 /// The generic joint bilateral upsampling (kernel and scale in a uniform).
 pub fn upsample_generic(method: &str) -> String {
     format!("upsample_{method}_generic")
+}
+
+/// The generic fused resolve (kernel and scale in a uniform).
+pub fn resolve_generic(method: &str) -> String {
+    format!("resolve_{method}_generic")
 }
 
 /// The generic downsampling (scale in a uniform).

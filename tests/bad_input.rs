@@ -164,7 +164,7 @@ fn size_zero_is_a_frame_size_error() {
 #[test]
 fn ssdo_without_direct_light_is_a_missing_input_error() {
     let gpu = common::gpu();
-    let config = Config { composite: false, ..Config::default() };
+    let config = Config { outputs: ssgi::Outputs { lighting: false, ..ssgi::Outputs::ALL }, ..Config::default() };
     let pipeline =
         ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 8, 8).unwrap_or_else(|e| panic!("{e}"));
     let tex = |format| {

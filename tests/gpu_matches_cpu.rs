@@ -4,12 +4,12 @@
 
 mod common;
 
-use common::{diff, read};
+use common::{diff, max_relative_diff, read};
 use glam::Vec4;
 use ssgi::frame::SceneFrame;
-use ssgi::reference::{self, Frame};
+use ssgi::reference::{self, Ambient, Frame};
 use ssgi::scenes::Scene;
-use ssgi::{Config, Method, Samples, Target, DEFAULT_VARIANTS};
+use ssgi::{Config, Method, Outputs, Samples, Target, DEFAULT_VARIANTS};
 
 const W: u32 = 64;
 const H: u32 = 48;
@@ -33,6 +33,7 @@ fn check_scene(name: &str, method: Method, filter_2d: bool) {
     let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
     let g = &frame.renderer.gbuffer;
     let (depth, normals, direct) = (read(&gpu, &g.depth), read(&gpu, &g.normals), read(&gpu, &g.direct));
+    let albedo = read(&gpu, &g.albedo);
     let (low_depth, low_normals) = (t(Target::LowDepth), t(Target::LowNormals));
     let covered = low_depth.data.iter().filter(|&&d| d < 1.0).count();
     assert!(covered > 100, "{name}: only {covered} covered texels");
@@ -110,6 +111,50 @@ fn check_scene(name: &str, method: Method, filter_2d: bool) {
         eprintln!("{name} {method:?} filter/upsample: mean {:.2e} max {:.2e}", d.mean, d.max);
         assert!(d.above == 0.0, "{name} {method:?} upsample: max {} mean {}", d.max, d.mean);
     }
+
+    // The paper's separate composite, on the GPU's own upsampled outputs,
+    // and the fused resolve (the lighting alone) of the same frame, which is
+    // the composite of the upsampling of the GPU's own filtered signals.
+    // Lighting is stored as f16: within 4e-3 relative to max(1, value).
+    fn ambient(method: Method, out: &[ssgi::reference::Image]) -> Ambient<'_> {
+        match method {
+            Method::Ssao => Ambient::Ssao { visibility: &out[0] },
+            _ => Ambient::Ssdo { occlusion: &out[0], bounce: &out[1] },
+        }
+    }
+    let composite_cpu = reference::composite(&f, &depth, &normals, &albedo, &direct, ambient(method, &out_gpu));
+    let separate = t(Target::Lighting);
+    let d = max_relative_diff(&composite_cpu, &separate);
+    eprintln!("{name} {method:?} composite: max relative {d:.2e}");
+    assert!(d <= 4e-3, "{name} {method:?} composite: max relative difference {d}");
+
+    let fused_frame = SceneFrame::new(
+        &gpu,
+        &DEFAULT_VARIANTS,
+        Scene::load(name).unwrap_or_else(|e| panic!("{e}")),
+        Config { outputs: Outputs::LIGHTING, ..config },
+        true,
+        W,
+        H,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    fused_frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    let fp = &fused_frame.pipeline;
+    assert!(fp.pass_names().contains(&"resolve") && fp.occlusion().is_none(), "{:?}", fp.pass_names());
+    let fused_signals: Vec<_> = match method {
+        Method::Ssao => vec![read(&gpu, fp.signal().unwrap_or_else(|| panic!("no signal")))],
+        _ => vec![
+            read(&gpu, fp.signal().unwrap_or_else(|| panic!("no signal"))),
+            read(&gpu, fp.signal_bounce().unwrap_or_else(|| panic!("no bounce"))),
+        ],
+    };
+    let fused_refs: Vec<_> = fused_signals.iter().collect();
+    let up_cpu = reference::upsample(&f, &low_depth, &low_normals, &depth, &normals, &fused_refs, &background, 3, 2);
+    let fused_cpu = reference::composite(&f, &depth, &normals, &albedo, &direct, ambient(method, &up_cpu));
+    let fused = read(&gpu, fp.lighting().unwrap_or_else(|| panic!("no lighting")));
+    let d = max_relative_diff(&fused_cpu, &fused);
+    eprintln!("{name} {method:?} fused resolve: max relative {d:.2e}");
+    assert!(d <= 4e-3, "{name} {method:?} fused resolve: max relative difference {d}");
 }
 
 #[test]

@@ -24,15 +24,17 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // The separable x and y passes, and the 2D kernel (`filter_2d: true`); generic: one of each.
     assert_eq!(count(PassKind::Filter), 2 * 4 * 3 + 2 * 3);
     assert_eq!(count(PassKind::Upsample), 2 * 2 * 2 + 2);
+    // The fused resolve: the same specialisations as the upsampling.
+    assert_eq!(count(PassKind::Resolve), 2 * 2 * 2 + 2);
     assert_eq!(count(PassKind::Downsample), 2 + 1);
     assert_eq!(count(PassKind::FetchRate), 4);
     // 3 raster + 2 downsample + 2 importance + 3 classify + 20 occlusion + 24 filter + 8 upsample
-    // + 3 composite = 65 for the GI, 13 generic, 4 fetch rate kernels.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 65 + 13 + 4);
+    // + 8 resolve + 3 composite = 73 for the GI, 15 generic, 4 fetch rate kernels.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 73 + 15 + 4);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.keys().collect();
     keys.sort_unstable();
     keys.dedup();
-    assert_eq!(keys.len(), 82, "keys are unique");
+    assert_eq!(keys.len(), 92, "keys are unique");
 }
 
 #[test]

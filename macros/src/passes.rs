@@ -105,11 +105,17 @@ pub fn specs(grid: &Grid) -> Vec<Spec> {
         }
         for &scale in grid.scales.iter().filter(|&&s| s > 1) {
             for &k in &grid.upsample_kernels {
-                let mut s = spec(key::upsample(method, k, scale), "Upsample", "upsample.wgsl");
-                s.params.insert("KERNEL", k.to_string());
-                s.params.insert("SCALE", format!("{scale}u"));
-                s.flags.push(flag);
-                out.push(s);
+                // The separate upsampling, and the fused resolve into the lighting.
+                for (k_, pass, template) in [
+                    (key::upsample(method, k, scale), "Upsample", "upsample.wgsl"),
+                    (key::resolve(method, k, scale), "Resolve", "resolve.wgsl"),
+                ] {
+                    let mut s = spec(k_, pass, template);
+                    s.params.insert("KERNEL", k.to_string());
+                    s.params.insert("SCALE", format!("{scale}u"));
+                    s.flags.push(flag);
+                    out.push(s);
+                }
             }
         }
     }
@@ -169,6 +175,7 @@ fn generic_specs(grid: &Grid) -> Vec<Spec> {
         }
         if grid.scales.iter().any(|&s| s > 1) {
             out.push(generic(key::upsample_generic(method), "Upsample", "upsample.wgsl", &[flag]));
+            out.push(generic(key::resolve_generic(method), "Resolve", "resolve.wgsl", &[flag]));
         }
     }
     out

@@ -3,14 +3,15 @@
 //!
 //! ```text
 //! app G-buffer ─► downsample (scale > 1) ─► [importance ─► classify] ─► ssao | ssdo per tile list
-//!              ─► filter (kernel > 1) ─► upsample (scale > 1) ─► composite
+//!              ─► filter (kernel > 1) ─┬─► resolve (scale > 1, the lighting alone: upsampling fused into the composite)
+//!                                      └─► upsample (scale > 1, full-resolution occlusion or bounce asked for) ─► composite
 //! ```
 //! The occlusion pass always runs over tile lists, one workgroup per tile:
 //! with uniform sampling one list holds every tile; with adaptive sampling
 //! the GPU sorts tiles into one list per sample count and each list is
 //! dispatched indirectly with the variant specialised for its count. Passes
 //! a configuration does not need (downsampling and upsampling at full
-//! resolution, filtering with kernel 1, the composite when it is off, the
+//! resolution, filtering with kernel 1, the lighting when it is not asked for, the
 //! importance map and classification with uniform sampling) are neither
 //! compiled nor dispatched.
 
@@ -61,7 +62,7 @@ pub enum Target {
     Occlusion,
     /// Full-resolution bounce (SSDO).
     Bounce,
-    /// Full-resolution composite.
+    /// Full-resolution composite (the composite, or the fused resolve).
     Lighting,
 }
 
@@ -175,6 +176,8 @@ pub struct Pipeline {
     generic: Option<wgpu::Buffer>,
     sampler: wgpu::Sampler,
     passes: Vec<Pass>,
+    /// The last compute-resolution stage's signal and bounce targets.
+    signal: Option<(Target, Target, Extent)>,
     /// (target, format, extent) of each texture, fixed by the configuration.
     target_specs: Vec<(Target, wgpu::TextureFormat, Extent)>,
     textures: Vec<Texture>,
@@ -296,6 +299,15 @@ impl PassKeys<'_> {
             key::upsample(method, self.config.upsample_kernel, self.config.scale)
         }
     }
+
+    fn resolve(&self) -> String {
+        let method = self.config.method.name();
+        if self.generic() {
+            key::resolve_generic(method)
+        } else {
+            key::resolve(method, self.config.upsample_kernel, self.config.scale)
+        }
+    }
 }
 
 impl Pipeline {
@@ -334,6 +346,8 @@ impl Pipeline {
         if matches!(config.samples, Samples::Adaptive(_)) && config.method != Method::None {
             specs.push((Target::Importance, wgpu::TextureFormat::R32Float, Extent::Tiles));
         }
+        // The last compute-resolution stage's (signal, bounce, extent).
+        let mut last_stage = None;
         if config.method != Method::None {
             // Compute-resolution geometry: the app's own at scale 1.
             let (depth, normals) = if scale > 1 {
@@ -354,12 +368,16 @@ impl Pipeline {
             };
             let geometry = [("depth_tex", depth), ("normal_tex", normals)];
 
-            // Each stage writes a new signal texture; the last one writes the outputs.
+            // Each stage writes a new signal texture. At scale 1 the last stage writes the full-resolution outputs;
+            // at a reduced scale the upsampling (when the app asks for the
+            // full-resolution signals) or the fused resolve (the lighting
+            // alone) reads the last compute-resolution stage.
             let filter = config.filter_kernel > 1;
-            let upsample = scale > 1;
+            let reduced = scale > 1;
+            let upsample = reduced && config.outputs.signals();
             let output = (Target::Occlusion, Target::Bounce, Extent::Full);
-            let raw = if filter || upsample { (Target::Raw, Target::RawBounce, Extent::Compute) } else { output };
-            let filtered = if upsample { (Target::Filtered, Target::FilteredBounce, Extent::Compute) } else { output };
+            let raw = if filter || reduced { (Target::Raw, Target::RawBounce, Extent::Compute) } else { output };
+            let filtered = if reduced { (Target::Filtered, Target::FilteredBounce, Extent::Compute) } else { output };
             let mut allocate = |(s, b, extent): (Target, Target, Extent)| {
                 specs.push((s, signal, extent));
                 if ssdo {
@@ -456,14 +474,33 @@ impl Pipeline {
                 passes.push(make(Some("filter"), keys.filter(""), wiring, Dispatch::Texels(filtered.2))?);
                 previous = filtered;
             }
+            let full_geometry = [("full_depth_tex", Depth), ("full_normal_tex", Normals)];
             if upsample {
                 allocate(output);
-                let wiring = stage_wiring(previous, output, &[("full_depth_tex", Depth), ("full_normal_tex", Normals)]);
-                passes.push(make(Some("upsample"), keys.upsample(), wiring, Dispatch::Texels(Extent::Full))?);
+                let wiring = stage_wiring(previous, output, &full_geometry);
+                // One invocation per compute-resolution texel (its block of pixels).
+                passes.push(make(Some("upsample"), keys.upsample(), wiring, Dispatch::Texels(Extent::Compute))?);
+            } else if reduced && config.outputs.lighting {
+                specs.push((Target::Lighting, wgpu::TextureFormat::Rgba16Float, Extent::Full));
+                let mut wiring: Vec<_> = common.iter().chain(&geometry).chain(&full_geometry).copied().collect();
+                wiring.extend([
+                    ("albedo_tex", Slot::Albedo),
+                    ("direct_tex", DirectLight),
+                    ("signal_in", T(previous.0)),
+                    ("lighting_out", T(Target::Lighting)),
+                ]);
+                if ssdo {
+                    wiring.push(("bounce_in", T(previous.1)));
+                }
+                passes.push(make(Some("resolve"), keys.resolve(), wiring, Dispatch::Texels(Extent::Compute))?);
             }
+            last_stage = Some(previous);
         }
 
-        if config.composite {
+        // The paper's separate composite, from the full-resolution outputs
+        // (or, without GI, from the environment alone).
+        let composite = config.outputs.lighting && !specs.iter().any(|s| s.0 == Target::Lighting);
+        if composite {
             specs.push((Target::Lighting, wgpu::TextureFormat::Rgba16Float, Extent::Full));
             let mut wiring = vec![
                 ("frame", Frame),
@@ -526,6 +563,7 @@ impl Pipeline {
             generic,
             sampler,
             passes,
+            signal: last_stage,
             target_specs: specs,
             textures: Vec::new(),
             buffers: Buffers { all_tiles: placeholder("ssgi tile list"), adaptive: Vec::new() },
@@ -674,6 +712,20 @@ impl Pipeline {
         self.target(Target::Occlusion)
     }
 
+    /// The method's signal at the compute resolution after the last
+    /// compute-resolution stage (the filter, or the occlusion pass without
+    /// it), in the formats of [`occlusion`](Self::occlusion): what an app that
+    /// asks for no full-resolution output ([`Outputs::NONE`](crate::Outputs::NONE))
+    /// reads. `None` for method `None`.
+    pub fn signal(&self) -> Option<&wgpu::Texture> {
+        self.target(self.signal?.0)
+    }
+
+    /// SSDO's bounce at the compute resolution (see [`signal`](Self::signal)).
+    pub fn signal_bounce(&self) -> Option<&wgpu::Texture> {
+        self.target(self.signal?.1)
+    }
+
     /// Full-resolution irradiance of SSDO's bounce (Rgba16Float, rgb).
     pub fn bounce(&self) -> Option<&wgpu::Texture> {
         self.target(Target::Bounce)
@@ -747,14 +799,17 @@ impl Pipeline {
         check("depth", inputs.depth)?;
         check("normals", inputs.normals)?;
         for (name, view, needed) in [
-            ("albedo", inputs.albedo, self.config.composite),
-            ("direct_light", inputs.direct_light, self.config.composite || self.config.method == Method::Ssdo),
+            ("albedo", inputs.albedo, self.config.outputs.lighting),
+            ("direct_light", inputs.direct_light, self.config.outputs.lighting || self.config.method == Method::Ssdo),
         ] {
             match view {
                 Some(v) => check(name, v)?,
                 None if needed => {
-                    let needed_by =
-                        if self.config.composite { "the composite (Config::composite)" } else { "SSDO's bounce" };
+                    let needed_by = if self.config.outputs.lighting {
+                        "the lighting (Config::outputs.lighting)"
+                    } else {
+                        "SSDO's bounce"
+                    };
                     return Err(Error::MissingInput { input: name, needed_by });
                 }
                 None => {}

@@ -33,6 +33,15 @@ pub struct Scene {
     pub environment: EnvironmentLight,
     /// World-space GI radius.
     pub radius: f32,
+    /// Whether every surface the camera and the light see is a front face
+    /// (counter-clockwise), so the renderer may cull back faces: half the
+    /// triangles never reach llvmpipe's set-up and rasteriser (G-buffer of
+    /// the dragon 81 → 42 ms without shadows). True for the closed, consistently
+    /// wound dragon, buddha and boxes (their depth buffers are the same with and
+    /// without culling but for the dragon's 1,207 hole pixels, which show what
+    /// lies behind instead of the inside); false for the Cornell box, whose walls
+    /// the light sees from outside, and for any OBJ file, whose winding is unknown.
+    pub cull_back_faces: bool,
 }
 
 /// Directory of the bundled meshes: `SSGI_ASSETS`, else `assets/` of this crate.
@@ -103,6 +112,7 @@ impl Scene {
             light_color: Vec3::splat(2.0),
             environment: EnvironmentLight::default(),
             radius: 0.05 * diag,
+            cull_back_faces: false,
             mesh,
         }
     }
@@ -129,6 +139,7 @@ impl Scene {
         scene.target = target;
         scene.fov_y = fov_y;
         scene.radius = 0.1 * size.length();
+        scene.cull_back_faces = true;
         scene
     }
 
@@ -147,6 +158,7 @@ impl Scene {
             light_color: Vec3::splat(2.5),
             environment: EnvironmentLight { sky: [0.5, 0.55, 0.65], ground: [0.2, 0.18, 0.15], up: [0.0, 1.0, 0.0] },
             radius: 150.0,
+            cull_back_faces: false,
             mesh,
         }
     }
@@ -180,6 +192,7 @@ impl Scene {
             light_color: Vec3::splat(2.0),
             environment: EnvironmentLight::default(),
             radius: 0.8,
+            cull_back_faces: true,
             mesh,
         }
     }

@@ -82,6 +82,9 @@ pub struct Renderer {
     light_view_proj: Mat4,
     light_dir: Vec3,
     light_color: Vec3,
+    /// Whether the shadow map holds this light and mesh, which never change
+    /// for a renderer: it is rendered by the first `encode` only.
+    shadow_rendered: std::sync::atomic::AtomicBool,
     pub gbuffer: GBuffer,
 }
 
@@ -139,6 +142,7 @@ impl Renderer {
         let light_view_proj =
             Mat4::orthographic_rh(-r, r, -r, r, 0.0, 2.0 * r) * Mat4::look_at_rh(center + light_dir * r, center, up);
 
+        let cull_mode = scene.cull_back_faces.then_some(wgpu::Face::Back);
         let vertex_layout = wgpu::VertexBufferLayout {
             array_stride: std::mem::size_of::<Vertex>() as u64,
             step_mode: wgpu::VertexStepMode::Vertex,
@@ -168,7 +172,7 @@ impl Renderer {
                     compilation_options: Default::default(),
                     buffers: &[Some(vertex_layout.clone())],
                 },
-                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+                primitive: wgpu::PrimitiveState { cull_mode, ..Default::default() },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: wgpu::TextureFormat::Depth32Float,
                     depth_write_enabled: Some(true),
@@ -220,6 +224,7 @@ impl Renderer {
             light_view_proj,
             light_dir,
             light_color: scene.light_color,
+            shadow_rendered: std::sync::atomic::AtomicBool::new(false),
             gbuffer: crate::memory::allocate(
                 device,
                 "the scene's G-buffer",
@@ -230,7 +235,7 @@ impl Renderer {
         })
     }
 
-    /// Encodes the shadow map and the G-buffer for `camera`.
+    /// Encodes the G-buffer for `camera`, and the first time the shadow map.
     pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, camera: &Camera) {
         let u = SceneUniforms {
             view_proj: (camera.proj * camera.view).to_cols_array_2d(),
@@ -240,7 +245,9 @@ impl Renderer {
         };
         self.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         let shadow_view = self.shadow_map.create_view(&Default::default());
-        {
+        // The light and the mesh are static: the shadow map (32 ms of the
+        // dragon on lavapipe) is rendered once, with the first frame.
+        if !self.shadow_rendered.swap(true, std::sync::atomic::Ordering::Relaxed) {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow"),
                 color_attachments: &[],

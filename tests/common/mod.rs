@@ -51,3 +51,23 @@ pub fn diff(a: &Image, b: &Image, threshold: f32) -> Diff {
     }
     Diff { max, mean: (sum / (texels * a.channels) as f64) as f32, above: above as f32 / texels as f32 }
 }
+
+/// The largest difference of two images relative to the reference's
+/// magnitude, max |a − b| / max(1, |a|): for outputs stored as f16, whose
+/// rounding is relative (2^-11) above 1.
+pub fn max_relative_diff(reference: &Image, b: &Image) -> f32 {
+    assert_eq!(
+        (reference.width, reference.height, reference.channels),
+        (b.width, b.height, b.channels),
+        "image shapes differ"
+    );
+    reference
+        .data
+        .iter()
+        .zip(&b.data)
+        .map(|(&x, &y)| {
+            assert!(x.is_finite() && y.is_finite(), "non-finite value: {x} vs {y}");
+            (x - y).abs() / x.abs().max(1.0)
+        })
+        .fold(0.0, f32::max)
+}

@@ -1,0 +1,121 @@
+//! Ratios that are not noise. On a shared machine one timing of an unchanged
+//! pass swings by ±40 %, so two configurations are never compared from two
+//! separate measurements: A and B run interleaved in one loop (A, B, then
+//! B, A, so that a drift in the machine's speed lands on both), and the
+//! ratio is the median of the per-round ratios, with their spread beside it.
+
+use crate::frame::SceneFrame;
+use crate::timing::{median, time_submission};
+use crate::{Error, Gpu};
+
+/// One interleaved comparison: how many times longer B takes than A.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct Ratio {
+    pub scene: String,
+    /// What is compared, e.g. "half / full".
+    pub name: String,
+    /// The configurations, as labels.
+    pub a: String,
+    pub b: String,
+    /// The pass compared, or "GI" for every GI pass together.
+    pub pass: String,
+    /// Median ms of A and of B over the rounds.
+    pub a_ms: f64,
+    pub b_ms: f64,
+    /// Median over the rounds of B ms / A ms (above 1: A is faster).
+    pub ratio: f64,
+    /// Quartiles and extremes of the per-round ratios.
+    pub q1: f64,
+    pub q3: f64,
+    pub min: f64,
+    pub max: f64,
+    pub rounds: usize,
+}
+
+/// Ms per pass of one frame of `frame`'s GI, each pass one submission
+/// (wall clock, as `timing::time_passes` times a CPU adapter).
+fn frame_ms(gpu: &Gpu, frame: &SceneFrame) -> Result<Vec<f64>, Error> {
+    let inputs = frame.inputs();
+    frame.pipeline.prepare(&inputs)?;
+    (0..frame.pipeline.pass_names().len())
+        .map(|i| time_submission(gpu, |e| frame.pipeline.encode_pass(e, &inputs, i)))
+        .collect()
+}
+
+/// The ms of the passes of a frame that `pass` selects ("GI": all of them;
+/// otherwise those whose name starts with it, so "ssdo" covers an adaptive
+/// frame's per-count passes).
+fn selected(frame: &SceneFrame, times: &[f64], pass: &str) -> f64 {
+    frame
+        .pipeline
+        .pass_names()
+        .iter()
+        .zip(times)
+        .filter(|(name, _)| pass == "GI" || name.starts_with(pass))
+        .map(|(_, t)| t)
+        .sum()
+}
+
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let x = q * (sorted.len() - 1) as f64;
+    let (lo, hi) = (x.floor() as usize, x.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (x - lo as f64)
+}
+
+/// What one comparison measures: the two frames, the pass, and the labels.
+pub struct Pair<'a> {
+    pub name: String,
+    pub a: (&'a SceneFrame, String),
+    pub b: (&'a SceneFrame, String),
+    pub pass: &'a str,
+}
+
+/// Runs `rounds` interleaved rounds of the pair (after one warm-up frame of
+/// each: lavapipe compiles at the first dispatch) and returns the ratio.
+pub fn measure(gpu: &Gpu, scene: &str, pair: &Pair, rounds: usize) -> Result<Ratio, Error> {
+    let (a, b) = (pair.a.0, pair.b.0);
+    for f in [a, b] {
+        f.warm_up(gpu)?;
+        f.render(gpu)?;
+    }
+    let (mut a_ms, mut b_ms, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for round in 0..rounds {
+        let (ta, tb) = if round % 2 == 0 {
+            let ta = frame_ms(gpu, a)?;
+            (ta, frame_ms(gpu, b)?)
+        } else {
+            let tb = frame_ms(gpu, b)?;
+            (frame_ms(gpu, a)?, tb)
+        };
+        let (ta, tb) = (selected(a, &ta, pair.pass), selected(b, &tb, pair.pass));
+        a_ms.push(ta);
+        b_ms.push(tb);
+        ratios.push(tb / ta.max(1e-9));
+    }
+    ratios.sort_by(|x, y| x.total_cmp(y));
+    Ok(Ratio {
+        scene: scene.to_string(),
+        name: pair.name.clone(),
+        a: pair.a.1.clone(),
+        b: pair.b.1.clone(),
+        pass: pair.pass.to_string(),
+        a_ms: median(&mut a_ms),
+        b_ms: median(&mut b_ms),
+        ratio: quantile(&ratios, 0.5),
+        q1: quantile(&ratios, 0.25),
+        q3: quantile(&ratios, 0.75),
+        min: ratios.first().copied().unwrap_or(f64::NAN),
+        max: ratios.last().copied().unwrap_or(f64::NAN),
+        rounds,
+    })
+}
+
+impl Ratio {
+    /// "1.52 (1.41–1.60)": the median and the interquartile range.
+    pub fn spread(&self) -> String {
+        format!("{:.2} ({:.2}–{:.2})", self.ratio, self.q1, self.q3)
+    }
+}
