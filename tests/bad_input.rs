@@ -315,3 +315,40 @@ fn a_driver_that_refuses_the_allocation_is_out_of_memory() {
         "{stderr}"
     );
 }
+
+#[test]
+fn outputs_parse_from_the_cli_list_and_unknown_names_are_errors() {
+    use ssgi::Outputs;
+    assert_eq!("final".parse::<Outputs>(), Ok(Outputs::LIGHTING));
+    assert_eq!("final,occlusion,bounce".parse::<Outputs>(), Ok(Outputs::ALL));
+    assert_eq!("none".parse::<Outputs>(), Ok(Outputs::NONE));
+    assert_eq!(Outputs::ALL.names(), ["final", "occlusion", "bounce"]);
+    let err = "final,ambient".parse::<Outputs>().err().unwrap_or_default();
+    assert!(err.contains("unknown output `ambient`") && err.contains("final, occlusion, bounce"), "{err}");
+    // The command line reports it and writes nothing.
+    let dir = std::env::temp_dir().join(format!("ssgi-bad-outputs-{}", std::process::id()));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ssgi"))
+        .args(["render", "--scene", "cornell", "--size", "8x8", "--outputs", "final,ambient", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("unknown output `ambient`"), "{stderr}");
+    assert!(!dir.exists(), "{} was created", dir.display());
+}
+
+#[test]
+fn the_lighting_alone_still_needs_albedo_and_direct_light() {
+    let gpu = common::gpu();
+    let g = common::synthetic::SyntheticGBuffer::new(16, 16, common::synthetic::standard_camera(16, 16));
+    let textures = g.upload(&gpu);
+    let config = Config { outputs: ssgi::Outputs::LIGHTING, ..Config::default() };
+    let pipeline = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &ssgi::DEFAULT_VARIANTS, config, 16, 16)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut inputs = textures.inputs(g.camera);
+    inputs.albedo = None;
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    let err = pipeline.encode(&mut encoder, &inputs).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(err.contains("albedo") && err.contains("Config::outputs.lighting"), "{err}");
+}

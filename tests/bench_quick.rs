@@ -55,6 +55,31 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
         assert!(field(r, "gpu_bytes").as_u64().is_some_and(|b| b > 0), "{r}");
         let mean = field(r, "mean_samples").as_f64().unwrap_or(0.0);
         assert!((10.0..=50.0).contains(&mean), "mean samples: {r}");
+        // Timed computing the lit composite alone: the fused resolve at a reduced scale.
+        assert_eq!(field(r, "outputs"), "final", "{r}");
+        let passes = field(r, "passes").to_string();
+        let scale = field(r, "scale").as_u64().unwrap_or(0);
+        assert_eq!(passes.contains("\"resolve\""), scale > 1, "{r}");
+        assert!(!passes.contains("\"upsample\""), "{r}");
+        assert!(field(r, "rmse_vs_converged").as_f64().is_some_and(|e| e.is_finite() && e >= 0.0), "{r}");
+    }
+    // Every ratio comes from interleaved rounds, with its spread; the control
+    // (a pipeline against itself) and the fused resolve are among them.
+    let ratios = json["ratios"].as_array().unwrap_or_else(|| panic!("no ratios"));
+    for scene in scenes {
+        for name in [
+            "ssdo: A / A (control)",
+            "ssdo: full / half resolution",
+            "ssdo: separate upsample + composite / fused resolve",
+            "ssao: generic / specialised at 50 samples",
+            "SSDO / SSAO",
+        ] {
+            let r = ratios.iter().find(|r| r["scene"] == scene && r["name"] == name && r["pass"] == "GI");
+            let r = r.unwrap_or_else(|| panic!("{scene}: no ratio `{name}`"));
+            let (q1, median, q3) = (r["q1"].as_f64(), r["ratio"].as_f64(), r["q3"].as_f64());
+            assert!(matches!((q1, median, q3), (Some(a), Some(m), Some(b)) if a > 0.0 && a <= m && m <= b), "{r}");
+            assert_eq!(r["rounds"], 3, "{r}");
+        }
     }
     // The converged configuration is the reference of the speed-ups.
     for scene in scenes {
@@ -82,14 +107,18 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
     let md = std::fs::read_to_string(out.join("results.md")).unwrap_or_else(|e| panic!("{e}"));
     assert!(md.contains("## Table 1") && md.contains("| cornell |") && md.contains("## All configurations"), "{md}");
     assert!(md.contains("## Specialised against generic") && md.contains("| samples | 50 |"), "{md}");
+    assert!(md.contains("## Ratios") && md.contains("separate upsample + composite / fused resolve"), "{md}");
     for scene in scenes {
-        for ext in ["png", "svg"] {
-            let chart = out.join(format!("pareto-{scene}.{ext}"));
-            let len = std::fs::metadata(&chart).map(|m| m.len()).unwrap_or(0);
-            assert!(len > 1000, "{} is missing or empty", chart.display());
+        // Time against the error to the truth, and against the sampling error.
+        for chart in ["pareto", "sampling"] {
+            for ext in ["png", "svg"] {
+                let path = out.join(format!("{chart}-{scene}.{ext}"));
+                let len = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+                assert!(len > 1000, "{} is missing or empty", path.display());
+            }
+            let png = image::open(out.join(format!("{chart}-{scene}.png"))).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!((png.width(), png.height()), (1000, 640));
         }
-        let png = image::open(out.join(format!("pareto-{scene}.png"))).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!((png.width(), png.height()), (1000, 640));
     }
 
     // A second run finds the ground truth in the cache.

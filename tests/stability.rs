@@ -7,7 +7,7 @@ mod common;
 
 use common::synthetic::{self, assert_defined, run, SyntheticGBuffer};
 use glam::{Mat4, Vec3};
-use ssgi::{Config, Method, Samples, DEFAULT_VARIANTS};
+use ssgi::{Config, Method, Outputs, Samples, DEFAULT_VARIANTS};
 
 const W: u32 = 48;
 const H: u32 = 32;
@@ -16,16 +16,29 @@ fn base(method: Method) -> Config {
     Config { method, radius: 0.5, ..Config::default() }
 }
 
-/// Samples 10 and 50 × every filter kernel × both upsampling kernels, at one scale.
+/// Every output a pipeline may end in: the paper's separate upsampling and
+/// composite, and the fused resolve (the lighting alone).
+const OUTPUTS: [Outputs; 2] = [Outputs::ALL, Outputs::LIGHTING];
+
+/// Samples 10 and 50 × every filter kernel × both upsampling kernels × both
+/// kinds of resolve, at one scale.
 fn matrix(method: Method, scale: u32) {
     let gpu = common::gpu();
     let g = SyntheticGBuffer::new(W, H, synthetic::standard_camera(W, H));
     for samples in [10, 50] {
         for (i, filter_kernel) in [1, 3, 5, 7, 9].into_iter().enumerate() {
-            let upsample_kernel = if i % 2 == 0 { 3 } else { 5 };
-            let config =
-                Config { samples: Samples::Uniform(samples), filter_kernel, upsample_kernel, scale, ..base(method) };
-            assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
+            for outputs in OUTPUTS {
+                let upsample_kernel = if i % 2 == 0 { 3 } else { 5 };
+                let config = Config {
+                    samples: Samples::Uniform(samples),
+                    filter_kernel,
+                    upsample_kernel,
+                    scale,
+                    outputs,
+                    ..base(method)
+                };
+                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
+            }
         }
     }
 }
@@ -60,8 +73,10 @@ fn frame_size(w: u32, h: u32) {
     let g = SyntheticGBuffer::new(w, h, synthetic::standard_camera(w, h));
     for method in [Method::Ssao, Method::Ssdo] {
         for scale in [1, 2, 4] {
-            let config = Config { scale, ..base(method) };
-            assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{w}x{h} {config:?}"));
+            for outputs in OUTPUTS {
+                let config = Config { scale, outputs, ..base(method) };
+                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{w}x{h} {config:?}"));
+            }
         }
     }
 }
@@ -89,8 +104,11 @@ fn frame_of_the_largest_side_the_adapter_allows() {
     let gpu = common::gpu();
     let max = gpu.device.limits().max_texture_dimension_2d;
     let g = SyntheticGBuffer::new(max, 8, synthetic::standard_camera(max, 8));
+    for outputs in OUTPUTS {
+        let config = Config { scale: 2, outputs, ..base(Method::Ssdo) };
+        assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{max}x8 {outputs:?}"));
+    }
     let config = Config { scale: 2, ..base(Method::Ssdo) };
-    assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{max}x8"));
     let too_big = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, max + 1, 8);
     assert!(matches!(too_big, Err(ssgi::Error::FrameSize { .. })), "a side above the limit is a FrameSize error");
 }
@@ -208,7 +226,10 @@ fn zero_nan_and_back_facing_normals_give_defined_output() {
     }
     for method in [Method::Ssao, Method::Ssdo] {
         for scale in [1, 2] {
-            assert_defined(&run(&gpu, &DEFAULT_VARIANTS, Config { scale, ..base(method) }, &g), "bad normals");
+            for outputs in OUTPUTS {
+                let config = Config { scale, outputs, ..base(method) };
+                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), "bad normals");
+            }
         }
     }
 }
@@ -229,7 +250,10 @@ fn nan_and_inf_depth_and_light_give_defined_output() {
     }
     for method in [Method::Ssao, Method::Ssdo] {
         for scale in [1, 2] {
-            assert_defined(&run(&gpu, &DEFAULT_VARIANTS, Config { scale, ..base(method) }, &g), "bad depth");
+            for outputs in OUTPUTS {
+                let config = Config { scale, outputs, ..base(method) };
+                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), "bad depth");
+            }
         }
     }
 }
@@ -319,4 +343,67 @@ fn adaptive_with_every_tile_in_the_lowest_count() {
 #[test]
 fn adaptive_with_every_tile_in_the_highest_count() {
     adaptive_extreme(50.0);
+}
+
+/// The fused resolve computes what the paper's separate upsampling and
+/// composite compute, at frame sizes that leave partial blocks and tiles at
+/// the right and bottom edges: the same lighting within f16 rounding (the
+/// separate path stores its upsampled signals in f16 on the way).
+#[test]
+fn fused_resolve_matches_the_separate_upsampling_and_composite() {
+    let gpu = common::gpu();
+    for (w, h) in [(3, 7), (97, 61)] {
+        let g = SyntheticGBuffer::new(w, h, synthetic::standard_camera(w, h));
+        for method in [Method::Ssao, Method::Ssdo] {
+            for (scale, upsample_kernel) in [(2, 3), (2, 5), (4, 3)] {
+                let config = |outputs| Config { scale, upsample_kernel, outputs, ..base(method) };
+                let lit = |outputs| {
+                    let out = run(&gpu, &DEFAULT_VARIANTS, config(outputs), &g);
+                    out.lighting.unwrap_or_else(|| panic!("no lighting"))
+                };
+                let (separate, fused) = (lit(Outputs::ALL), lit(Outputs::LIGHTING));
+                let d = common::max_relative_diff(&separate, &fused);
+                assert!(d <= 4e-3, "{w}x{h} {:?}: max relative difference {d}", config(Outputs::LIGHTING));
+            }
+        }
+    }
+}
+
+/// What each request of outputs builds: the passes after the filter, and the
+/// full-resolution textures.
+#[test]
+fn only_the_requested_outputs_are_built() {
+    let gpu = common::gpu();
+    let build = |method, scale, outputs| {
+        let config = Config { method, scale, outputs, ..base(method) };
+        ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, W, H).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let tail =
+        |p: &ssgi::Pipeline| p.pass_names().into_iter().skip_while(|n| *n != "filter_y").skip(1).collect::<Vec<_>>();
+    for method in [Method::Ssao, Method::Ssdo] {
+        let all = build(method, 2, Outputs::ALL);
+        assert_eq!(tail(&all), ["upsample", "composite"]);
+        assert!(all.occlusion().is_some() && all.lighting().is_some());
+
+        let lighting = build(method, 2, Outputs::LIGHTING);
+        assert_eq!(tail(&lighting), ["resolve"]);
+        assert!(lighting.occlusion().is_none() && lighting.bounce().is_none() && lighting.lighting().is_some());
+        assert!(lighting.allocated_bytes() < all.allocated_bytes());
+
+        let signals = build(method, 2, Outputs { lighting: false, occlusion: true, bounce: true });
+        assert_eq!(tail(&signals), ["upsample"]);
+        assert!(signals.lighting().is_none() && signals.occlusion().is_some());
+
+        // Nothing at full resolution: the compute-resolution signal is the result.
+        let none = build(method, 2, Outputs::NONE);
+        assert!(tail(&none).is_empty(), "{:?}", none.pass_names());
+        assert!(none.occlusion().is_none() && none.lighting().is_none());
+        let signal = none.signal().unwrap_or_else(|| panic!("no compute-resolution signal"));
+        assert_eq!((signal.width(), signal.height()), none.compute_size());
+        assert_eq!(none.signal_bounce().is_some(), method == Method::Ssdo);
+
+        // At full resolution there is nothing to upsample: the composite reads the filtered signal.
+        let full = build(method, 1, Outputs::LIGHTING);
+        assert_eq!(tail(&full), ["composite"]);
+    }
 }

@@ -204,9 +204,15 @@ pub fn bounds(
             }
             "filter_x" | "filter_y" => (signal(1.0) + pass(normal + neighbour * k), compute),
             "filter" => (signal(1.0) + pass(normal + neighbour * (k * k)), compute),
-            "upsample" => {
-                let u = f64::from(config.upsample_kernel);
-                (pass(normal + neighbour * (u * u)), full)
+            // One invocation per compute texel resolves its SCALE² pixels
+            // (jbu.wgsl): their depth and normal, the texel's KERNEL²
+            // neighbours once, the nearest signal; the resolve also reads
+            // each pixel's albedo and direct light.
+            "upsample" | "resolve" => {
+                let (u, s) = (f64::from(config.upsample_kernel), f64::from(config.scale));
+                let albedo_and_light = Fetches { coherent32: 1.0, coherent64: 1.0, ..Default::default() };
+                let per_pixel = if name == "resolve" { normal + albedo_and_light } else { normal };
+                (depth * (s * s) + signal(1.0) + (per_pixel * (s * s) + neighbour * (u * u)) * covered, compute)
             }
             // Normal, albedo (rgba8: 32 bits), direct light, the method's outputs.
             "composite" => {

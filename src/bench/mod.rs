@@ -4,13 +4,16 @@
 //! paper's Table 1) and Pareto charts.
 
 pub mod fetch;
+pub mod ratio;
+
+pub use ratio::Ratio;
 
 use crate::frame::SceneFrame;
 use crate::ground_truth::{self, GroundTruth, Setup, Tracer};
 use crate::metrics::{self, Errors};
 use crate::scenes::Scene;
 use crate::timing::time_passes;
-use crate::{Adaptive, Config, Error, Gpu, Method, SampleSet, Samples, Shader, DEFAULT_VARIANTS};
+use crate::{Adaptive, Config, Error, Gpu, Method, Outputs, SampleSet, Samples, Shader, DEFAULT_VARIANTS};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -39,6 +42,8 @@ pub struct Options {
     pub gt_samples: u32,
     pub warmup: usize,
     pub frames: usize,
+    /// Interleaved rounds of each ratio (see [`ratio`]).
+    pub rounds: usize,
     pub quick: bool,
     /// Which configurations.
     pub sweep: Sweep,
@@ -57,6 +62,7 @@ impl Options {
             gt_samples: 1024,
             warmup: 3,
             frames: 20,
+            rounds: 15,
             quick: false,
             sweep: Sweep::All,
             cache,
@@ -73,6 +79,7 @@ impl Options {
             gt_samples: 64,
             warmup: 1,
             frames: 5,
+            rounds: 3,
             quick: true,
             sweep: Sweep::All,
             cache,
@@ -102,6 +109,12 @@ pub struct Record {
     /// "specialised" (one variant per configuration) or "generic" (samples,
     /// kernels and scale in a uniform).
     pub shader: String,
+    /// The outputs the timed pipeline computed (`ssgi render --outputs`):
+    /// "final", the lit composite alone through the fused resolve. The error
+    /// is judged on the same frame's full-resolution signals, from a second
+    /// pipeline of the same configuration.
+    #[serde(default = "all_outputs")]
+    pub outputs: String,
     /// Total of the GI passes, median ms per pass summed.
     pub ms: f64,
     pub gbuffer_ms: f64,
@@ -132,6 +145,11 @@ fn two_d() -> String {
     "2d".into()
 }
 
+/// Records from before outputs could be chosen timed every output.
+fn all_outputs() -> String {
+    "final,occlusion,bounce".into()
+}
+
 /// A scene's ground truth, as recorded.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct TruthInfo {
@@ -157,13 +175,16 @@ pub struct Results {
     #[serde(default)]
     pub fetch_rates: Vec<fetch::FetchRate>,
     pub records: Vec<Record>,
+    /// Every ratio the report states, each from interleaved rounds.
+    #[serde(default)]
+    pub ratios: Vec<Ratio>,
 }
 
 /// A configuration without its filter mode: a separable record's 2D twin.
 type TwinKey = (Method, String, u32, u32, u32);
 
 /// A configuration of the sweep.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Case {
     method: Method,
     samples: Samples,
@@ -173,6 +194,43 @@ struct Case {
     separable: bool,
     shader: Shader,
 }
+
+impl Case {
+    fn config(&self, outputs: Outputs) -> Config {
+        Config {
+            method: self.method,
+            samples: self.samples,
+            scale: self.scale,
+            filter_kernel: self.filter,
+            upsample_kernel: self.upsample,
+            filter_2d: !self.separable,
+            shader: self.shader,
+            outputs,
+            ..Config::default()
+        }
+    }
+
+    /// "ssdo 10 spp 1/2 f7 u3" and what differs from that.
+    fn label(&self) -> String {
+        let samples = match self.samples {
+            Samples::Uniform(n) => format!("{n} spp"),
+            Samples::Adaptive(a) => format!("adaptive {:?} budget {}", a.counts.counts(), a.budget),
+        };
+        let mut l = format!("{} {samples} 1/{} f{} u{}", self.method.name(), self.scale, self.filter, self.upsample);
+        if !self.separable && self.filter > 1 {
+            l.push_str(" 2D");
+        }
+        if self.shader == Shader::Generic {
+            l.push_str(" generic");
+        }
+        l
+    }
+}
+
+/// The outputs every record is timed with: the lit composite alone.
+const TIMED: Outputs = Outputs::LIGHTING;
+/// The outputs every record is judged on.
+const JUDGED: Outputs = Outputs { lighting: false, occlusion: true, bounce: true };
 
 fn adaptive(counts: &[u32], budget: f32) -> Samples {
     // Counts are constants of the sweep, all valid.
@@ -353,6 +411,7 @@ fn ground_truth(setup: &Setup, cache: &Path) -> Result<(GroundTruth, TruthInfo),
 /// Runs the sweep.
 pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
     let mut records = Vec::new();
+    let mut ratios = Vec::new();
     let mut truths = Vec::new();
     let size = (options.width, options.height);
     let fetch_rates = fetch::measure(gpu, &DEFAULT_VARIANTS, size, options.warmup, options.frames)?;
@@ -438,24 +497,21 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
 
         let mut converged_values: Vec<(Method, Vec<f32>)> = Vec::new();
         let mut two_d_values: Vec<(TwinKey, Vec<f32>)> = Vec::new();
+        let first_record = records.len();
         for (k, case) in all.iter().enumerate() {
-            let config = Config {
-                method: case.method,
-                samples: case.samples,
-                scale: case.scale,
-                filter_kernel: case.filter,
-                upsample_kernel: case.upsample,
-                filter_2d: !case.separable,
-                shader: case.shader,
-                ..Config::default()
-            };
+            let config = case.config(TIMED);
             let frame = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), config, true, w, h)?;
             let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
             let times =
                 time_passes(gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), options.warmup, options.frames)?;
             let p = &frame.pipeline;
-            let occlusion = gpu.read_texture(p.occlusion().ok_or_else(|| Error::Gpu("no occlusion output".into()))?)?;
-            let bounce = p.bounce().map(|b| gpu.read_texture(b)).transpose()?;
+            // The same configuration with its full-resolution signals, for the error.
+            let judge = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), case.config(JUDGED), true, w, h)?;
+            judge.render(gpu)?;
+            let occlusion =
+                gpu.read_texture(judge.pipeline.occlusion().ok_or_else(|| Error::Gpu("no occlusion output".into()))?)?;
+            let bounce = judge.pipeline.bounce().map(|b| gpu.read_texture(b)).transpose()?;
+            drop(judge);
             let values = judged(case.method, &occlusion, bounce.as_deref(), &normals, &covered, &scene.environment);
             let reference = if case.method == Method::Ssao { &gt.ao } else { &gt_ssdo };
             let errors: Errors = metrics::compare(&values, reference, w, h);
@@ -519,6 +575,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 },
                 upsample: case.upsample,
                 shader: case.shader.name().into(),
+                outputs: TIMED.names().join(","),
                 ms: times.total_ms(&["gbuffer"]),
                 gbuffer_ms: passes.iter().find(|(n, _)| n == "gbuffer").map(|p| p.1).unwrap_or(0.0),
                 passes,
@@ -548,6 +605,34 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             );
             records.push(record);
         }
+        let pairs = ratio_pairs(options.sweep, &all, &records[first_record..]);
+        for (n, (comparison, a, b, passes)) in pairs.iter().enumerate() {
+            let frame = |c: &Case, outputs| {
+                SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), c.config(outputs), true, w, h)
+            };
+            let fa = frame(&a.0, a.1)?;
+            // An A / A pair times one pipeline against itself.
+            let fb = if a == b { None } else { Some(frame(&b.0, b.1)?) };
+            let pair = ratio::Pair {
+                name: comparison.clone(),
+                a: (&fa, outputs_label(&a.0, a.1)),
+                b: (fb.as_ref().unwrap_or(&fa), outputs_label(&b.0, b.1)),
+            };
+            for r in ratio::measure(gpu, name, &pair, passes, options.rounds)? {
+                eprintln!(
+                    "[ratio {}/{}] {} {}: {} ({} against {}, {})",
+                    n + 1,
+                    pairs.len(),
+                    r.scene,
+                    r.name,
+                    r.spread(),
+                    r.b,
+                    r.a,
+                    r.pass
+                );
+                ratios.push(r);
+            }
+        }
     }
     Ok(Results {
         command: String::new(),
@@ -558,19 +643,113 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         ground_truth: truths,
         fetch_rates,
         records,
+        ratios,
     })
+}
+
+/// A case and the outputs it computes.
+type Timed = (Case, Outputs);
+
+fn outputs_label(case: &Case, outputs: Outputs) -> String {
+    format!("{} → {}", case.label(), outputs.names().join(","))
+}
+
+/// The comparisons a sweep reports, each as (name, A, B, passes compared):
+/// the ratio is B's time over A's.
+fn ratio_pairs(sweep: Sweep, cases: &[Case], records: &[Record]) -> Vec<(String, Timed, Timed, Vec<&'static str>)> {
+    let mut out = Vec::new();
+    let timed = |c: Case| (c, TIMED);
+    let gi = || vec!["GI"];
+    match sweep {
+        Sweep::All => {
+            for method in [Method::Ssao, Method::Ssdo] {
+                let m = method.name();
+                let base = paper(method);
+                out.push((format!("{m}: A / A (control)"), timed(base), timed(base), gi()));
+                out.push((format!("{m}: full / half resolution"), timed(base), timed(Case { scale: 1, ..base }), gi()));
+                out.push((
+                    format!("{m}: separate upsample + composite / fused resolve"),
+                    timed(base),
+                    (base, Outputs::ALL),
+                    gi(),
+                ));
+                let fifty = Case { samples: Samples::Uniform(50), ..base };
+                out.push((
+                    format!("{m}: generic / specialised at 50 samples"),
+                    timed(fifty),
+                    timed(Case { shader: Shader::Generic, ..fifty }),
+                    vec!["GI", m],
+                ));
+                if let Some(a) = adaptive_pick(records, method) {
+                    out.push((format!("{m}: uniform 50 / adaptive"), timed(a), timed(fifty), gi()));
+                }
+            }
+            out.push(("SSDO / SSAO".into(), timed(paper(Method::Ssao)), timed(paper(Method::Ssdo)), gi()));
+        }
+        Sweep::Shaders => {
+            for pair in
+                cases.windows(2).filter(|p| p[0].shader == Shader::Specialised && p[1].shader == Shader::Generic)
+            {
+                let m = pair[0].method.name();
+                out.push((
+                    format!("{m}: generic / specialised"),
+                    timed(pair[0]),
+                    timed(pair[1]),
+                    vec!["GI", m, "filter", "resolve"],
+                ));
+            }
+        }
+        Sweep::Filters => {
+            for pair in cases.windows(2).filter(|p| !p[0].separable && p[1].separable && p[0].filter == p[1].filter) {
+                out.push((
+                    format!("{}: 2D / separable filter", pair[0].method.name()),
+                    timed(pair[1]),
+                    timed(pair[0]),
+                    vec!["GI", "filter"],
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The adaptive configuration to time against uniform 50 at the paper's
+/// settings: the fastest whose sampling error (RMSE against the converged
+/// result) is at most uniform 50's, else the one with the least.
+fn adaptive_pick(records: &[Record], method: Method) -> Option<Case> {
+    let base = paper(method);
+    let m = method.name();
+    let uniform50 = records.iter().find(|r| {
+        r.method == m
+            && r.samples == serde_json::json!(50)
+            && r.scale == 2
+            && r.filter == 7
+            && r.shader == "specialised"
+    })?;
+    let adaptive: Vec<&Record> = records.iter().filter(|r| r.method == m && r.budget.is_some()).collect();
+    let pick = adaptive
+        .iter()
+        .filter(|r| r.rmse_vs_converged <= uniform50.rmse_vs_converged)
+        .min_by(|a, b| a.ms.total_cmp(&b.ms))
+        .or_else(|| adaptive.iter().min_by(|a, b| a.rmse_vs_converged.total_cmp(&b.rmse_vs_converged)))?;
+    let samples = config_for(pick).ok()?.samples;
+    Some(Case { samples, ..base })
 }
 
 /// Indices of the records on the Pareto front (no other is both faster and more accurate).
 pub fn pareto_front(records: &[&Record]) -> Vec<usize> {
+    pareto_front_by(records, |r| r.rmse)
+}
+
+/// The Pareto front of time against the error `error`.
+fn pareto_front_by(records: &[&Record], error: fn(&Record) -> f32) -> Vec<usize> {
     (0..records.len())
         .filter(|&i| {
-            !records.iter().enumerate().any(|(j, r)| {
-                j != i
-                    && r.ms <= records[i].ms
-                    && r.rmse <= records[i].rmse
-                    && (r.ms < records[i].ms || r.rmse < records[i].rmse)
-            })
+            let (ms, e) = (records[i].ms, error(records[i]));
+            !records
+                .iter()
+                .enumerate()
+                .any(|(j, r)| j != i && r.ms <= ms && error(r) <= e && (r.ms < ms || error(r) < e))
         })
         .collect()
 }
@@ -642,68 +821,8 @@ pub fn markdown(results: &Results) -> String {
         ));
     }
 
-    md.push_str("\n## Targets\n\n");
-    for scene in results.records.iter().map(|r| r.scene.clone()).collect::<std::collections::BTreeSet<_>>() {
-        let s = scene.as_str();
-        md.push_str(&format!("### {s}\n\n"));
-        if let (Some(a), Some(d)) = (find(results, s, paper(Method::Ssao)), find(results, s, paper(Method::Ssdo))) {
-            md.push_str(&format!(
-                "- SSDO / SSAO time at the paper's settings: {:.2} (target ≤ 1.25; the paper: 1.40)\n",
-                d.ms / a.ms
-            ));
-        }
-        for method in [Method::Ssao, Method::Ssdo] {
-            let m = method.name();
-            if let (Some(full), Some(half)) =
-                (find(results, s, Case { scale: 1, ..paper(method) }), find(results, s, paper(method)))
-            {
-                md.push_str(&format!(
-                    "- {m}: half resolution is {:.2}× faster than full (target ≥ 3) at {:.2}× its RMSE (target ≤ 1.15)\n",
-                    full.ms / half.ms,
-                    half.rmse / full.rmse.max(1e-9)
-                ));
-            }
-            let uniform50 = find(results, s, Case { samples: Samples::Uniform(50), ..paper(method) });
-            let swept_adaptive = results.records.iter().any(|r| r.scene == s && r.method == m && r.budget.is_some());
-            if let Some(u) = uniform50.filter(|_| swept_adaptive) {
-                let best = results
-                    .records
-                    .iter()
-                    .filter(|r| r.scene == s && r.method == m && r.budget.is_some() && r.rmse <= u.rmse)
-                    .min_by(|a, b| a.ms.total_cmp(&b.ms));
-                match best {
-                    Some(b) => md.push_str(&format!(
-                        "- {m}: adaptive (budget {}) reaches uniform-50's RMSE ({:.4}) at {:.4} in {:.2}× less time (target ≥ 1.5)\n",
-                        b.budget.unwrap_or(0.0),
-                        u.rmse,
-                        b.rmse,
-                        u.ms / b.ms
-                    )),
-                    None => md.push_str(&format!(
-                        "- {m}: no adaptive budget reaches uniform-50's RMSE ({:.4}) at half resolution; missed\n",
-                        u.rmse
-                    )),
-                }
-            }
-            let fifty = Case { samples: Samples::Uniform(50), ..paper(method) };
-            if let (Some(sp), Some(g)) =
-                (find(results, s, fifty), find(results, s, Case { shader: Shader::Generic, ..fifty }))
-            {
-                md.push_str(&format!(
-                    "- {m}: specialised is {:.2}× faster than generic at 50 samples over the whole GI, {:.2}× in the occlusion pass (target ≥ 2)\n",
-                    g.ms / sp.ms,
-                    pass_ms(g, m) / pass_ms(sp, m)
-                ));
-            }
-            if let Some(c) = find(results, s, converged(method)) {
-                md.push_str(&format!(
-                    "- {m}: the method's own error (50 samples, full resolution, unfiltered, against the ground truth): RMSE {:.4}, bias {:+.4}\n",
-                    c.rmse, c.bias
-                ));
-            }
-        }
-        md.push('\n');
-    }
+    md.push_str(&targets(results));
+    md.push_str(&ratio_table(results));
     if results.records.iter().any(|r| r.filter_mode == "2d" && r.filter > 1) {
         md.push_str("## Separable against 2D filter\n\nFilter ms: the filter passes' medians (2D: one pass; separable: x + y). RMSE against the ground truth; the last column is the RMSE between the two filters' outputs.\n\n| scene | method | kernel | 2D filter ms | separable ms | 2D RMSE | separable RMSE | separable vs 2D |\n|---|---|---|---|---|---|---|---|\n");
         let filter_ms =
@@ -765,6 +884,173 @@ pub fn markdown(results: &Results) -> String {
     md
 }
 
+/// The interleaved ratio `name` of `scene` over `pass`.
+fn ratio_of<'a>(results: &'a Results, scene: &str, name: &str, pass: &str) -> Option<&'a Ratio> {
+    results.ratios.iter().find(|r| r.scene == scene && r.name == name && r.pass == pass)
+}
+
+fn met(ok: bool) -> &'static str {
+    if ok {
+        "met"
+    } else {
+        "missed"
+    }
+}
+
+/// The targets of the sweep, per scene, each stated met or missed. Every
+/// ratio is an interleaved one: the median of the per-round ratios, with the
+/// interquartile range in brackets.
+fn targets(results: &Results) -> String {
+    let mut md = String::from("\n## Targets\n\nTimes are the GI computing the lit composite alone (`--outputs final`: the fused resolve). Ratios: median of interleaved rounds (interquartile range).\n\n");
+    for scene in results.records.iter().map(|r| r.scene.clone()).collect::<std::collections::BTreeSet<_>>() {
+        let s = scene.as_str();
+        md.push_str(&format!("### {s}\n\n"));
+        if let Some(r) = ratio_of(results, s, "SSDO / SSAO", "GI") {
+            md.push_str(&format!(
+                "- SSDO / SSAO time at the paper's settings: {} (target ≤ 1.25, the paper 1.40: {})\n",
+                r.spread(),
+                met(r.ratio <= 1.25)
+            ));
+        }
+        for (case, limit) in
+            [(paper(Method::Ssdo), 40.0), (Case { samples: Samples::Uniform(20), ..paper(Method::Ssao) }, 29.0)]
+        {
+            if let Some(r) = find(results, s, case) {
+                md.push_str(&format!(
+                    "- {}: GI {:.1} ms (target ≤ {limit} ms on the dragon: {})\n",
+                    case.label(),
+                    r.ms,
+                    if s == "dragon" { met(r.ms <= limit) } else { "not a target here" }
+                ));
+            }
+        }
+        if let Some(r) = find(results, s, paper(Method::Ssdo)) {
+            let (resolve, occlusion) = (pass_ms(r, "resolve"), pass_ms(r, "ssdo"));
+            md.push_str(&format!(
+                "- SSDO 10 samples: the fused resolve {resolve:.1} ms against the occlusion pass {occlusion:.1} ms, {:.2}× (target ≤ 1: {}); GPU memory {:.1} MB (target ≤ 16: {})\n",
+                resolve / occlusion,
+                met(resolve <= occlusion),
+                r.gpu_bytes as f64 / 1e6,
+                met(r.gpu_bytes as f64 <= 16e6)
+            ));
+        }
+        for method in [Method::Ssao, Method::Ssdo] {
+            let m = method.name();
+            if let Some(r) = ratio_of(results, s, &format!("{m}: A / A (control)"), "GI") {
+                md.push_str(&format!(
+                    "- {m}: the same pipeline against itself (control): {}, extremes {:.2}–{:.2}\n",
+                    r.spread(),
+                    r.min,
+                    r.max
+                ));
+            }
+            if let (Some(r), Some(full), Some(half)) = (
+                ratio_of(results, s, &format!("{m}: full / half resolution"), "GI"),
+                find(results, s, Case { scale: 1, ..paper(method) }),
+                find(results, s, paper(method)),
+            ) {
+                let rmse = half.rmse / full.rmse.max(1e-9);
+                md.push_str(&format!(
+                    "- {m}: half resolution is {}× faster than full (target ≥ 3: {}) at {rmse:.2}× its RMSE (target ≤ 1.1: {})\n",
+                    r.spread(),
+                    met(r.ratio >= 3.0),
+                    met(rmse <= 1.1)
+                ));
+            }
+            if let Some(r) = ratio_of(results, s, &format!("{m}: separate upsample + composite / fused resolve"), "GI")
+            {
+                md.push_str(&format!(
+                    "- {m}: the fused resolve makes the GI {}× faster than the separate upsampling and composite\n",
+                    r.spread()
+                ));
+            }
+            let uniform50 = find(results, s, Case { samples: Samples::Uniform(50), ..paper(method) });
+            if let (Some(u), Some(r)) = (uniform50, ratio_of(results, s, &format!("{m}: uniform 50 / adaptive"), "GI"))
+            {
+                let picked = results
+                    .records
+                    .iter()
+                    .find(|x| x.scene == s && x.method == m && x.budget.is_some() && outputs_label_of(x) == r.a);
+                if let Some(a) = picked {
+                    let reaches = a.rmse_vs_converged <= u.rmse_vs_converged;
+                    md.push_str(&format!(
+                        "- {m}: adaptive (budget {}) {} uniform-50's sampling error ({:.4}, RMSE against the converged result) at {:.4}, in {}× less time (target: reach it ≥ 1.5× faster: {})\n",
+                        a.budget.unwrap_or(0.0),
+                        if reaches { "reaches" } else { "does not reach" },
+                        u.rmse_vs_converged,
+                        a.rmse_vs_converged,
+                        r.spread(),
+                        met(reaches && r.ratio >= 1.5)
+                    ));
+                }
+            }
+            for pass in ["GI", m] {
+                if let Some(r) = ratio_of(results, s, &format!("{m}: generic / specialised at 50 samples"), pass) {
+                    md.push_str(&format!(
+                        "- {m}: specialised is {}× faster than generic at 50 samples, {} (target ≥ 2 over the GI: {})\n",
+                        r.spread(),
+                        if pass == "GI" { "over the whole GI".to_string() } else { format!("in the {pass} pass") },
+                        if pass == "GI" { met(r.ratio >= 2.0) } else { "–" }
+                    ));
+                }
+            }
+            if let Some(c) = find(results, s, converged(method)) {
+                md.push_str(&format!(
+                    "- {m}: the method's own error (50 samples, full resolution, unfiltered, against the ground truth): RMSE {:.4}, bias {:+.4}\n",
+                    c.rmse, c.bias
+                ));
+            }
+        }
+        md.push('\n');
+    }
+    md
+}
+
+/// The label a record's configuration has in the ratios.
+fn outputs_label_of(r: &Record) -> String {
+    let samples = match config_for(r) {
+        Ok(c) => c.samples,
+        Err(_) => return String::new(),
+    };
+    let method = r.method.parse().unwrap_or(Method::Ssdo);
+    let case = Case {
+        method,
+        samples,
+        scale: r.scale,
+        filter: r.filter,
+        upsample: r.upsample,
+        separable: r.filter_mode != "2d",
+        shader: if r.shader == "generic" { Shader::Generic } else { Shader::Specialised },
+    };
+    outputs_label(&case, TIMED)
+}
+
+/// Every interleaved ratio of the run.
+fn ratio_table(results: &Results) -> String {
+    if results.ratios.is_empty() {
+        return String::new();
+    }
+    let mut md = String::from("## Ratios\n\nEach from interleaved rounds in one run (A, B, then B, A, …): ratio = B ms / A ms per round; the median, its interquartile range and its extremes. The A / A control times one pipeline against itself: its spread is the machine's noise.\n\n| scene | comparison | pass | A | B | A ms | B ms | ratio (IQR) | min–max | rounds |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in &results.ratios {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {:.2} | {:.2} | {} | {:.2}–{:.2} | {} |\n",
+            r.scene,
+            r.name,
+            r.pass,
+            r.a,
+            r.b,
+            r.a_ms,
+            r.b_ms,
+            r.spread(),
+            r.min,
+            r.max,
+            r.rounds
+        ));
+    }
+    md.push('\n');
+    md
+}
+
 /// The fetch rates, then each pass of the paper's configurations against its fetch bound.
 fn fetch_limit(results: &Results) -> String {
     if results.fetch_rates.is_empty() {
@@ -821,8 +1107,8 @@ fn pass_ms(r: &Record, prefix: &str) -> f64 {
     r.passes.iter().filter(|(n, _)| n.starts_with(prefix)).map(|(_, t)| t).sum()
 }
 
-/// Each generic record beside its specialised twin, then the ratios per
-/// sample count, kernel and scale (medians over scenes and methods).
+/// Each specialised configuration against its generic twin (interleaved
+/// ratios), then the medians per sample count, kernel and scale.
 fn shader_comparison(results: &Results) -> String {
     let pairs: Vec<(&Record, &Record)> = results
         .records
@@ -837,24 +1123,26 @@ fn shader_comparison(results: &Results) -> String {
             Some((twin, g))
         })
         .collect();
+    // The interleaved ratio of a pair over `pass` ("occlusion": the method's own pass).
+    let ratio = |s: &Record, pass: &str| -> Option<&Ratio> {
+        let pass = if pass == "occlusion" { s.method.as_str() } else { pass };
+        let label = outputs_label_of(s);
+        results
+            .ratios
+            .iter()
+            .find(|r| r.scene == s.scene && r.name.contains("generic / specialised") && r.a == label && r.pass == pass)
+    };
+    let pairs: Vec<_> = pairs.into_iter().filter(|(s, _)| ratio(s, "GI").is_some()).collect();
     if pairs.is_empty() {
         return String::new();
     }
-    let ratio = |s: f64, g: f64| if s > 0.0 { g / s } else { f64::NAN };
+    let cell = |r: Option<&Ratio>| r.map_or("–".into(), Ratio::spread);
     let mut md = String::from(
-        "## Specialised against generic\n\nThe same passes as one generic shader per pass (sample count, Halton set, kernels and scale in a uniform), timed in the same run, each right after its specialised twin. Ratio = generic ms / specialised ms (how many times faster the specialised variant is), for the whole GI and for the pass the parameter lives in. The composite is the same variant in both runs, so its ratio shows the run-to-run noise of one pair.\n\n| scene | method | samples | filter | scale | specialised GI ms | generic GI ms | GI ratio | occlusion pass ratio | filter ratio | upsample ratio | composite ratio (control) | RMSE specialised / generic |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "## Specialised against generic\n\nThe same passes as one generic shader per pass (sample count, Halton set, kernels and scale in a uniform). Ratio = generic ms / specialised ms (how many times faster the specialised variant is), the median of interleaved rounds with its interquartile range, for the whole GI and for the passes the parameters live in.\n\n| scene | method | samples | filter | scale | specialised GI ms | generic GI ms | GI ratio | occlusion pass ratio | filter ratio | resolve ratio | RMSE specialised / generic |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (s, g) in &pairs {
-        let pass = |prefix: &str| {
-            let (a, b) = (pass_ms(s, prefix), pass_ms(g, prefix));
-            if a > 0.0 {
-                format!("{:.2}", ratio(a, b))
-            } else {
-                "–".into()
-            }
-        };
         md.push_str(&format!(
-            "| {} | {} | {} | {} | 1/{} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} | {:.4} / {:.4} |\n",
+            "| {} | {} | {} | {} | 1/{} | {:.2} | {:.2} | {} | {} | {} | {} | {:.4} / {:.4} |\n",
             s.scene,
             s.method,
             s.samples,
@@ -862,16 +1150,14 @@ fn shader_comparison(results: &Results) -> String {
             s.scale,
             s.ms,
             g.ms,
-            ratio(s.ms, g.ms),
-            pass(&s.method),
-            pass("filter"),
-            pass("upsample"),
-            pass("composite"),
+            cell(ratio(s, "GI")),
+            cell(ratio(s, "occlusion")),
+            cell(ratio(s, "filter")),
+            cell(ratio(s, "resolve")),
             s.rmse,
             g.rmse
         ));
     }
-    // Medians over scenes and methods of each parameter's own pass.
     let median = |mut v: Vec<f64>| {
         v.retain(|x| x.is_finite());
         v.sort_by(f64::total_cmp);
@@ -882,36 +1168,18 @@ fn shader_comparison(results: &Results) -> String {
         }
     };
     let paper_rest = |r: &Record| r.filter == 7 && r.scale == 2;
-    md.push_str("\nPer scene and method, over the sample counts 10 to 50 (the paper's settings otherwise): the median occlusion pass ratio, and the median composite ratio as the control:\n\n| scene | method | occlusion pass ratio | composite ratio (control) |\n|---|---|---|---|\n");
-    let mut seen = Vec::new();
-    for (s, _) in &pairs {
-        if seen.contains(&(&s.scene, &s.method)) {
-            continue;
-        }
-        seen.push((&s.scene, &s.method));
-        let sel: Vec<_> = pairs
-            .iter()
-            .filter(|(x, _)| x.scene == s.scene && x.method == s.method && paper_rest(x) && x.samples.is_u64())
-            .collect();
-        let of =
-            |prefix: &str| median(sel.iter().map(|(a, b)| ratio(pass_ms(a, prefix), pass_ms(b, prefix))).collect());
-        md.push_str(&format!("| {} | {} | {:.2} | {:.2} |\n", s.scene, s.method, of(&s.method), of("composite")));
-    }
-    md.push_str("\nMedians over scenes and methods (the paper's settings but the one parameter):\n\n| parameter | value | GI ratio | its pass's ratio |\n|---|---|---|---|\n");
-    // One row per value of one parameter: the GI ratio, and the ratio of the pass it lives in.
+    md.push_str("\nMedians over scenes and methods of the per-pair ratios (the paper's settings but the one parameter):\n\n| parameter | value | GI ratio | its pass's ratio |\n|---|---|---|---|\n");
     let mut row = |parameter: &str, value: String, pass: Option<&str>, keep: &dyn Fn(&Record) -> bool| {
         let sel: Vec<_> = pairs.iter().filter(|(s, _)| keep(s)).collect();
         if sel.is_empty() {
             return;
         }
-        // "occlusion" is the method's own pass.
-        let own = |r: &Record, p: &str| pass_ms(r, if p == "occlusion" { &r.method } else { p });
-        let gi = median(sel.iter().map(|(s, g)| ratio(s.ms, g.ms)).collect());
+        let of = |p: &str| median(sel.iter().filter_map(|(s, _)| ratio(s, p)).map(|r| r.ratio).collect());
         let its = match pass {
-            Some(p) => format!("{:.2} ({p})", median(sel.iter().map(|(s, g)| ratio(own(s, p), own(g, p))).collect())),
+            Some(p) => format!("{:.2} ({p})", of(p)),
             None => "–".into(),
         };
-        md.push_str(&format!("| {parameter} | {value} | {gi:.2} | {its} |\n"));
+        md.push_str(&format!("| {parameter} | {value} | {:.2} | {its} |\n", of("GI")));
     };
     for n in [10u64, 20, 30, 40, 50] {
         row("samples", n.to_string(), Some("occlusion"), &|s| s.samples == serde_json::json!(n) && paper_rest(s));
@@ -922,7 +1190,7 @@ fn shader_comparison(results: &Results) -> String {
         row("filter kernel", k.to_string(), pass, &|s| s.filter == k && s.scale == 2 && ten(s));
     }
     for scale in [1u32, 2, 4] {
-        let pass = (scale > 1).then_some("upsample");
+        let pass = (scale > 1).then_some("resolve");
         row("scale", format!("1/{scale}"), pass, &|s| s.scale == scale && s.filter == 7 && ten(s));
     }
     md.push('\n');
@@ -945,23 +1213,52 @@ pub fn charts(results: &Results, out: &Path) -> Result<Vec<PathBuf>, Error> {
             let subset: Vec<&Record> = idx.iter().map(|&i| records[i]).collect();
             front.extend(pareto_front(&subset).into_iter().map(|k| idx[k]));
         }
-        let (w, h) = (1000u32, 640u32);
-        let svg = out.join(format!("pareto-{scene}.svg"));
-        draw_pareto(SVGBackend::new(&svg, (w, h)).into_drawing_area(), &scene, &records, &front)
-            .map_err(|message| Error::Output { path: svg.clone(), message })?;
-        let mut buffer = vec![0u8; (w * h * 3) as usize];
-        let png = out.join(format!("pareto-{scene}.png"));
-        draw_pareto(BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area(), &scene, &records, &front)
-            .map_err(|message| Error::Output { path: png.clone(), message })?;
-        let img = image::RgbImage::from_raw(w, h, buffer)
-            .ok_or_else(|| Error::Output { path: png.clone(), message: "chart buffer size".into() })?;
-        crate::output::write_atomic(&png, |tmp| {
-            img.save_with_format(tmp, image::ImageFormat::Png).map_err(|e| e.to_string())
-        })?;
-        written.push(svg);
-        written.push(png);
+        let truth = Axis { file: "pareto", y: |r| r.rmse, what: "RMSE to the ray-traced ground truth" };
+        written.extend(chart(out, &scene, &records, &front, &truth)?);
+        // Time against the sampling error, where the sample counts show; the
+        // converged configuration is its reference (0) and is left out.
+        let sampled: Vec<&Record> = records.iter().copied().filter(|r| r.rmse_vs_converged > 0.0).collect();
+        let mut front = Vec::new();
+        for method in ["ssao", "ssdo"] {
+            let idx: Vec<usize> = (0..sampled.len()).filter(|&i| sampled[i].method == method).collect();
+            let subset: Vec<&Record> = idx.iter().map(|&i| sampled[i]).collect();
+            front.extend(pareto_front_by(&subset, |r| r.rmse_vs_converged).into_iter().map(|k| idx[k]));
+        }
+        let sampling = Axis {
+            file: "sampling",
+            y: |r| r.rmse_vs_converged,
+            what: "sampling error (RMSE to the converged screen-space result)",
+        };
+        written.extend(chart(out, &scene, &sampled, &front, &sampling)?);
     }
     Ok(written)
+}
+
+/// What a chart plots against the GI time.
+struct Axis {
+    /// File name prefix: `<file>-<scene>.png`.
+    file: &'static str,
+    y: fn(&Record) -> f32,
+    what: &'static str,
+}
+
+/// One chart as SVG and PNG.
+fn chart(out: &Path, scene: &str, records: &[&Record], front: &[usize], axis: &Axis) -> Result<Vec<PathBuf>, Error> {
+    use plotters::prelude::*;
+    let (w, h) = (1000u32, 640u32);
+    let svg = out.join(format!("{}-{scene}.svg", axis.file));
+    draw_pareto(SVGBackend::new(&svg, (w, h)).into_drawing_area(), scene, records, front, axis)
+        .map_err(|message| Error::Output { path: svg.clone(), message })?;
+    let mut buffer = vec![0u8; (w * h * 3) as usize];
+    let png = out.join(format!("{}-{scene}.png", axis.file));
+    draw_pareto(BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area(), scene, records, front, axis)
+        .map_err(|message| Error::Output { path: png.clone(), message })?;
+    let img = image::RgbImage::from_raw(w, h, buffer)
+        .ok_or_else(|| Error::Output { path: png.clone(), message: "chart buffer size".into() })?;
+    crate::output::write_atomic(&png, |tmp| {
+        img.save_with_format(tmp, image::ImageFormat::Png).map_err(|e| e.to_string())
+    })?;
+    Ok(vec![svg, png])
 }
 
 fn draw_pareto<DB: plotters::prelude::DrawingBackend>(
@@ -969,6 +1266,7 @@ fn draw_pareto<DB: plotters::prelude::DrawingBackend>(
     scene: &str,
     records: &[&Record],
     front: &[usize],
+    axis: &Axis,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -976,10 +1274,11 @@ where
     use plotters::prelude::*;
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let xmax = records.iter().fold(0.0f64, |b, r| b.max(r.ms)) * 1.15;
-    let (ymin, ymax) = records.iter().fold((f32::MAX, 0.0f32), |(a, b), r| (a.min(r.rmse), b.max(r.rmse)));
+    let y = axis.y;
+    let (ymin, ymax) = records.iter().fold((f32::MAX, 0.0f32), |(a, b), r| (a.min(y(r)), b.max(y(r))));
     let pad = ((ymax - ymin) * 0.1).max(1e-3);
     let mut chart = ChartBuilder::on(&root)
-        .caption(format!("{scene}: GI time against RMSE to the ray-traced ground truth"), ("sans-serif", 20))
+        .caption(format!("{scene}: GI time against {}", axis.what), ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(60)
@@ -988,18 +1287,18 @@ where
     chart
         .configure_mesh()
         .x_desc("GI time, ms (median per pass, summed)")
-        .y_desc("RMSE")
+        .y_desc(if axis.file == "pareto" { "RMSE" } else { "RMSE vs converged" })
         .draw()
         .map_err(|e| e.to_string())?;
     for (method, color) in [("ssao", BLUE), ("ssdo", RED)] {
-        let pts: Vec<(f64, f32)> = records.iter().filter(|r| r.method == method).map(|r| (r.ms, r.rmse)).collect();
+        let pts: Vec<(f64, f32)> = records.iter().filter(|r| r.method == method).map(|r| (r.ms, y(r))).collect();
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.mix(0.6).filled())))
             .map_err(|e| e.to_string())?
             .label(method.to_uppercase())
             .legend(move |(x, y)| Circle::new((x, y), 4, color.filled()));
         let mut line: Vec<(f64, f32)> =
-            front.iter().map(|&i| records[i]).filter(|r| r.method == method).map(|r| (r.ms, r.rmse)).collect();
+            front.iter().map(|&i| records[i]).filter(|r| r.method == method).map(|r| (r.ms, y(r))).collect();
         line.sort_by(|a, b| a.0.total_cmp(&b.0));
         chart.draw_series(LineSeries::new(line.clone(), color.stroke_width(2))).map_err(|e| e.to_string())?;
         chart.draw_series(line.iter().map(|&p| Cross::new(p, 6, BLACK.stroke_width(2)))).map_err(|e| e.to_string())?;
@@ -1007,7 +1306,7 @@ where
     for &i in front {
         let r = records[i];
         chart
-            .draw_series(std::iter::once(Text::new(label(r), (r.ms, r.rmse), ("sans-serif", 11))))
+            .draw_series(std::iter::once(Text::new(label(r), (r.ms, y(r)), ("sans-serif", 11))))
             .map_err(|e| e.to_string())?;
     }
     chart

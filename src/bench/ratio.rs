@@ -65,23 +65,25 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
     sorted[lo] + (sorted[hi] - sorted[lo]) * (x - lo as f64)
 }
 
-/// What one comparison measures: the two frames, the pass, and the labels.
+/// What one comparison measures: the two frames (the same frame twice for
+/// an A / A control) and their labels.
 pub struct Pair<'a> {
     pub name: String,
     pub a: (&'a SceneFrame, String),
     pub b: (&'a SceneFrame, String),
-    pub pass: &'a str,
 }
 
-/// Runs `rounds` interleaved rounds of the pair (after one warm-up frame of
-/// each: lavapipe compiles at the first dispatch) and returns the ratio.
-pub fn measure(gpu: &Gpu, scene: &str, pair: &Pair, rounds: usize) -> Result<Ratio, Error> {
+/// Runs `rounds` interleaved rounds of the pair (after a warm-up frame of
+/// each: lavapipe compiles at the first dispatch) and returns one ratio per
+/// entry of `passes`, all from the same rounds. A pass that B or A does not
+/// run is left out.
+pub fn measure(gpu: &Gpu, scene: &str, pair: &Pair, passes: &[&str], rounds: usize) -> Result<Vec<Ratio>, Error> {
     let (a, b) = (pair.a.0, pair.b.0);
     for f in [a, b] {
         f.warm_up(gpu)?;
         f.render(gpu)?;
     }
-    let (mut a_ms, mut b_ms, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    let mut rounds_ms = Vec::with_capacity(rounds);
     for round in 0..rounds {
         let (ta, tb) = if round % 2 == 0 {
             let ta = frame_ms(gpu, a)?;
@@ -90,27 +92,34 @@ pub fn measure(gpu: &Gpu, scene: &str, pair: &Pair, rounds: usize) -> Result<Rat
             let tb = frame_ms(gpu, b)?;
             (frame_ms(gpu, a)?, tb)
         };
-        let (ta, tb) = (selected(a, &ta, pair.pass), selected(b, &tb, pair.pass));
-        a_ms.push(ta);
-        b_ms.push(tb);
-        ratios.push(tb / ta.max(1e-9));
+        rounds_ms.push((ta, tb));
     }
-    ratios.sort_by(|x, y| x.total_cmp(y));
-    Ok(Ratio {
-        scene: scene.to_string(),
-        name: pair.name.clone(),
-        a: pair.a.1.clone(),
-        b: pair.b.1.clone(),
-        pass: pair.pass.to_string(),
-        a_ms: median(&mut a_ms),
-        b_ms: median(&mut b_ms),
-        ratio: quantile(&ratios, 0.5),
-        q1: quantile(&ratios, 0.25),
-        q3: quantile(&ratios, 0.75),
-        min: ratios.first().copied().unwrap_or(f64::NAN),
-        max: ratios.last().copied().unwrap_or(f64::NAN),
-        rounds,
-    })
+    let mut out = Vec::new();
+    for &pass in passes {
+        let (mut a_ms, mut b_ms): (Vec<f64>, Vec<f64>) =
+            rounds_ms.iter().map(|(ta, tb)| (selected(a, ta, pass), selected(b, tb, pass))).unzip();
+        if a_ms.iter().chain(&b_ms).any(|&t| t <= 0.0) {
+            continue;
+        }
+        let mut ratios: Vec<f64> = a_ms.iter().zip(&b_ms).map(|(ta, tb)| tb / ta).collect();
+        ratios.sort_by(|x, y| x.total_cmp(y));
+        out.push(Ratio {
+            scene: scene.to_string(),
+            name: pair.name.clone(),
+            a: pair.a.1.clone(),
+            b: pair.b.1.clone(),
+            pass: pass.to_string(),
+            a_ms: median(&mut a_ms),
+            b_ms: median(&mut b_ms),
+            ratio: quantile(&ratios, 0.5),
+            q1: quantile(&ratios, 0.25),
+            q3: quantile(&ratios, 0.75),
+            min: ratios.first().copied().unwrap_or(f64::NAN),
+            max: ratios.last().copied().unwrap_or(f64::NAN),
+            rounds,
+        });
+    }
+    Ok(out)
 }
 
 impl Ratio {
