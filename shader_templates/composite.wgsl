@@ -20,6 +20,9 @@ const TILE_SIZE: u32 = 8u; //#param
 @group(0) @binding(4) var occlusion_tex: texture_2d<f32>;
 @group(0) @binding(13) var bounce_tex: texture_2d<f32>;
 //#endif
+//#if ambient
+@group(0) @binding(4) var occlusion_tex: texture_2d<f32>;
+//#endif
 @group(0) @binding(14) var lighting_out: texture_storage_2d<rgba16float, write>;
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
@@ -43,6 +46,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if ssdo
     occlusion = textureSampleLevel(occlusion_tex, point_sampler, uv, 0.0);
     bounce = textureSampleLevel(bounce_tex, point_sampler, uv, 0.0);
+    //#endif
+    //#if ambient
+    occlusion = textureSampleLevel(occlusion_tex, point_sampler, uv, 0.0);
     //#endif
     textureStore(lighting_out, id.xy, surface_radiance(uv, ambient_irradiance(n, occlusion, bounce)));
 }

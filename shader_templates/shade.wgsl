@@ -15,8 +15,9 @@ fn background_radiance(uv: vec2<f32>) -> vec4<f32> {
 }
 
 // Ambient irradiance on normal n from the method's signals at the pixel
-// (`occlusion`: SSAO visibility in r, or SSDO's environment term in rgb;
-// `bounce`: SSDO's bounce in rgb). Method none uses neither.
+// (`occlusion`: SSAO visibility in r, SSDO's environment term in rgb, or
+// with `ambient` SSDO's environment and bounce summed; `bounce`: SSDO's
+// bounce in rgb). Method none uses neither.
 fn ambient_irradiance(n: vec3<f32>, occlusion: vec4<f32>, bounce: vec4<f32>) -> vec3<f32> {
     var ambient = environment_irradiance(frame, n);
     //#if ssao
@@ -24,6 +25,9 @@ fn ambient_irradiance(n: vec3<f32>, occlusion: vec4<f32>, bounce: vec4<f32>) -> 
     //#endif
     //#if ssdo
     ambient = occlusion.rgb + bounce.rgb;
+    //#endif
+    //#if ambient
+    ambient = occlusion.rgb;
     //#endif
     return ambient;
 }

@@ -3,6 +3,10 @@
 // reaches the pixel; when blocked, the occluder's direct light comes back as
 // one colour bounce. Following the paper, the pass stores per-pixel
 // irradiance (modulation) terms that are filtered afterwards, not shading.
+// With the `ambient` flag (an app that asks for the lighting alone) it stores
+// their sum in one signal: the lighting needs only environment + bounce, and
+// the filter and resolve are linear in it, so one texture is filtered and
+// read where the two-signal layout has two.
 //#include common.wgsl
 
 //#if generic
@@ -23,8 +27,10 @@ const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
 // rgb: environment irradiance through open directions, a: open fraction.
 @group(0) @binding(5) var visibility_out: texture_storage_2d<rgba16float, write>;
 @group(0) @binding(6) var direct_tex: texture_2d<f32>;
+//#if !ambient
 // rgb: irradiance of the one-bounce indirect light.
 @group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
+//#endif
 
 // The sample's screen position (xy), occlusion weight (z, as in ssao.wgsl)
 // and the hardware depth of the visible surface there (w).
@@ -77,7 +83,9 @@ fn main(
     let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
     if (is_background(frame, depth)) {
         textureStore(visibility_out, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
+        //#if !ambient
         textureStore(bounce_out, pixel, vec4<f32>(0.0));
+        //#endif
         return;
     }
     let p = world_position(frame, uv, depth);
@@ -106,6 +114,10 @@ fn main(
     //#endunroll
     let inv_n = 1.0 / f32(SAMPLE_COUNT);
     let visibility = vec4<f32>(environment * (3.14159265 * inv_n), clamp(open * inv_n, 0.0, 1.0));
+    //#if ambient
+    textureStore(visibility_out, pixel, visibility + vec4<f32>(bounce * frame.depth_params.w, 0.0));
+    //#else
     textureStore(visibility_out, pixel, visibility);
     textureStore(bounce_out, pixel, vec4<f32>(bounce * frame.depth_params.w, 1.0));
+    //#endif
 }

@@ -348,6 +348,14 @@ fn list<T: std::fmt::Display>(items: &[T]) -> String {
 }
 
 impl Config {
+    /// Whether SSDO's environment and bounce travel summed in one signal:
+    /// when the app asks for the lighting alone, which needs only their sum
+    /// (the filter and the upsampling are linear in it). Half the
+    /// compute-resolution textures, and one texture fewer read per neighbour.
+    pub fn ssdo_summed(&self) -> bool {
+        self.method == Method::Ssdo && self.outputs.lighting && !self.outputs.signals()
+    }
+
     /// Checks every field's range, then that `registry` generated the variants
     /// this configuration runs.
     pub fn validate(&self, registry: &Registry) -> Result<(), Error> {

@@ -407,6 +407,11 @@ pub enum Ambient<'a> {
         occlusion: &'a Image,
         bounce: &'a Image,
     },
+    /// SSDO's environment and bounce summed in one signal (rgb), as the
+    /// pipeline keeps them when only the lighting is asked for.
+    SsdoSummed {
+        ambient: &'a Image,
+    },
 }
 
 /// The composite (shade.wgsl): outgoing radiance = direct + albedo / π ·
@@ -429,6 +434,7 @@ pub fn composite(f: &Frame, depth: &Image, normals: &Image, albedo: &Image, dire
                 Ambient::None => f.environment_irradiance(n),
                 Ambient::Ssao { visibility } => f.environment_irradiance(n) * visibility.sample(uv).x,
                 Ambient::Ssdo { occlusion, bounce } => occlusion.sample(uv).truncate() + bounce.sample(uv).truncate(),
+                Ambient::SsdoSummed { ambient } => ambient.sample(uv).truncate(),
             };
             let radiance = direct.sample(uv).truncate().max(Vec3::ZERO)
                 + albedo.sample(uv).truncate() * (std::f32::consts::FRAC_1_PI * irradiance);

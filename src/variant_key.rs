@@ -18,6 +18,11 @@ fn tile_suffix(tile: u32) -> String {
     }
 }
 
+/// The key name of SSDO with its environment and bounce summed into one
+/// signal, used when an app asks for the lighting alone: `ssdo_ambient_s10`,
+/// `filter_ssdo_ambient_k7_x`, `resolve_ssdo_ambient_k3_x2`.
+pub const SSDO_AMBIENT: &str = "ssdo_ambient";
+
 /// Occlusion pass over `tile`-pixel tiles (`method` is "ssao" or "ssdo"):
 /// `ssao_s10`, `ssao_s10_t16`.
 pub fn occlusion(method: &str, samples: u32, tile: u32) -> String {

@@ -141,16 +141,31 @@ fn check_scene(name: &str, method: Method, filter_2d: bool) {
     fused_frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
     let fp = &fused_frame.pipeline;
     assert!(fp.pass_names().contains(&"resolve") && fp.occlusion().is_none(), "{:?}", fp.pass_names());
-    let fused_signals: Vec<_> = match method {
-        Method::Ssao => vec![read(&gpu, fp.signal().unwrap_or_else(|| panic!("no signal")))],
-        _ => vec![
-            read(&gpu, fp.signal().unwrap_or_else(|| panic!("no signal"))),
-            read(&gpu, fp.signal_bounce().unwrap_or_else(|| panic!("no bounce"))),
-        ],
+    // The fused frame keeps SSDO's environment and bounce summed in one signal.
+    let fused_signal = read(&gpu, fp.signal().unwrap_or_else(|| panic!("no signal")));
+    assert!(fp.signal_bounce().is_none(), "the lighting alone keeps no separate bounce");
+    let up_cpu =
+        reference::upsample(&f, &low_depth, &low_normals, &depth, &normals, &[&fused_signal], &background, 3, 2);
+    let fused_cpu = match method {
+        Method::Ssao => {
+            reference::composite(&f, &depth, &normals, &albedo, &direct, Ambient::Ssao { visibility: &up_cpu[0] })
+        }
+        _ => {
+            // Its occlusion pass: the two-signal pass's outputs summed.
+            let summed_gpu = read(&gpu, fp.target(Target::Raw).unwrap_or_else(|| panic!("no raw signal")));
+            let (vis, bounce) = &(raw[0].0.clone(), raw[1].0.clone());
+            let mut summed_cpu = vis.clone();
+            for (i, v) in summed_cpu.data.iter_mut().enumerate() {
+                if i % 4 != 3 {
+                    *v += bounce.data[i];
+                }
+            }
+            let d = diff(&summed_cpu, &summed_gpu, 1e-2);
+            eprintln!("{name} summed occlusion: mean {:.2e} max {:.2e} above {:.4}", d.mean, d.max, d.above);
+            assert!(d.mean <= 2e-3 && d.above <= 0.02, "{name} summed occlusion: mean {} above {}", d.mean, d.above);
+            reference::composite(&f, &depth, &normals, &albedo, &direct, Ambient::SsdoSummed { ambient: &up_cpu[0] })
+        }
     };
-    let fused_refs: Vec<_> = fused_signals.iter().collect();
-    let up_cpu = reference::upsample(&f, &low_depth, &low_normals, &depth, &normals, &fused_refs, &background, 3, 2);
-    let fused_cpu = reference::composite(&f, &depth, &normals, &albedo, &direct, ambient(method, &up_cpu));
     let fused = read(&gpu, fp.lighting().unwrap_or_else(|| panic!("no lighting")));
     let d = max_relative_diff(&fused_cpu, &fused);
     eprintln!("{name} {method:?} fused resolve: max relative {d:.2e}");

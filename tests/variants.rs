@@ -19,22 +19,25 @@ fn every_default_variant_translates_to_all_five_formats() {
 fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     let count = |pass| DEFAULT_VARIANTS.variants.iter().filter(|v| v.pass == pass).count();
     // 5 counts × tile sizes 8 and 16, and one generic variant per tile size.
+    // SSDO twice: its environment and bounce separate, and summed (`ssdo_ambient`).
     assert_eq!(count(PassKind::Ssao), 10 + 2);
-    assert_eq!(count(PassKind::Ssdo), 10 + 2);
-    // The separable x and y passes, and the 2D kernel (`filter_2d: true`); generic: one of each.
-    assert_eq!(count(PassKind::Filter), 2 * 4 * 3 + 2 * 3);
+    assert_eq!(count(PassKind::Ssdo), 2 * (10 + 2));
+    // Three signal layouts × the separable x and y passes, and the 2D kernel
+    // (`filter_2d: true`); generic: one of each.
+    assert_eq!(count(PassKind::Filter), 3 * 4 * 3 + 3 * 3);
+    // The separate upsampling for the two layouts that keep their signals apart.
     assert_eq!(count(PassKind::Upsample), 2 * 2 * 2 + 2);
-    // The fused resolve: the same specialisations as the upsampling.
-    assert_eq!(count(PassKind::Resolve), 2 * 2 * 2 + 2);
+    // The fused resolve for all three: 2 kernels × 2 scales, and generic.
+    assert_eq!(count(PassKind::Resolve), 3 * 2 * 2 + 3);
     assert_eq!(count(PassKind::Downsample), 2 + 1);
     assert_eq!(count(PassKind::FetchRate), 4);
-    // 3 raster + 2 downsample + 2 importance + 3 classify + 20 occlusion + 24 filter + 8 upsample
-    // + 8 resolve + 3 composite = 73 for the GI, 15 generic, 4 fetch rate kernels.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 73 + 15 + 4);
+    // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 36 filter + 8 upsample
+    // + 12 resolve + 4 composite = 100 for the GI, 21 generic, 4 fetch rate kernels.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 100 + 21 + 4);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.keys().collect();
     keys.sort_unstable();
     keys.dedup();
-    assert_eq!(keys.len(), 92, "keys are unique");
+    assert_eq!(keys.len(), 125, "keys are unique");
 }
 
 #[test]

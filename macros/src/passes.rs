@@ -76,44 +76,45 @@ pub fn specs(grid: &Grid) -> Vec<Spec> {
             out.push(s);
         }
     }
-    for method in &grid.methods {
-        let flag = method_flag(method);
-        let (pass, template) = if flag == "ssao" { ("Ssao", "ssao.wgsl") } else { ("Ssdo", "ssdo.wgsl") };
+    for layout in layouts(grid) {
+        let (pass, template) = layout.occlusion_pass();
         for &tile in &grid.tile_sizes {
             for &n in &grid.samples {
-                let mut s = spec(key::occlusion(method, n, tile), pass, template);
+                let mut s = spec(key::occlusion(layout.name, n, tile), pass, template);
                 s.params.insert("SAMPLE_COUNT", format!("{n}u"));
                 s.params.insert("TILE_SIZE", format!("{tile}u"));
                 s.samples = sample_literals(n);
+                s.flags.extend(layout.occlusion_flags);
                 out.push(s);
             }
         }
         for &k in &grid.filter_kernels {
             // The separable x and y passes are the filter; the 2D kernel on request.
-            let mut axes = vec![(0, key::filter_axis(method, k, "x")), (1, key::filter_axis(method, k, "y"))];
+            let mut axes = vec![(0, key::filter_axis(layout.name, k, "x")), (1, key::filter_axis(layout.name, k, "y"))];
             if grid.filter_2d {
-                axes.push((2, key::filter(method, k)));
+                axes.push((2, key::filter(layout.name, k)));
             }
-            let axes = &axes;
             for (axis, name) in axes {
-                let mut s = spec(name.clone(), "Filter", "bilateral.wgsl");
+                let mut s = spec(name, "Filter", "bilateral.wgsl");
                 s.params.insert("KERNEL", k.to_string());
                 s.params.insert("AXIS", format!("{axis}u"));
-                s.flags.push(flag);
+                s.flags.extend(layout.stage_flags);
                 out.push(s);
             }
         }
         for &scale in grid.scales.iter().filter(|&&s| s > 1) {
             for &k in &grid.upsample_kernels {
-                // The separate upsampling, and the fused resolve into the lighting.
-                for (k_, pass, template) in [
-                    (key::upsample(method, k, scale), "Upsample", "upsample.wgsl"),
-                    (key::resolve(method, k, scale), "Resolve", "resolve.wgsl"),
-                ] {
+                // The separate upsampling (its outputs are the separate
+                // signals), and the fused resolve into the lighting.
+                let mut passes = vec![(key::resolve(layout.name, k, scale), "Resolve", "resolve.wgsl")];
+                if !layout.ambient {
+                    passes.push((key::upsample(layout.name, k, scale), "Upsample", "upsample.wgsl"));
+                }
+                for (k_, pass, template) in passes {
                     let mut s = spec(k_, pass, template);
                     s.params.insert("KERNEL", k.to_string());
                     s.params.insert("SCALE", format!("{scale}u"));
-                    s.flags.push(flag);
+                    s.flags.extend(layout.stage_flags);
                     out.push(s);
                 }
             }
@@ -133,11 +134,61 @@ pub fn specs(grid: &Grid) -> Vec<Spec> {
             }
         }
     }
-    // Composite for each method, and without GI ("none") for comparison.
-    for flag in std::iter::once("none").chain(grid.methods.iter().map(|m| method_flag(m))) {
-        let mut s = spec(key::composite(flag), "Composite", "composite.wgsl");
-        s.flags.push(flag);
+    // Composite for each signal layout, and without GI ("none") for comparison.
+    let mut s = spec(key::composite("none"), "Composite", "composite.wgsl");
+    s.flags.push("none");
+    out.push(s);
+    for layout in layouts(grid) {
+        let mut s = spec(key::composite(layout.name), "Composite", "composite.wgsl");
+        s.flags.extend(layout.stage_flags);
         out.push(s);
+    }
+    out
+}
+
+/// How a method's signal travels from the occlusion pass to the lighting.
+struct Layout {
+    /// The name in variant keys: `ssao`, `ssdo`, or [`key::SSDO_AMBIENT`].
+    name: &'static str,
+    /// Flags of the occlusion pass, and of the passes after it.
+    occlusion_flags: &'static [&'static str],
+    stage_flags: &'static [&'static str],
+    /// SSDO's environment and bounce summed into one signal: only the
+    /// lighting can be made from it, so it has no separate upsampling.
+    ambient: bool,
+}
+
+impl Layout {
+    fn occlusion_pass(&self) -> (&'static str, &'static str) {
+        if self.name == "ssao" {
+            ("Ssao", "ssao.wgsl")
+        } else {
+            ("Ssdo", "ssdo.wgsl")
+        }
+    }
+}
+
+/// The signal layouts of the grid's methods: SSAO's visibility; SSDO's
+/// environment and bounce, separate (for apps that want them at full
+/// resolution) and summed (for the lighting alone).
+fn layouts(grid: &Grid) -> Vec<Layout> {
+    let mut out = Vec::new();
+    for method in &grid.methods {
+        match method_flag(method) {
+            "ssao" => {
+                out.push(Layout { name: "ssao", occlusion_flags: &["ssao"], stage_flags: &["ssao"], ambient: false })
+            }
+            "ssdo" => {
+                out.push(Layout { name: "ssdo", occlusion_flags: &["ssdo"], stage_flags: &["ssdo"], ambient: false });
+                out.push(Layout {
+                    name: key::SSDO_AMBIENT,
+                    occlusion_flags: &["ssdo", "ambient"],
+                    stage_flags: &["ambient"],
+                    ambient: true,
+                });
+            }
+            _ => {}
+        }
     }
     out
 }
@@ -156,11 +207,10 @@ fn generic_specs(grid: &Grid) -> Vec<Spec> {
     if grid.scales.iter().any(|&s| s > 1) {
         out.push(generic(key::DOWNSAMPLE_GENERIC.to_string(), "Downsample", "downsample.wgsl", &[]));
     }
-    for method in &grid.methods {
-        let flag = method_flag(method);
-        let (pass, template) = if flag == "ssao" { ("Ssao", "ssao.wgsl") } else { ("Ssdo", "ssdo.wgsl") };
+    for layout in layouts(grid) {
+        let (pass, template) = layout.occlusion_pass();
         for &tile in &grid.tile_sizes {
-            let mut s = generic(key::occlusion_generic(method, tile), pass, template, &[]);
+            let mut s = generic(key::occlusion_generic(layout.name, tile), pass, template, layout.occlusion_flags);
             s.params.insert("TILE_SIZE", format!("{tile}u"));
             out.push(s);
         }
@@ -169,13 +219,15 @@ fn generic_specs(grid: &Grid) -> Vec<Spec> {
             axes.push((2, ""));
         }
         for (axis, name) in axes {
-            let mut s = generic(key::filter_generic(method, name), "Filter", "bilateral.wgsl", &[flag]);
+            let mut s = generic(key::filter_generic(layout.name, name), "Filter", "bilateral.wgsl", layout.stage_flags);
             s.params.insert("AXIS", format!("{axis}u"));
             out.push(s);
         }
         if grid.scales.iter().any(|&s| s > 1) {
-            out.push(generic(key::upsample_generic(method), "Upsample", "upsample.wgsl", &[flag]));
-            out.push(generic(key::resolve_generic(method), "Resolve", "resolve.wgsl", &[flag]));
+            if !layout.ambient {
+                out.push(generic(key::upsample_generic(layout.name), "Upsample", "upsample.wgsl", layout.stage_flags));
+            }
+            out.push(generic(key::resolve_generic(layout.name), "Resolve", "resolve.wgsl", layout.stage_flags));
         }
     }
     out

@@ -2,7 +2,8 @@
 //! read without substitutions is still WGSL (see shader_templates/README.md):
 //!
 //! - `//#include FILE` inlines another template;
-//! - `//#if FLAG`, `//#else`, `//#endif` keep or drop lines by the variant's flags;
+//! - `//#if FLAG` (or `//#if !FLAG`), `//#else`, `//#endif` keep or drop lines
+//!   by the variant's flags; a flag outside [`FLAGS`] is an error;
 //! - `const NAME: T = DEFAULT; //#param` takes the variant's value of NAME;
 //! - `//#unroll COUNT` … `//#endunroll` repeats its body once per sample, each
 //!   copy in its own block that redefines `SAMPLE` as that sample's literal;
@@ -10,6 +11,11 @@
 //!   `generic.samples` instead (see generic.wgsl).
 
 use std::collections::BTreeMap;
+
+/// The flags a variant may set, which `//#if` tests: the method (`none`,
+/// `ssao`, `ssdo`), `ambient` (SSDO's environment and bounce summed into one
+/// signal) and `generic`.
+pub const FLAGS: [&str; 5] = ["none", "ssao", "ssdo", "ambient", "generic"];
 
 /// Where a generated line came from, for error messages.
 #[derive(Clone, Debug)]
@@ -82,8 +88,16 @@ pub fn expand(templates: &dyn Templates, file: &str, subs: &Substitutions) -> Re
     for (line, origin) in &lines {
         let trimmed = line.trim();
         if let Some(flag) = trimmed.strip_prefix("//#if ") {
+            // `//#if FLAG` or `//#if !FLAG`; a flag no variant sets is a typo.
+            let (negated, flag) = match flag.trim().strip_prefix('!') {
+                Some(f) => (true, f.trim()),
+                None => (false, flag.trim()),
+            };
+            if !FLAGS.contains(&flag) {
+                return Err(error(origin, format!("unknown flag `{flag}` (flags: {})", FLAGS.join(", "))));
+            }
             let outer_dropped = conditions.iter().any(|(keep, dropped, _)| !keep || *dropped);
-            conditions.push((subs.flags.contains(&flag.trim()), outer_dropped, origin.clone()));
+            conditions.push((subs.flags.contains(&flag) != negated, outer_dropped, origin.clone()));
             continue;
         }
         if trimmed == "//#else" {

@@ -173,15 +173,14 @@ pub fn bounds(
     passes: &[(String, f64)],
     rates: &[FetchRate],
 ) -> Vec<PassBound> {
-    let ssdo = config.method == Method::Ssdo;
+    // SSDO's signal is two textures, or one when summed for the lighting alone.
+    let ssdo = config.method == Method::Ssdo && !config.ssdo_summed();
     let pixels = |(w, h): (u32, u32)| f64::from(w) * f64::from(h);
-    // The method's signal: SSAO one r32float; SSDO visibility and bounce, rgba16float each.
-    let signal = |n: f64| {
-        if ssdo {
-            Fetches { coherent64: 2.0 * n, ..Default::default() }
-        } else {
-            Fetches { coherent32: n, ..Default::default() }
-        }
+    // The method's signal: SSAO one r32float; SSDO one or two rgba16float.
+    let signal = |n: f64| match (config.method, ssdo) {
+        (_, true) => Fetches { coherent64: 2.0 * n, ..Default::default() },
+        (Method::Ssdo, false) => Fetches { coherent64: n, ..Default::default() },
+        _ => Fetches { coherent32: n, ..Default::default() },
     };
     let depth = Fetches { coherent32: 1.0, ..Default::default() };
     let normal = Fetches { coherent64: 1.0, ..Default::default() };

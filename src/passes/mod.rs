@@ -264,6 +264,15 @@ impl PassKeys<'_> {
         self.config.shader == Shader::Generic
     }
 
+    /// The signal layout's name in the keys (see [`ambient`]).
+    fn signal(&self) -> &'static str {
+        if self.config.ssdo_summed() {
+            key::SSDO_AMBIENT
+        } else {
+            self.config.method.name()
+        }
+    }
+
     fn downsample(&self) -> String {
         if self.generic() {
             key::DOWNSAMPLE_GENERIC.into()
@@ -273,7 +282,7 @@ impl PassKeys<'_> {
     }
 
     fn occlusion(&self, samples: u32) -> String {
-        let (method, tile) = (self.config.method.name(), self.config.tile_size);
+        let (method, tile) = (self.signal(), self.config.tile_size);
         if self.generic() {
             key::occlusion_generic(method, tile)
         } else {
@@ -283,7 +292,7 @@ impl PassKeys<'_> {
 
     /// `axis` "x" or "y" for a pass of the separable filter, "" for the 2D kernel.
     fn filter(&self, axis: &str) -> String {
-        let (method, kernel) = (self.config.method.name(), self.config.filter_kernel);
+        let (method, kernel) = (self.signal(), self.config.filter_kernel);
         match (self.generic(), axis) {
             (true, _) => key::filter_generic(method, axis),
             (false, "") => key::filter(method, kernel),
@@ -292,7 +301,7 @@ impl PassKeys<'_> {
     }
 
     fn upsample(&self) -> String {
-        let method = self.config.method.name();
+        let method = self.signal();
         if self.generic() {
             key::upsample_generic(method)
         } else {
@@ -301,12 +310,16 @@ impl PassKeys<'_> {
     }
 
     fn resolve(&self) -> String {
-        let method = self.config.method.name();
+        let method = self.signal();
         if self.generic() {
             key::resolve_generic(method)
         } else {
             key::resolve(method, self.config.upsample_kernel, self.config.scale)
         }
+    }
+
+    fn composite(&self) -> String {
+        key::composite(self.signal())
     }
 }
 
@@ -324,9 +337,10 @@ impl Pipeline {
     ) -> Result<Self, Error> {
         config.validate(registry)?;
         check_size(device, width, height)?;
+        // SSDO: environment and bounce, separate or summed (`ambient`).
         let ssdo = config.method == Method::Ssdo;
+        let bounce = ssdo && !config.ssdo_summed();
         let signal = if ssdo { wgpu::TextureFormat::Rgba16Float } else { wgpu::TextureFormat::R32Float };
-        let method = config.method.name();
         let scale = config.scale;
         let generic = config.shader == Shader::Generic;
         let keys = PassKeys { config: &config };
@@ -380,7 +394,7 @@ impl Pipeline {
             let filtered = if reduced { (Target::Filtered, Target::FilteredBounce, Extent::Compute) } else { output };
             let mut allocate = |(s, b, extent): (Target, Target, Extent)| {
                 specs.push((s, signal, extent));
-                if ssdo {
+                if bounce {
                     specs.push((b, wgpu::TextureFormat::Rgba16Float, extent));
                 }
             };
@@ -388,11 +402,10 @@ impl Pipeline {
             allocate(raw);
             let mut occlusion_wiring: Vec<_> = common.iter().chain(&geometry).copied().collect();
             if ssdo {
-                occlusion_wiring.extend([
-                    ("visibility_out", T(raw.0)),
-                    ("bounce_out", T(raw.1)),
-                    ("direct_tex", DirectLight),
-                ]);
+                occlusion_wiring.extend([("visibility_out", T(raw.0)), ("direct_tex", DirectLight)]);
+                if bounce {
+                    occlusion_wiring.push(("bounce_out", T(raw.1)));
+                }
             } else {
                 occlusion_wiring.push(("occlusion_out", T(raw.0)));
             }
@@ -400,7 +413,7 @@ impl Pipeline {
                 Samples::Uniform(n) => {
                     let mut wiring = occlusion_wiring;
                     wiring.push(("tile_list", Slot::AllTiles));
-                    passes.push(make(Some(method), keys.occlusion(n), wiring, Dispatch::AllTiles)?);
+                    passes.push(make(Some(config.method.name()), keys.occlusion(n), wiring, Dispatch::AllTiles)?);
                 }
                 Samples::Adaptive(adaptive) => {
                     // The paper's preprocessing at one value per tile, then the
@@ -453,7 +466,7 @@ impl Pipeline {
                 |from: (Target, Target, Extent), to: (Target, Target, Extent), extra: &[(&'static str, Slot)]| {
                     let mut wiring: Vec<_> = common.iter().chain(&geometry).chain(extra).copied().collect();
                     wiring.extend([("signal_in", T(from.0)), ("signal_out", T(to.0))]);
-                    if ssdo {
+                    if bounce {
                         wiring.extend([("bounce_in", T(from.1)), ("bounce_out", T(to.1))]);
                     }
                     wiring
@@ -489,7 +502,7 @@ impl Pipeline {
                     ("signal_in", T(previous.0)),
                     ("lighting_out", T(Target::Lighting)),
                 ]);
-                if ssdo {
+                if bounce {
                     wiring.push(("bounce_in", T(previous.1)));
                 }
                 passes.push(make(Some("resolve"), keys.resolve(), wiring, Dispatch::Texels(Extent::Compute))?);
@@ -512,10 +525,10 @@ impl Pipeline {
                 ("occlusion_tex", T(Target::Occlusion)),
                 ("lighting_out", T(Target::Lighting)),
             ];
-            if ssdo {
+            if bounce {
                 wiring.push(("bounce_tex", T(Target::Bounce)));
             }
-            passes.push(make(Some("composite"), key::composite(method), wiring, Dispatch::Texels(Extent::Full))?);
+            passes.push(make(Some("composite"), keys.composite(), wiring, Dispatch::Texels(Extent::Full))?);
         }
 
         let frame = device.create_buffer(&wgpu::BufferDescriptor {
@@ -707,16 +720,19 @@ impl Pipeline {
     /// Full-resolution result of the method. SSAO: R32Float visibility in
     /// [0, 1]. SSDO: Rgba16Float, rgb the environment irradiance through open
     /// directions, a the open fraction. Background pixels hold 1 (visibility
-    /// or open fraction). `None` for method `None`.
+    /// or open fraction). `None` for method `None`, and unless the app asked
+    /// for a full-resolution signal ([`Outputs`](crate::Outputs)).
     pub fn occlusion(&self) -> Option<&wgpu::Texture> {
-        self.target(Target::Occlusion)
+        self.target(Target::Occlusion).filter(|_| self.config.outputs.signals())
     }
 
     /// The method's signal at the compute resolution after the last
     /// compute-resolution stage (the filter, or the occlusion pass without
     /// it), in the formats of [`occlusion`](Self::occlusion): what an app that
     /// asks for no full-resolution output ([`Outputs::NONE`](crate::Outputs::NONE))
-    /// reads. `None` for method `None`.
+    /// reads. With the lighting alone asked for, SSDO's signal is its
+    /// environment and bounce summed (rgb; a the open fraction) and there is
+    /// no separate bounce. `None` for method `None`.
     pub fn signal(&self) -> Option<&wgpu::Texture> {
         self.target(self.signal?.0)
     }
@@ -728,7 +744,7 @@ impl Pipeline {
 
     /// Full-resolution irradiance of SSDO's bounce (Rgba16Float, rgb).
     pub fn bounce(&self) -> Option<&wgpu::Texture> {
-        self.target(Target::Bounce)
+        self.target(Target::Bounce).filter(|_| self.config.outputs.signals())
     }
 
     /// Full-resolution outgoing radiance of the composite (Rgba16Float, linear).
