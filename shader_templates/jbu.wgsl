@@ -4,12 +4,13 @@
 // upsample.wgsl (which stores the upsampled signals) and resolve.wgsl (which
 // lights the pixels with them and stores only the lighting).
 //
-// One invocation per compute-resolution texel c resolves the SCALE × SCALE
-// block of full-resolution pixels whose nearest texel is c. They share c's
-// KERNEL² neighbours, so each neighbour is fetched (and its depth
-// linearised) once for SCALE² pixels; and a pixel's spatial weights depend
-// only on its place in the block, so with SCALE and KERNEL baked in they are
-// constants once the loops unroll. When every neighbour of a pixel is
+// One invocation resolves a quad: four full-resolution pixels that share
+// their nearest compute-resolution texel c, so they share its KERNEL²
+// neighbours. At SCALE 2 the quad is c's whole 2 × 2 block; at SCALE 4 one
+// row of its 4 × 4 block (four invocations per texel). Each neighbour is
+// fetched and linearised once for the four pixels, and the four weights are
+// one vec4: no per-pixel array, which llvmpipe would keep in memory and
+// reach with a gather per access. When every neighbour of a pixel is
 // rejected (an isolated pixel) it takes c's value, never 0/0.
 //
 // The including template declares `frame`, `point_sampler`, `depth_tex`,
@@ -19,54 +20,97 @@
 // `fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled)`
 // and `fn jbu_store_background(pixel: vec2<i32>, uv: vec2<f32>)`.
 
-// Pixels in the largest block (SCALE 4).
-const JBU_BLOCK: u32 = 16u;
-
 struct Upsampled {
     signal: vec4<f32>,
     // SSDO's bounce; 0 for SSAO.
     bounce: vec4<f32>,
 }
 
-// Pixel `i` (row-major) of the block of texel c.
-fn jbu_pixel(c: vec2<i32>, i: u32) -> vec2<i32> {
-    return c * i32(SCALE) + vec2<i32>(i32(i % SCALE), i32(i / SCALE));
+// Quads per compute-resolution texel: SCALE² / 4.
+fn jbu_quads() -> u32 {
+    return max(SCALE * SCALE / 4u, 1u);
 }
 
-fn jbu_resolve_block(c: vec2<i32>) {
+// A signal of the quad's four pixels, channel by channel (lane i: pixel i).
+struct Quad {
+    r: vec4<f32>,
+    g: vec4<f32>,
+    b: vec4<f32>,
+    a: vec4<f32>,
+}
+
+fn quad_add(q: Quad, w: vec4<f32>, v: vec4<f32>) -> Quad {
+    //#if ssao
+    // SSAO's signal is its r channel alone.
+    return Quad(q.r + w * v.r, q.g, q.b, q.a);
+    //#else
+    return Quad(q.r + w * v.r, q.g + w * v.g, q.b + w * v.b, q.a + w * v.a);
+    //#endif
+}
+
+fn quad_pixel(q: Quad, i: u32) -> vec4<f32> {
+    //#if ssao
+    return vec4<f32>(q.r[i], 0.0, 0.0, 1.0);
+    //#else
+    return vec4<f32>(q.r[i], q.g[i], q.b[i], q.a[i]);
+    //#endif
+}
+
+// Pixel i of quad `quad` of texel c, in the texel's SCALE × SCALE block (row-major).
+fn jbu_pixel(c: vec2<i32>, quad: u32, i: u32) -> vec2<i32> {
+    let k = quad * 4u + i;
+    return c * i32(SCALE) + vec2<i32>(i32(k % SCALE), i32(k / SCALE));
+}
+
+// Each of the quad's pixels: its view distance (0 for the background and off
+// the frame), the depth weight's scale, its normal and uv.
+struct QuadPixels {
+    d0: vec4<f32>,
+    depth_scale: vec4<f32>,
+    nx: vec4<f32>,
+    ny: vec4<f32>,
+    nz: vec4<f32>,
+    // q − pixel centre, in texels, for the neighbour at offset 0: x and y per lane.
+    px: vec4<f32>,
+    py: vec4<f32>,
+}
+
+fn jbu_quad_pixels(c: vec2<i32>, quad: u32) -> QuadPixels {
+    var q = QuadPixels(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
     let full_size = vec2<i32>(frame.sizes.xy);
-    let low_size = vec2<i32>(frame.sizes.zw);
-    let pixels = min(SCALE * SCALE, JBU_BLOCK);
-    // The block's pixels: view distance (0 for the background and off the
-    // frame) and normal.
-    var d0: array<f32, 16>;
-    var scale0: array<f32, 16>;
-    var n0: array<vec3<f32>, 16>;
-    var sum: array<vec4<f32>, 16>;
-    var bounce_sum: array<vec4<f32>, 16>;
-    var weight_sum: array<f32, 16>;
-    for (var i = 0u; i < pixels; i++) {
-        let pixel = jbu_pixel(c, i);
-        d0[i] = 0.0;
-        scale0[i] = 0.0;
-        n0[i] = vec3<f32>(0.0);
-        sum[i] = vec4<f32>(0.0);
-        bounce_sum[i] = vec4<f32>(0.0);
-        weight_sum[i] = 0.0;
+    for (var i = 0u; i < 4u; i++) {
+        let pixel = jbu_pixel(c, quad, i);
+        // The texel centre relative to this pixel's centre, in texels.
+        let place = vec2<f32>(c) - ((vec2<f32>(pixel) + 0.5) / f32(SCALE) - 0.5);
+        q.px[i] = place.x;
+        q.py[i] = place.y;
         if (all(pixel < full_size)) {
             let uv = (vec2<f32>(pixel) + 0.5) / frame.sizes.xy;
             let depth = textureSampleLevel(full_depth_tex, point_sampler, uv, 0.0).r;
             if (!is_background(frame, depth)) {
-                d0[i] = view_distance(frame, depth);
-                scale0[i] = depth_scale(frame, d0[i]);
-                n0[i] = decode_normal(textureSampleLevel(full_normal_tex, point_sampler, uv, 0.0).xyz);
+                let d = view_distance(frame, depth);
+                let n = decode_normal(textureSampleLevel(full_normal_tex, point_sampler, uv, 0.0).xyz);
+                q.d0[i] = d;
+                q.depth_scale[i] = depth_scale(frame, d);
+                q.nx[i] = n.x;
+                q.ny[i] = n.y;
+                q.nz[i] = n.z;
             }
         }
     }
+    return q;
+}
 
+fn jbu_resolve_quad(c: vec2<i32>, quad: u32) {
+    let px = jbu_quad_pixels(c, quad);
+    let low_size = vec2<i32>(frame.sizes.zw);
     let half_kernel = KERNEL / 2;
     // log2 of the spatial Gaussian's factor per squared texel of distance.
     let spatial_log2 = -1.44269504 / (2.0 * 0.5 * 0.5 * f32(half_kernel * half_kernel + 1));
+    let covered = px.d0 > vec4<f32>(0.0);
+    var sum = Quad(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    var bounce_sum = sum;
+    var weight_sum = vec4<f32>(0.0);
     for (var dy = -half_kernel; dy <= half_kernel; dy++) {
         for (var dx = -half_kernel; dx <= half_kernel; dx++) {
             let q = c + vec2<i32>(dx, dy);
@@ -80,22 +124,20 @@ fn jbu_resolve_block(c: vec2<i32>) {
             }
             let q_distance = view_distance(frame, qd);
             let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
-            let signal = textureSampleLevel(signal_in, point_sampler, quv, 0.0);
+            // geometry_log2_weight (common.wgsl) for the four pixels at once.
+            let rel = abs(vec4<f32>(q_distance) - px.d0) * px.depth_scale;
+            let cosine = qn.x * px.nx + qn.y * px.ny + qn.z * px.nz;
+            let geometry = -1.44269504 * rel * rel + frame.params.w * log2(max(cosine, vec4<f32>(0.0)));
+            let ox = px.px + f32(dx);
+            let oy = px.py + f32(dy);
+            let log2_weight = (ox * ox + oy * oy) * spatial_log2 + geometry;
+            let raw = exp2(log2_weight);
+            let w = select(vec4<f32>(0.0), raw, covered & (raw == raw));
+            sum = quad_add(sum, w, textureSampleLevel(signal_in, point_sampler, quv, 0.0));
             //#if ssdo
-            let bounce = textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
+            bounce_sum = quad_add(bounce_sum, w, textureSampleLevel(bounce_in, point_sampler, quv, 0.0));
             //#endif
-            for (var i = 0u; i < pixels; i++) {
-                // q relative to the pixel's centre, in texels.
-                let place = (vec2<f32>(vec2<u32>(i % SCALE, i / SCALE)) + 0.5) / f32(SCALE) - 0.5;
-                let offset = vec2<f32>(vec2<i32>(dx, dy)) - place;
-                let geometry = geometry_log2_weight_scaled(frame, d0[i], scale0[i], n0[i], q_distance, qn);
-                let w = select(0.0, bilateral_weight(dot(offset, offset) * spatial_log2 + geometry), d0[i] > 0.0);
-                sum[i] += w * signal;
-                //#if ssdo
-                bounce_sum[i] += w * bounce;
-                //#endif
-                weight_sum[i] += w;
-            }
+            weight_sum += w;
         }
     }
 
@@ -104,20 +146,21 @@ fn jbu_resolve_block(c: vec2<i32>) {
     //#if ssdo
     nearest.bounce = textureSampleLevel(bounce_in, point_sampler, cuv, 0.0);
     //#endif
-    for (var i = 0u; i < pixels; i++) {
-        let pixel = jbu_pixel(c, i);
+    let full_size = vec2<i32>(frame.sizes.xy);
+    for (var i = 0u; i < 4u; i++) {
+        let pixel = jbu_pixel(c, quad, i);
         if (any(pixel >= full_size)) {
             continue;
         }
         let uv = (vec2<f32>(pixel) + 0.5) / frame.sizes.xy;
-        if (!(d0[i] > 0.0)) {
+        if (!covered[i]) {
             jbu_store_background(pixel, uv);
             continue;
         }
         var up = nearest;
         if (weight_sum[i] > 1.0e-6) {
-            up = Upsampled(sum[i] / weight_sum[i], bounce_sum[i] / weight_sum[i]);
+            up = Upsampled(quad_pixel(sum, i) / weight_sum[i], quad_pixel(bounce_sum, i) / weight_sum[i]);
         }
-        jbu_store(pixel, uv, n0[i], up);
+        jbu_store(pixel, uv, vec3<f32>(px.nx[i], px.ny[i], px.nz[i]), up);
     }
 }
