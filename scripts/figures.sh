@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates the README's pictures (docs/images/) and timing table
 # (docs/timings.md): the four scenes with no GI, SSAO and SSDO at the paper's
-# settings, 1024x768. Needs ImageMagick's `convert` for the montages.
+# settings, 1024x768, every output; the timings of the lit composite alone
+# (`--outputs final`, the fused resolve) beside them. Needs ImageMagick's
+# `convert` for the montages.
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
 command -v convert >/dev/null || { echo "needs ImageMagick: apt-get install imagemagick"; exit 1; }
@@ -15,6 +17,11 @@ for s in dragon buddha cornell boxes; do
     convert "$tmp/$s-ssao/occlusion.png" "$tmp/$s-ssdo/occlusion.png" "$tmp/$s-ssdo/bounce.png" -resize 400x300 +append "$tmp/buf-$s.png"
     # The paper's SSDOv: 20 to 50 samples per tile from the importance map.
     ./target/release/ssgi render --scene "$s" --samples adaptive --counts 20,30,40,50 --budget 30 --out "$tmp/$s-ssdov" --timings > "$tmp/$s-ssdov.txt"
+    # What an app that wants only the lit composite runs.
+    for m in ssao ssdo; do
+        ./target/release/ssgi render --scene "$s" --method "$m" --outputs final --out "$tmp/$s-$m-final" --timings > "$tmp/$s-$m-final.txt"
+    done
+    ./target/release/ssgi render --scene "$s" --samples adaptive --counts 20,30,40,50 --budget 30 --outputs final --out "$tmp/$s-ssdov-final" --timings > "$tmp/$s-ssdov-final.txt"
     convert "$tmp/$s-ssdo/final.png" "$tmp/$s-ssdov/final.png" "$tmp/$s-ssdov/importance.png" "$tmp/$s-ssdov/tiles.png" -resize 300x225 +append "$tmp/adaptive-$s.png"
 done
 mkdir -p docs/images
@@ -26,7 +33,11 @@ convert "$tmp"/adaptive-{dragon,buddha,cornell,boxes}.png -append docs/images/ad
     echo
     for s in dragon buddha cornell boxes; do
         for m in ssao ssdo ssdov; do
-            echo "### $s, $m"
+            echo "### $s, $m, --outputs final"
+            echo '```'
+            cat "$tmp/$s-$m-final.txt"
+            echo '```'
+            echo "### $s, $m, every output"
             echo '```'
             cat "$tmp/$s-$m.txt"
             echo '```'

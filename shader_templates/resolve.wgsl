@@ -32,20 +32,17 @@ const TILE_SIZE: u32 = 8u; //#param
 //#include jbu.wgsl
 //#include shade.wgsl
 
-// One invocation per quad of full-resolution pixels: x the compute-resolution
-// texel, y the texel row times the quads per texel plus the quad.
+// One invocation per full-resolution pixel.
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if generic
     KERNEL = i32(generic.counts.z);
     SCALE = generic.counts.w;
     //#endif
-    let quads = jbu_quads();
-    let c = vec2<u32>(id.x, id.y / quads);
-    if (any(vec2<f32>(c) >= frame.sizes.zw)) {
+    if (any(vec2<f32>(id.xy) >= frame.sizes.xy)) {
         return;
     }
-    jbu_resolve_quad(vec2<i32>(c), id.y % quads);
+    jbu_resolve_pixel(vec2<i32>(id.xy));
 }
 
 fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled) {

@@ -57,8 +57,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let albedo = texture("albedo", rgba, bytemuck::cast_slice(&gbuffer.albedo), 16);
     let direct = texture("direct", rgba, bytemuck::cast_slice(&gbuffer.direct), 16);
 
-    // ssgi: occlusion and lighting out.
-    let config = ssgi::Config { method: ssgi::Method::Ssdo, radius: 0.6, filter_kernel: 5, ..Default::default() };
+    // ssgi: the lit composite out, alone (the fused resolve: the fewest passes and bytes).
+    let config = ssgi::Config {
+        method: ssgi::Method::Ssdo,
+        radius: 0.6,
+        filter_kernel: 5,
+        outputs: ssgi::Outputs::LIGHTING,
+        ..Default::default()
+    };
     let pipeline = ssgi::Pipeline::new(&device, &queue, &VARIANTS, config, W, H)?;
     let inputs =
         ssgi::Inputs { depth: &depth, normals: &normals, albedo: Some(&albedo), direct_light: Some(&direct), camera };
@@ -66,7 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     pipeline.encode(&mut encoder, &inputs)?;
     queue.submit([encoder.finish()]);
 
-    let lighting = pipeline.lighting().ok_or("the composite is on by default")?;
+    let lighting = pipeline.lighting().ok_or("the lighting was asked for")?;
     let pixels = read_rgba16f(&device, &queue, lighting)?;
     let mut img = image::RgbImage::new(W, H);
     for (i, p) in img.pixels_mut().enumerate() {

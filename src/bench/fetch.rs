@@ -203,15 +203,14 @@ pub fn bounds(
             }
             "filter_x" | "filter_y" => (signal(1.0) + pass(normal + neighbour * k), compute),
             "filter" => (signal(1.0) + pass(normal + neighbour * (k * k)), compute),
-            // One invocation per compute texel resolves its SCALE² pixels
-            // (jbu.wgsl): their depth and normal, the texel's KERNEL²
-            // neighbours once, the nearest signal; the resolve also reads
-            // each pixel's albedo and direct light.
+            // Per pixel (jbu.wgsl): its depth, then on covered pixels its
+            // normal and KERNEL² neighbours; the resolve also reads the
+            // pixel's albedo and direct light.
             "upsample" | "resolve" => {
-                let (u, s) = (f64::from(config.upsample_kernel), f64::from(config.scale));
+                let u = f64::from(config.upsample_kernel);
                 let albedo_and_light = Fetches { coherent32: 1.0, coherent64: 1.0, ..Default::default() };
-                let per_pixel = if name == "resolve" { normal + albedo_and_light } else { normal };
-                (depth * (s * s) + signal(1.0) + (per_pixel * (s * s) + neighbour * (u * u)) * covered, compute)
+                let own = if name == "resolve" { normal + albedo_and_light } else { normal };
+                (pass(own + neighbour * (u * u)), full)
             }
             // Normal, albedo (rgba8: 32 bits), direct light, the method's outputs.
             "composite" => {

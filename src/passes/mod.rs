@@ -127,9 +127,6 @@ enum Extent {
     Compute,
     /// One texel per tile.
     Tiles,
-    /// One invocation per quad of full-resolution pixels (jbu.wgsl): the
-    /// compute resolution, with scale² / 4 rows per texel row.
-    Quads,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -198,7 +195,6 @@ struct Layout {
     full: (u32, u32),
     compute: (u32, u32),
     tiles: (u32, u32),
-    scale: u32,
     /// Words from one level's tile list to the next (adaptive; lists start
     /// on the storage offset alignment, so each binds at an offset).
     list_stride: u32,
@@ -210,7 +206,7 @@ impl Layout {
         let tiles = (ceil_div(compute.0, config.tile_size), ceil_div(compute.1, config.tile_size));
         let align = limits.min_storage_buffer_offset_alignment.max(4) / 4;
         let list_stride = (tiles.0 * tiles.1 + 1).div_ceil(align) * align;
-        Layout { full: (width, height), compute, tiles, scale: config.scale, list_stride }
+        Layout { full: (width, height), compute, tiles, list_stride }
     }
 
     fn extent(&self, extent: Extent) -> (u32, u32) {
@@ -218,7 +214,6 @@ impl Layout {
             Extent::Full => self.full,
             Extent::Compute => self.compute,
             Extent::Tiles => self.tiles,
-            Extent::Quads => (self.compute.0, self.compute.1 * (self.scale * self.scale / 4).max(1)),
         }
     }
 
@@ -496,7 +491,7 @@ impl Pipeline {
             if upsample {
                 allocate(output);
                 let wiring = stage_wiring(previous, output, &full_geometry);
-                passes.push(make(Some("upsample"), keys.upsample(), wiring, Dispatch::Texels(Extent::Quads))?);
+                passes.push(make(Some("upsample"), keys.upsample(), wiring, Dispatch::Texels(Extent::Full))?);
             } else if reduced && config.outputs.lighting {
                 specs.push((Target::Lighting, wgpu::TextureFormat::Rgba16Float, Extent::Full));
                 let mut wiring: Vec<_> = common.iter().chain(&geometry).chain(&full_geometry).copied().collect();
@@ -509,7 +504,7 @@ impl Pipeline {
                 if bounce {
                     wiring.push(("bounce_in", T(previous.1)));
                 }
-                passes.push(make(Some("resolve"), keys.resolve(), wiring, Dispatch::Texels(Extent::Quads))?);
+                passes.push(make(Some("resolve"), keys.resolve(), wiring, Dispatch::Texels(Extent::Full))?);
             }
             last_stage = Some(previous);
         }
