@@ -57,14 +57,23 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let d0 = view_distance(frame, depth);
+    let scale0 = depth_scale(frame, d0);
     let n0 = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
 
     let half_kernel = KERNEL / 2;
     let sigma = 0.5 * f32(half_kernel) + 0.5;
     // log2 of the spatial Gaussian's factor per squared texel of distance.
     let spatial_log2 = -1.44269504 / (2.0 * sigma * sigma);
-    var sum = vec4<f32>(0.0);
+    // Only the channels the signal carries: SSAO's one; the summed SSDO
+    // signal's rgb (it feeds only the lighting); the separate SSDO signals' four.
+    //#if ssao
+    var sum = 0.0;
+    //#endif
+    //#if ambient
+    var sum = vec3<f32>(0.0);
+    //#endif
     //#if ssdo
+    var sum = vec4<f32>(0.0);
     var bounce_sum = vec4<f32>(0.0);
     //#endif
     var weight_sum = 0.0;
@@ -82,10 +91,16 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 continue;
             }
             let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
-            let geometry = geometry_log2_weight(frame, d0, n0, view_distance(frame, qd), qn);
+            let geometry = geometry_log2_weight_scaled(frame, d0, scale0, n0, view_distance(frame, qd), qn);
             let w = bilateral_weight(f32(dx * dx + dy * dy) * spatial_log2 + geometry);
-            sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
+            //#if ssao
+            sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).r;
+            //#endif
+            //#if ambient
+            sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).rgb;
+            //#endif
             //#if ssdo
+            sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
             bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
             //#endif
             weight_sum += w;
@@ -93,8 +108,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     // weight_sum >= 1: the centre is always accepted with weight 1.
     let inv = 1.0 / max(weight_sum, 1.0);
-    textureStore(signal_out, pixel, sum * inv);
+    //#if ssao
+    textureStore(signal_out, pixel, vec4<f32>(sum * inv, 0.0, 0.0, 1.0));
+    //#endif
+    //#if ambient
+    textureStore(signal_out, pixel, vec4<f32>(sum * inv, 1.0));
+    //#endif
     //#if ssdo
+    textureStore(signal_out, pixel, sum * inv);
     textureStore(bounce_out, pixel, bounce_sum * inv);
     //#endif
 }

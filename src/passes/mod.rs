@@ -730,8 +730,8 @@ impl Pipeline {
     /// it), in the formats of [`occlusion`](Self::occlusion): what an app that
     /// asks for no full-resolution output ([`Outputs::NONE`](crate::Outputs::NONE))
     /// reads. With the lighting alone asked for, SSDO's signal is its
-    /// environment and bounce summed (rgb; a the open fraction) and there is
-    /// no separate bounce. `None` for method `None`.
+    /// environment and bounce summed (rgb; the filter carries no open
+    /// fraction) and there is no separate bounce. `None` for method `None`.
     pub fn signal(&self) -> Option<&wgpu::Texture> {
         self.target(self.signal?.0)
     }
