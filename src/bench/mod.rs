@@ -960,7 +960,7 @@ fn targets(results: &Results) -> String {
             if let Some(r) = ratio_of(results, s, &format!("{m}: separate upsample + composite / fused resolve"), "GI")
             {
                 md.push_str(&format!(
-                    "- {m}: the fused resolve makes the GI {}× faster than the separate upsampling and composite\n",
+                    "- {m}: GI time of the separate upsampling and composite over the fused resolve's: {} (above 1: the fused resolve is faster)\n",
                     r.spread()
                 ));
             }
@@ -986,11 +986,12 @@ fn targets(results: &Results) -> String {
             }
             for pass in ["GI", m] {
                 if let Some(r) = ratio_of(results, s, &format!("{m}: generic / specialised at 50 samples"), pass) {
+                    let target =
+                        if pass == "GI" { format!(" (target ≥ 2: {})", met(r.ratio >= 2.0)) } else { String::new() };
                     md.push_str(&format!(
-                        "- {m}: specialised is {}× faster than generic at 50 samples, {} (target ≥ 2 over the GI: {})\n",
+                        "- {m}: generic over specialised time at 50 samples, {}: {}{target}\n",
+                        if pass == "GI" { "the whole GI".to_string() } else { format!("the {pass} pass") },
                         r.spread(),
-                        if pass == "GI" { "over the whole GI".to_string() } else { format!("in the {pass} pass") },
-                        if pass == "GI" { met(r.ratio >= 2.0) } else { "–" }
                     ));
                 }
             }
@@ -1372,6 +1373,9 @@ pub fn config_for(record: &Record) -> Result<Config, Error> {
         upsample_kernel: record.upsample,
         filter_2d: record.filter_mode == "2d",
         shader: if record.shader == "generic" { Shader::Generic } else { Shader::Specialised },
+        // The outputs it was timed with (records from before outputs were
+        // chosen timed every output).
+        outputs: record.outputs.parse().unwrap_or(Outputs::ALL),
         ..Config::default()
     })
 }
