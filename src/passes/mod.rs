@@ -11,8 +11,8 @@
 //! the GPU sorts tiles into one list per sample count and each list is
 //! dispatched indirectly with the variant specialised for its count. Passes
 //! a configuration does not need (downsampling and upsampling at full
-//! resolution, filtering with kernel 1, the lighting when it is not asked for, the
-//! importance map and classification with uniform sampling) are neither
+//! resolution, filtering with kernel 1, the outputs the app did not ask for,
+//! the importance map and classification with uniform sampling) are neither
 //! compiled nor dispatched.
 
 mod bind;
@@ -264,7 +264,7 @@ impl PassKeys<'_> {
         self.config.shader == Shader::Generic
     }
 
-    /// The signal layout's name in the keys (see [`ambient`]).
+    /// The signal layout's name in the keys (see [`Config::ssdo_summed`]).
     fn signal(&self) -> &'static str {
         if self.config.ssdo_summed() {
             key::SSDO_AMBIENT
@@ -337,7 +337,7 @@ impl Pipeline {
     ) -> Result<Self, Error> {
         config.validate(registry)?;
         check_size(device, width, height)?;
-        // SSDO: environment and bounce, separate or summed (`ambient`).
+        // SSDO's environment and bounce: two signals, or one summed (`Config::ssdo_summed`).
         let ssdo = config.method == Method::Ssdo;
         let bounce = ssdo && !config.ssdo_summed();
         let signal = if ssdo { wgpu::TextureFormat::Rgba16Float } else { wgpu::TextureFormat::R32Float };
@@ -382,10 +382,11 @@ impl Pipeline {
             };
             let geometry = [("depth_tex", depth), ("normal_tex", normals)];
 
-            // Each stage writes a new signal texture. At scale 1 the last stage writes the full-resolution outputs;
-            // at a reduced scale the upsampling (when the app asks for the
-            // full-resolution signals) or the fused resolve (the lighting
-            // alone) reads the last compute-resolution stage.
+            // Each stage writes a new signal texture. At scale 1 the last
+            // stage writes the full-resolution outputs; at a reduced scale the
+            // upsampling (when the app asks for the full-resolution signals)
+            // or the fused resolve (the lighting alone) reads the last
+            // compute-resolution stage.
             let filter = config.filter_kernel > 1;
             let reduced = scale > 1;
             let upsample = reduced && config.outputs.signals();
