@@ -300,7 +300,7 @@ pub struct Config {
     #[serde(default)]
     pub outputs: Outputs,
     /// Most bytes of GPU memory the pipeline may allocate; a frame size that
-    /// needs more is an [`Error::OutOfMemory`](crate::Error::OutOfMemory),
+    /// needs more is an [`Error::OutOfMemory`],
     /// before anything is allocated. `None`: on a CPU adapter the host's
     /// available memory, on a GPU whatever the driver grants. Default `None`.
     #[serde(default)]
