@@ -28,13 +28,13 @@ pub mod variant_key;
 
 pub use config::{Adaptive, Config, EnvironmentLight, Method, Outputs, SampleSet, Samples, Shader};
 pub use error::{Error, Result};
+/// The glam that [`Camera`] takes its matrices from.
+pub use glam;
 pub use gpu::Gpu;
 pub use passes::{AdaptiveBuffer, Camera, Inputs, Pipeline, Target};
 pub use registry::Registry;
 /// Generates shader variants for a grid; see the crate README.
 pub use ssgi_macros::variants;
-/// The glam that [`Camera`] takes its matrices from.
-pub use glam;
 pub use wgpu;
 
 /// The default grid: both methods, every sample count, every kernel,
