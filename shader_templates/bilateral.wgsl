@@ -91,7 +91,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 continue;
             }
             let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
-            let geometry = geometry_log2_weight_scaled(frame, d0, scale0, n0, view_distance(frame, qd), qn);
+            let geometry = geometry_log2_weight(frame, d0, scale0, n0, view_distance(frame, qd), qn);
             let w = bilateral_weight(f32(dx * dx + dy * dy) * spatial_log2 + geometry);
             //#if ssao
             sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).r;

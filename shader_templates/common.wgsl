@@ -114,22 +114,18 @@ fn tangent_frame(n: vec3<f32>) -> mat3x3<f32> {
     return mat3x3<f32>(t, bt, n);
 }
 
+// 1 / (depth sigma · d_center): the centre's factor of `geometry_log2_weight`,
+// computed once for all the neighbours weighed against that centre.
+fn depth_scale(frame: FrameUniforms, d_center: f32) -> f32 {
+    return 1.0 / (frame.params.z * d_center);
+}
+
 // log2 of the bilateral weight of a neighbour: depth similarity relative to
 // the view distance (so it does not depend on scene units) times normal
 // similarity, exp(−rel²) · max(n·n₀, 0)^p. Callers add their spatial term's
 // log2 and take one exp2 (`bilateral_weight`): one exp2 and one log2 a
 // neighbour, where exp · pow · exp costs three exp2 and a log2.
-fn geometry_log2_weight(frame: FrameUniforms, d_center: f32, n_center: vec3<f32>, d: f32, n: vec3<f32>) -> f32 {
-    return geometry_log2_weight_scaled(frame, d_center, depth_scale(frame, d_center), n_center, d, n);
-}
-
-// 1 / (depth sigma · d_center): the centre's factor of `geometry_log2_weight`,
-// for callers that weigh many neighbours against one centre.
-fn depth_scale(frame: FrameUniforms, d_center: f32) -> f32 {
-    return 1.0 / (frame.params.z * d_center);
-}
-
-fn geometry_log2_weight_scaled(
+fn geometry_log2_weight(
     frame: FrameUniforms,
     d_center: f32,
     depth_scale: f32,

@@ -1,8 +1,12 @@
 // Joint bilateral upsampling (Kopf et al. 2007) of the compute-resolution
 // signals to full resolution, guided by the full-resolution depth and
-// normals with the same geometry weights as the bilateral filter. Shared by
-// upsample.wgsl (which stores the upsampled signals) and resolve.wgsl (which
-// lights the pixel with them and stores only the lighting).
+// normals with the same geometry weights as the bilateral filter: the
+// parameters, inputs and entry point shared by upsample.wgsl (which stores
+// the upsampled signals) and resolve.wgsl (which lights the pixel with them
+// and stores only the lighting). Each declares its outputs and what to do
+// with a pixel:
+// `fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled)`
+// and `fn jbu_store_background(pixel: vec2<i32>, uv: vec2<f32>)`.
 //
 // One invocation per full-resolution pixel, and as few live values as
 // possible: llvmpipe runs invocations side by side in SIMD lanes, where a
@@ -11,13 +15,42 @@
 // arrays, were slower than this). Each neighbour weighs with one exp2 and one
 // log2 (`geometry_log2_weight`). When every neighbour is rejected (an
 // isolated pixel) the nearest texel's value is used, never 0/0.
-//
-// The including template declares `frame`, `point_sampler`, `depth_tex`,
-// `normal_tex` and `signal_in` (and `bounce_in` for ssdo) at the compute
-// resolution, `full_depth_tex` and `full_normal_tex`, the constants KERNEL
-// and SCALE, and what to do with the pixel:
-// `fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled)`
-// and `fn jbu_store_background(pixel: vec2<i32>, uv: vec2<f32>)`.
+//#include common.wgsl
+
+//#if generic
+//#include generic.wgsl
+var<private> KERNEL: i32;
+var<private> SCALE: u32;
+//#else
+const KERNEL: i32 = 3; //#param
+const SCALE: u32 = 2u; //#param
+//#endif
+const TILE_SIZE: u32 = 8u; //#param
+
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
+// The compute-resolution geometry and signals.
+@group(0) @binding(1) var depth_tex: texture_2d<f32>;
+@group(0) @binding(2) var normal_tex: texture_2d<f32>;
+@group(0) @binding(3) var point_sampler: sampler;
+@group(0) @binding(4) var signal_in: texture_2d<f32>;
+//#if ssdo
+@group(0) @binding(6) var bounce_in: texture_2d<f32>;
+//#endif
+@group(0) @binding(8) var full_depth_tex: texture_2d<f32>;
+@group(0) @binding(9) var full_normal_tex: texture_2d<f32>;
+
+// One invocation per full-resolution pixel.
+@compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    //#if generic
+    KERNEL = i32(generic.counts.z);
+    SCALE = generic.counts.w;
+    //#endif
+    if (any(vec2<f32>(id.xy) >= frame.sizes.xy)) {
+        return;
+    }
+    jbu_resolve_pixel(vec2<i32>(id.xy));
+}
 
 struct Upsampled {
     signal: vec4<f32>,
@@ -73,7 +106,7 @@ fn jbu_resolve_pixel(pixel: vec2<i32>) {
             }
             let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
             let offset = vec2<f32>(q) - low;
-            let geometry = geometry_log2_weight_scaled(frame, d0, scale0, n0, view_distance(frame, qd), qn);
+            let geometry = geometry_log2_weight(frame, d0, scale0, n0, view_distance(frame, qd), qn);
             let w = bilateral_weight(dot(offset, offset) * spatial_log2 + geometry);
             //#if ssao
             sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).r;

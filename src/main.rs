@@ -39,8 +39,12 @@ struct BenchArgs {
     filters: bool,
     /// Only the shader comparison: specialised against generic at every
     /// sample count, filter kernel and scale.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "triangles")]
     shaders: bool,
+    /// Only the GI time against the triangle count: the dragon at 201,031
+    /// and 11,102 faces, interleaved.
+    #[arg(long, conflicts_with = "filters")]
+    triangles: bool,
     #[arg(long, default_value = "bench/out")]
     out: PathBuf,
     /// Scenes to sweep (default: all four; --quick: cornell, boxes).
@@ -226,9 +230,10 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     } else {
         ssgi::bench::Options::full(args.cache.clone())
     };
-    options.sweep = match (args.filters, args.shaders) {
-        (true, _) => ssgi::bench::Sweep::Filters,
-        (_, true) => ssgi::bench::Sweep::Shaders,
+    options.sweep = match (args.filters, args.shaders, args.triangles) {
+        (true, _, _) => ssgi::bench::Sweep::Filters,
+        (_, true, _) => ssgi::bench::Sweep::Shaders,
+        (_, _, true) => ssgi::bench::Sweep::Triangles,
         _ => ssgi::bench::Sweep::All,
     };
     if let Some(s) = &args.scenes {

@@ -153,7 +153,7 @@ fn check_scene(name: &str, method: Method, filter_2d: bool) {
         _ => {
             // Its occlusion pass: the two-signal pass's outputs summed.
             let summed_gpu = read(&gpu, fp.target(Target::Raw).unwrap_or_else(|| panic!("no raw signal")));
-            let (vis, bounce) = &(raw[0].0.clone(), raw[1].0.clone());
+            let (vis, bounce) = (&raw[0].0, &raw[1].0);
             let mut summed_cpu = vis.clone();
             for (i, v) in summed_cpu.data.iter_mut().enumerate() {
                 if i % 4 != 3 {

@@ -28,6 +28,9 @@ pub enum Sweep {
     /// Only the shader comparison: specialised against generic at every
     /// sample count, filter kernel and scale, side by side.
     Shaders,
+    /// Only the GI time against the triangle count: the same dragon at
+    /// 201,031 and at 11,102 faces, framed alike, interleaved.
+    Triangles,
 }
 
 /// What to sweep.
@@ -196,6 +199,20 @@ struct Case {
 }
 
 impl Case {
+    /// The case a record was measured as.
+    fn of(record: &Record) -> Option<Case> {
+        let c = config_for(record).ok()?;
+        Some(Case {
+            method: c.method,
+            samples: c.samples,
+            scale: c.scale,
+            filter: c.filter_kernel,
+            upsample: c.upsample_kernel,
+            separable: !c.filter_2d,
+            shader: c.shader,
+        })
+    }
+
     fn config(&self, outputs: Outputs) -> Config {
         Config {
             method: self.method,
@@ -413,6 +430,9 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
     let mut records = Vec::new();
     let mut ratios = Vec::new();
     let mut truths = Vec::new();
+    if options.sweep == Sweep::Triangles {
+        return triangles(gpu, options);
+    }
     let size = (options.width, options.height);
     let fetch_rates = fetch::measure(gpu, &DEFAULT_VARIANTS, size, options.warmup, options.frames)?;
     for r in &fetch_rates {
@@ -422,6 +442,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         Sweep::All => cases(options.quick),
         Sweep::Filters => filter_cases(),
         Sweep::Shaders => shader_cases(),
+        Sweep::Triangles => Vec::new(),
     };
     for name in &options.scenes {
         let scene = Scene::load(name)?;
@@ -505,12 +526,17 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             let times =
                 time_passes(gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), options.warmup, options.frames)?;
             let p = &frame.pipeline;
-            // The same configuration with its full-resolution signals, for the error.
-            let judge = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), case.config(JUDGED), true, w, h)?;
-            judge.render(gpu)?;
+            // The same configuration with its full-resolution signals, for the
+            // error: a second pipeline on the G-buffer the timing left.
+            let judged_config = Config { outputs: JUDGED, ..*p.config() };
+            let judge = crate::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, judged_config, w, h)?;
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            judge.encode(&mut encoder, &frame.inputs())?;
+            gpu.queue.submit([encoder.finish()]);
+            gpu.finish()?;
             let occlusion =
-                gpu.read_texture(judge.pipeline.occlusion().ok_or_else(|| Error::Gpu("no occlusion output".into()))?)?;
-            let bounce = judge.pipeline.bounce().map(|b| gpu.read_texture(b)).transpose()?;
+                gpu.read_texture(judge.occlusion().ok_or_else(|| Error::Gpu("no occlusion output".into()))?)?;
+            let bounce = judge.bounce().map(|b| gpu.read_texture(b)).transpose()?;
             drop(judge);
             let values = judged(case.method, &occlusion, bounce.as_deref(), &normals, &covered, &scene.environment);
             let reference = if case.method == Method::Ssao { &gt.ao } else { &gt_ssdo };
@@ -647,6 +673,44 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
     })
 }
 
+/// The GI time of the same mesh at two triangle counts (the dragon's
+/// `res2` and `res4` scans, both framed as `ssgi render --scene PATH` frames
+/// them), SSAO and SSDO at the paper's settings, interleaved: the GI should
+/// not depend on the geometry, only on the pixels.
+fn triangles(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
+    let assets = crate::scenes::assets_dir();
+    let load = |file: &str| Scene::load(&assets.join(file).to_string_lossy());
+    let (w, h) = (options.width, options.height);
+    let mut ratios = Vec::new();
+    for method in [Method::Ssao, Method::Ssdo] {
+        let config = paper(method).config(TIMED);
+        let frame = |scene| SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene, config, true, w, h);
+        let coarse = frame(load("dragon_vrip_res4.obj.gz")?)?;
+        let fine = frame(load("dragon_vrip_res2_dedup.obj.gz")?)?;
+        let faces = |f: &SceneFrame| format!("{} faces", f.scene.object_faces);
+        let pair = ratio::Pair {
+            name: format!("{}: more / fewer triangles", method.name()),
+            a: (&coarse, faces(&coarse)),
+            b: (&fine, faces(&fine)),
+        };
+        for r in ratio::measure(gpu, "dragon (OBJ)", &pair, &["GI"], options.rounds)? {
+            eprintln!("{}: {} ({} against {})", r.name, r.spread(), r.b, r.a);
+            ratios.push(r);
+        }
+    }
+    Ok(Results {
+        command: String::new(),
+        device: gpu.describe(),
+        width: w,
+        height: h,
+        frames: options.frames,
+        ground_truth: Vec::new(),
+        fetch_rates: Vec::new(),
+        records: Vec::new(),
+        ratios,
+    })
+}
+
 /// A case and the outputs it computes.
 type Timed = (Case, Outputs);
 
@@ -699,6 +763,7 @@ fn ratio_pairs(sweep: Sweep, cases: &[Case], records: &[Record]) -> Vec<(String,
                 ));
             }
         }
+        Sweep::Triangles => {}
         Sweep::Filters => {
             for pair in cases.windows(2).filter(|p| !p[0].separable && p[1].separable && p[0].filter == p[1].filter) {
                 out.push((
@@ -717,7 +782,6 @@ fn ratio_pairs(sweep: Sweep, cases: &[Case], records: &[Record]) -> Vec<(String,
 /// settings: the fastest whose sampling error (RMSE against the converged
 /// result) is at most uniform 50's, else the one with the least.
 fn adaptive_pick(records: &[Record], method: Method) -> Option<Case> {
-    let base = paper(method);
     let m = method.name();
     let uniform50 = records.iter().find(|r| {
         r.method == m
@@ -732,8 +796,7 @@ fn adaptive_pick(records: &[Record], method: Method) -> Option<Case> {
         .filter(|r| r.rmse_vs_converged <= uniform50.rmse_vs_converged)
         .min_by(|a, b| a.ms.total_cmp(&b.ms))
         .or_else(|| adaptive.iter().min_by(|a, b| a.rmse_vs_converged.total_cmp(&b.rmse_vs_converged)))?;
-    let samples = config_for(pick).ok()?.samples;
-    Some(Case { samples, ..base })
+    Case::of(pick)
 }
 
 /// Indices of the records on the Pareto front (no other is both faster and more accurate).
@@ -797,6 +860,11 @@ pub fn markdown(results: &Results) -> String {
         "# ssgi bench\n\n`{command}`\n\nDevice: {}. {}×{}, median of {} frames per pass after warm-up.\n\n",
         results.device, results.width, results.height, results.frames
     ));
+    if results.records.is_empty() {
+        // A run of ratios alone (`--triangles`).
+        md.push_str(&ratio_table(results));
+        return md;
+    }
     md.push_str("## Ground truth\n\n| scene | rays/px | own noise (RMSE), AO | own noise, SSDO |\n|---|---|---|---|\n");
     for t in &results.ground_truth {
         md.push_str(&format!("| {} | {} | {:.4} | {:.4} |\n", t.scene, t.samples, t.ao_noise, t.ambient_noise));
@@ -1009,21 +1077,7 @@ fn targets(results: &Results) -> String {
 
 /// The label a record's configuration has in the ratios.
 fn outputs_label_of(r: &Record) -> String {
-    let samples = match config_for(r) {
-        Ok(c) => c.samples,
-        Err(_) => return String::new(),
-    };
-    let method = r.method.parse().unwrap_or(Method::Ssdo);
-    let case = Case {
-        method,
-        samples,
-        scale: r.scale,
-        filter: r.filter,
-        upsample: r.upsample,
-        separable: r.filter_mode != "2d",
-        shader: if r.shader == "generic" { Shader::Generic } else { Shader::Specialised },
-    };
-    outputs_label(&case, TIMED)
+    Case::of(r).map_or_else(String::new, |case| outputs_label(&case, TIMED))
 }
 
 /// Every interleaved ratio of the run.

@@ -177,7 +177,7 @@ pub struct Pipeline {
     sampler: wgpu::Sampler,
     passes: Vec<Pass>,
     /// The last compute-resolution stage's signal and bounce targets.
-    signal: Option<(Target, Target, Extent)>,
+    signal: Option<(Target, Target)>,
     /// (target, format, extent) of each texture, fixed by the configuration.
     target_specs: Vec<(Target, wgpu::TextureFormat, Extent)>,
     textures: Vec<Texture>,
@@ -301,20 +301,20 @@ impl PassKeys<'_> {
     }
 
     fn upsample(&self) -> String {
-        let method = self.signal();
-        if self.generic() {
-            key::upsample_generic(method)
-        } else {
-            key::upsample(method, self.config.upsample_kernel, self.config.scale)
-        }
+        self.upsampling(key::upsample, key::upsample_generic)
     }
 
     fn resolve(&self) -> String {
-        let method = self.signal();
+        self.upsampling(key::resolve, key::resolve_generic)
+    }
+
+    /// A pass of the joint bilateral upsampling (jbu.wgsl): specialised on
+    /// its kernel and scale, or generic.
+    fn upsampling(&self, specialised: fn(&str, u32, u32) -> String, generic: fn(&str) -> String) -> String {
         if self.generic() {
-            key::resolve_generic(method)
+            generic(self.signal())
         } else {
-            key::resolve(method, self.config.upsample_kernel, self.config.scale)
+            specialised(self.signal(), self.config.upsample_kernel, self.config.scale)
         }
     }
 
@@ -360,7 +360,7 @@ impl Pipeline {
         if matches!(config.samples, Samples::Adaptive(_)) && config.method != Method::None {
             specs.push((Target::Importance, wgpu::TextureFormat::R32Float, Extent::Tiles));
         }
-        // The last compute-resolution stage's (signal, bounce, extent).
+        // The last compute-resolution stage's (signal, bounce).
         let mut last_stage = None;
         if config.method != Method::None {
             // Compute-resolution geometry: the app's own at scale 1.
@@ -507,7 +507,7 @@ impl Pipeline {
                 }
                 passes.push(make(Some("resolve"), keys.resolve(), wiring, Dispatch::Texels(Extent::Full))?);
             }
-            last_stage = Some(previous);
+            last_stage = Some((previous.0, previous.1));
         }
 
         // The paper's separate composite, from the full-resolution outputs
