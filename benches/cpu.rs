@@ -4,9 +4,9 @@
 //! cargo bench --bench cpu
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use ssgi::ground_truth::Tracer;
 use ssgi::reference;
-use ssgi::scenes::Scene;
+use ssgi_tools::ground_truth::Tracer;
+use ssgi_tools::scenes::Scene;
 
 fn halton(c: &mut Criterion) {
     let mut group = c.benchmark_group("halton");

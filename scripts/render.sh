@@ -4,4 +4,4 @@
 # Arguments go to `ssgi render` (see `--help`).
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
-cargo run --release --quiet -- render "$@"
+cargo run --release --quiet --bin ssgi -- render "$@"

@@ -35,14 +35,14 @@ const TILE_SIZE: u32 = 8u; //#param
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if generic
-    KERNEL = i32(generic.counts.y);
+    KERNEL = i32(generic.filter_kernel);
     //#endif
-    let size = vec2<i32>(frame.sizes.zw);
+    let size = vec2<i32>(frame.compute_size);
     let pixel = vec2<i32>(id.xy);
     if (pixel.x >= size.x || pixel.y >= size.y) {
         return;
     }
-    let texel = 1.0 / frame.sizes.zw;
+    let texel = 1.0 / frame.compute_size;
     let uv = (vec2<f32>(pixel) + 0.5) * texel;
     let center_signal = textureSampleLevel(signal_in, point_sampler, uv, 0.0);
     //#if ssdo

@@ -5,13 +5,13 @@
 // - `main` gives each tile its level and appends it to that level's tile list
 //   with atomicAdd;
 // - `write_args` turns each list's length into indirect dispatch arguments.
-// Lists live in one buffer, `adaptive.tiles.z` words apart, each laid out as
+// Lists live in one buffer, `adaptive.list_stride` words apart, each laid out as
 // a TileList (length, then entries).
 //#include common.wgsl
 
-// Levels (sample counts) are a runtime value, adaptive.tiles.w: the
+// Levels (sample counts) are a runtime value, adaptive.levels: the
 // configuration picks them from the generated counts.
-const MAX_LEVELS: u32 = 8u;
+const MAX_LEVELS: u32 = 8u; //#param
 
 @group(0) @binding(15) var<uniform> adaptive: AdaptiveUniforms;
 @group(0) @binding(16) var importance_tex: texture_2d<f32>;
@@ -26,7 +26,7 @@ fn level_count(level: u32) -> f32 {
 
 // Level of a bin for importance scale s: linear in importance, capped.
 fn bin_level(bin: u32, s: f32) -> u32 {
-    let levels = adaptive.tiles.w;
+    let levels = adaptive.levels;
     let center = (f32(bin) + 0.5) / f32(HISTOGRAM_BINS);
     return min(u32(floor(s * center * f32(levels))), levels - 1u);
 }
@@ -48,7 +48,7 @@ fn build_levels() {
         for (var b = 0u; b < HISTOGRAM_BINS; b++) {
             sum += f32(atomicLoad(&histogram[b])) * level_count(bin_level(b, mid));
         }
-        if (sum <= adaptive.weights.z * total) {
+        if (sum <= adaptive.budget * total) {
             lo = mid;
         } else {
             hi = mid;
@@ -61,7 +61,7 @@ fn build_levels() {
 
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let tiles = adaptive.tiles.xy;
+    let tiles = adaptive.tiles;
     if (id.x >= tiles.x || id.y >= tiles.y) {
         return;
     }
@@ -69,7 +69,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     // Tiles without geometry go to the cheapest list: their pixels only
     // write the background value.
     let level = select(level_table[importance_bin(importance)], 0u, importance < 0.0);
-    let base = level * adaptive.tiles.z;
+    let base = level * adaptive.list_stride;
     let slot = atomicAdd(&tile_lists[base], 1u);
     atomicStore(&tile_lists[base + 1u + slot], id.x | (id.y << 16u));
 }
@@ -77,10 +77,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 // One invocation per level: x × y workgroups cover the list, x ≤ 65535.
 @compute @workgroup_size(MAX_LEVELS, 1, 1)
 fn write_args(@builtin(local_invocation_id) id: vec3<u32>) {
-    if (id.x >= adaptive.tiles.w) {
+    if (id.x >= adaptive.levels) {
         return;
     }
-    let count = atomicLoad(&tile_lists[id.x * adaptive.tiles.z]);
+    let count = atomicLoad(&tile_lists[id.x * adaptive.list_stride]);
     let y = (count + 65534u) / 65535u;
     dispatch_args[id.x * 3u] = min(count, 65535u);
     dispatch_args[id.x * 3u + 1u] = y;

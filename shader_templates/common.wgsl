@@ -1,35 +1,42 @@
-// Shared by every screen-space pass. Mirrors `ssgi::passes::FrameUniforms`
-// (src/passes/uniforms.rs) field for field: change both together.
-
+// Shared by every screen-space pass. Mirrors `ssgi_templates::uniforms::FrameUniforms`,
+// field for field: the generator checks every variant's layout against it.
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
     inv_view_proj: mat4x4<f32>,
-    // Environment light: radiance of the sky (above) and of the ground (below).
+    // Environment light: radiance of the sky (above) and of the ground (below), rgb.
     sky: vec4<f32>,
     ground: vec4<f32>,
     // World-space up direction of the environment light (xyz).
     up: vec4<f32>,
-    // x: radius (world units), y: bias (fraction of radius),
-    // z: depth sigma (relative view distance), w: normal power.
-    params: vec4<f32>,
-    // xy: full resolution, zw: compute resolution (pixels).
-    sizes: vec4<f32>,
+    // Sampling radius (world units).
+    radius: f32,
+    // Depth bias, a fraction of the radius.
+    bias: f32,
+    // Bilateral depth sigma, relative to the view distance.
+    depth_sigma: f32,
+    // Bilateral normal power.
+    normal_power: f32,
+    // Full and compute resolutions (pixels).
+    full_size: vec2<f32>,
+    compute_size: vec2<f32>,
     // View distance from hardware depth: 1 / (x * depth + y).
-    // z: depth value of the background (far plane, 1 or 0 for reversed Z).
-    // w: bounce strength.
-    depth_params: vec4<f32>,
+    depth_linearization: vec2<f32>,
+    // Depth value of the background (far plane, 1 or 0 for reversed Z).
+    background_depth: f32,
+    // Strength of SSDO's bounce.
+    bounce_strength: f32,
 }
 
 // Linear view distance from a hardware depth value (perspective projections).
 fn view_distance(frame: FrameUniforms, depth: f32) -> f32 {
-    return 1.0 / (frame.depth_params.x * depth + frame.depth_params.y);
+    return 1.0 / (frame.depth_linearization.x * depth + frame.depth_linearization.y);
 }
 
 // A pixel belongs to the background when its depth is the far-plane value,
 // or is not a number the passes can use.
 fn is_background(frame: FrameUniforms, depth: f32) -> bool {
     let d = view_distance(frame, depth);
-    return depth == frame.depth_params.z || !(d > 0.0) || !(d < 3.0e38);
+    return depth == frame.background_depth || !(d > 0.0) || !(d < 3.0e38);
 }
 
 // World position of the pixel centre `uv` (0..1, y down) at hardware `depth`.
@@ -76,7 +83,7 @@ fn project_sample(frame: FrameUniforms, s: vec3<f32>, pixel: vec2<u32>) -> vec4<
     }
     let ndc = clip.xy / clip.w;
     let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
-    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0))) || all(vec2<u32>(uv * frame.sizes.zw) == pixel)) {
+    if (!(all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0))) || all(vec2<u32>(uv * frame.compute_size) == pixel)) {
         return vec4<f32>(0.0);
     }
     return vec4<f32>(uv, clip.w, 1.0);
@@ -117,7 +124,7 @@ fn tangent_frame(n: vec3<f32>) -> mat3x3<f32> {
 // 1 / (depth sigma · d_center): the centre's factor of `geometry_log2_weight`,
 // computed once for all the neighbours weighed against that centre.
 fn depth_scale(frame: FrameUniforms, d_center: f32) -> f32 {
-    return 1.0 / (frame.params.z * d_center);
+    return 1.0 / (frame.depth_sigma * d_center);
 }
 
 // log2 of the bilateral weight of a neighbour: depth similarity relative to
@@ -134,7 +141,7 @@ fn geometry_log2_weight(
     n: vec3<f32>,
 ) -> f32 {
     let rel = abs(d - d_center) * depth_scale;
-    return -1.44269504 * rel * rel + frame.params.w * log2(max(dot(n, n_center), 0.0));
+    return -1.44269504 * rel * rel + frame.normal_power * log2(max(dot(n, n_center), 0.0));
 }
 
 // The weight whose log2 is `log2_weight`; 0 where that is NaN.
@@ -158,20 +165,26 @@ fn tile_origin(tile: u32, tile_size: u32) -> vec2<u32> {
 }
 
 // The adaptive path's settings, shared by importance.wgsl and classify.wgsl.
-// Mirrors `ssgi::passes::AdaptiveUniforms`.
+// Mirrors `ssgi_templates::uniforms::AdaptiveUniforms`.
 struct AdaptiveUniforms {
-    // x: weight of the normal gradient, y: weight of the relative depth
-    // gradient, z: budget (target mean samples over tiles showing geometry).
-    weights: vec4<f32>,
-    // x, y: tiles across and down; z: words from one tile list to the next;
-    // w: number of levels.
-    tiles: vec4<u32>,
-    // Sample count of each level, ascending (up to 8 levels).
+    // Weights of the normal gradient and of the relative depth gradient.
+    normal_weight: f32,
+    depth_weight: f32,
+    // Target mean samples over the tiles that show geometry.
+    budget: f32,
+    pad: f32,
+    // Tiles across and down.
+    tiles: vec2<u32>,
+    // Words from one tile list to the next.
+    list_stride: u32,
+    // Number of levels (sample counts).
+    levels: u32,
+    // Sample count of each level, ascending (up to MAX_LEVELS).
     counts: array<vec4<u32>, 2>,
 }
 
 // Bins of the importance histogram the budget is met from.
-const HISTOGRAM_BINS: u32 = 64u;
+const HISTOGRAM_BINS: u32 = 64u; //#param
 
 fn importance_bin(importance: f32) -> u32 {
     return min(u32(max(importance, 0.0) * f32(HISTOGRAM_BINS)), HISTOGRAM_BINS - 1u);

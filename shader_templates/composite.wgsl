@@ -27,11 +27,11 @@ const TILE_SIZE: u32 = 8u; //#param
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = vec2<u32>(frame.sizes.xy);
+    let size = vec2<u32>(frame.full_size);
     if (id.x >= size.x || id.y >= size.y) {
         return;
     }
-    let uv = (vec2<f32>(id.xy) + 0.5) / frame.sizes.xy;
+    let uv = (vec2<f32>(id.xy) + 0.5) / frame.full_size;
     let depth = textureSampleLevel(full_depth_tex, point_sampler, uv, 0.0).r;
     if (is_background(frame, depth)) {
         textureStore(lighting_out, id.xy, background_radiance(uv));

@@ -25,20 +25,20 @@ const TILE_SIZE: u32 = 8u; //#param
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if generic
-    SCALE = generic.counts.w;
+    SCALE = generic.scale;
     //#endif
-    let low_size = vec2<u32>(frame.sizes.zw);
+    let low_size = vec2<u32>(frame.compute_size);
     if (id.x >= low_size.x || id.y >= low_size.y) {
         return;
     }
-    let full_max = vec2<u32>(frame.sizes.xy) - 1u;
+    let full_max = vec2<u32>(frame.full_size) - 1u;
     let origin = id.xy * SCALE;
     var depths: array<f32, BLOCK>;
     for (var i = 0u; i < SCALE * SCALE; i++) {
         let q = min(origin + vec2<u32>(i % SCALE, i / SCALE), full_max);
         let d = textureLoad(full_depth_tex, q, 0).r;
         // Unusable depth counts as background, so it is never chosen over geometry.
-        depths[i] = select(frame.depth_params.z, d, d >= 0.0 && d <= 1.0);
+        depths[i] = select(frame.background_depth, d, d >= 0.0 && d <= 1.0);
     }
     var best = 0u;
     var best_cost = 3.0e38;

@@ -19,7 +19,7 @@ const TILE_SIZE: u32 = 8u; //#param
 
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = vec2<u32>(frame.sizes.zw);
+    let size = vec2<u32>(frame.compute_size);
     let tiles = (size + TILE_SIZE - 1u) / TILE_SIZE;
     if (id.x >= tiles.x || id.y >= tiles.y) {
         return;
@@ -59,7 +59,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let inv = 1.0 / max(pairs, 1.0);
-    let weighted = inv * (adaptive.weights.x * normal_gradient + adaptive.weights.y * depth_gradient);
+    let weighted = inv * (adaptive.normal_weight * normal_gradient + adaptive.depth_weight * depth_gradient);
     let importance = select(1.0, clamp(weighted, 0.0, 1.0), weighted == weighted);
     textureStore(importance_out, id.xy, vec4<f32>(importance, 0.0, 0.0, 1.0));
     atomicAdd(&histogram[importance_bin(importance)], 1u);

@@ -43,10 +43,10 @@ const TILE_SIZE: u32 = 8u; //#param
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if generic
-    KERNEL = i32(generic.counts.z);
-    SCALE = generic.counts.w;
+    KERNEL = i32(generic.upsample_kernel);
+    SCALE = generic.scale;
     //#endif
-    if (any(vec2<f32>(id.xy) >= frame.sizes.xy)) {
+    if (any(vec2<f32>(id.xy) >= frame.full_size)) {
         return;
     }
     jbu_resolve_pixel(vec2<i32>(id.xy));
@@ -59,7 +59,7 @@ struct Upsampled {
 }
 
 fn jbu_resolve_pixel(pixel: vec2<i32>) {
-    let uv = (vec2<f32>(pixel) + 0.5) / frame.sizes.xy;
+    let uv = (vec2<f32>(pixel) + 0.5) / frame.full_size;
     let depth = textureSampleLevel(full_depth_tex, point_sampler, uv, 0.0).r;
     if (is_background(frame, depth)) {
         jbu_store_background(pixel, uv);
@@ -69,8 +69,8 @@ fn jbu_resolve_pixel(pixel: vec2<i32>) {
     let scale0 = depth_scale(frame, d0);
     let n0 = decode_normal(textureSampleLevel(full_normal_tex, point_sampler, uv, 0.0).xyz);
 
-    let low_size = vec2<i32>(frame.sizes.zw);
-    let texel = 1.0 / frame.sizes.zw;
+    let low_size = vec2<i32>(frame.compute_size);
+    let texel = 1.0 / frame.compute_size;
     // This pixel's centre in low-resolution texel units, and its nearest texel.
     let low = (vec2<f32>(pixel) + 0.5) / f32(SCALE) - 0.5;
     let nearest = clamp(vec2<i32>(floor(low + 0.5)), vec2<i32>(0), low_size - 1);

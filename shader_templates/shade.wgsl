@@ -9,8 +9,8 @@
 
 // Radiance of the sky seen through background pixel `uv`.
 fn background_radiance(uv: vec2<f32>) -> vec4<f32> {
-    let far = world_position(frame, uv, frame.depth_params.z);
-    let near = world_position(frame, uv, 1.0 - frame.depth_params.z);
+    let far = world_position(frame, uv, frame.background_depth);
+    let near = world_position(frame, uv, 1.0 - frame.background_depth);
     return vec4<f32>(environment_radiance(frame, normalize(far - near)), 1.0);
 }
 

@@ -40,18 +40,18 @@ fn main(
     @builtin(local_invocation_id) local: vec3<u32>,
 ) {
     //#if generic
-    SAMPLE_COUNT = generic.counts.x;
+    SAMPLE_COUNT = generic.sample_count;
     //#endif
     let slot = wg.y * groups.x + wg.x;
     if (slot >= tile_list.count) {
         return;
     }
     let pixel = tile_origin(tile_list.tiles[slot], TILE_SIZE) + local.xy;
-    let size = vec2<u32>(frame.sizes.zw);
+    let size = vec2<u32>(frame.compute_size);
     if (pixel.x >= size.x || pixel.y >= size.y) {
         return;
     }
-    let uv = (vec2<f32>(pixel) + 0.5) / frame.sizes.zw;
+    let uv = (vec2<f32>(pixel) + 0.5) / frame.compute_size;
     let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
     if (is_background(frame, depth)) {
         textureStore(occlusion_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 1.0));
@@ -62,8 +62,8 @@ fn main(
     let angle = pixel_rotation(pixel);
     let c = cos(angle);
     let s = sin(angle);
-    let radius = frame.params.x;
-    let bias = frame.params.y * radius;
+    let radius = frame.radius;
+    let bias = frame.bias * radius;
 
     var occlusion = 0.0;
     //#unroll SAMPLE_COUNT

@@ -68,18 +68,18 @@ fn main(
     @builtin(local_invocation_id) local: vec3<u32>,
 ) {
     //#if generic
-    SAMPLE_COUNT = generic.counts.x;
+    SAMPLE_COUNT = generic.sample_count;
     //#endif
     let slot = wg.y * groups.x + wg.x;
     if (slot >= tile_list.count) {
         return;
     }
     let pixel = tile_origin(tile_list.tiles[slot], TILE_SIZE) + local.xy;
-    let size = vec2<u32>(frame.sizes.zw);
+    let size = vec2<u32>(frame.compute_size);
     if (pixel.x >= size.x || pixel.y >= size.y) {
         return;
     }
-    let uv = (vec2<f32>(pixel) + 0.5) / frame.sizes.zw;
+    let uv = (vec2<f32>(pixel) + 0.5) / frame.compute_size;
     let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
     if (is_background(frame, depth)) {
         textureStore(visibility_out, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
@@ -94,8 +94,8 @@ fn main(
     let angle = pixel_rotation(pixel);
     let c = cos(angle);
     let s = sin(angle);
-    let radius = frame.params.x;
-    let bias = frame.params.y * radius;
+    let radius = frame.radius;
+    let bias = frame.bias * radius;
     let area = 3.14159265 * radius * radius / f32(SAMPLE_COUNT);
 
     var environment = vec3<f32>(0.0);
@@ -115,9 +115,9 @@ fn main(
     let inv_n = 1.0 / f32(SAMPLE_COUNT);
     let visibility = vec4<f32>(environment * (3.14159265 * inv_n), clamp(open * inv_n, 0.0, 1.0));
     //#if ambient
-    textureStore(visibility_out, pixel, visibility + vec4<f32>(bounce * frame.depth_params.w, 0.0));
+    textureStore(visibility_out, pixel, visibility + vec4<f32>(bounce * frame.bounce_strength, 0.0));
     //#else
     textureStore(visibility_out, pixel, visibility);
-    textureStore(bounce_out, pixel, vec4<f32>(bounce * frame.depth_params.w, 1.0));
+    textureStore(bounce_out, pixel, vec4<f32>(bounce * frame.bounce_strength, 1.0));
     //#endif
 }

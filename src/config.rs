@@ -4,8 +4,9 @@ use crate::registry::Registry;
 use crate::Error;
 
 /// Which screen-space method computes the ambient term.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Method {
     /// Ambient occlusion: a scalar visibility that scales the environment light.
     Ssao,
@@ -49,7 +50,8 @@ impl Method {
 
 /// The environment light: sky radiance above, ground radiance below, blended
 /// linearly in the cosine to `up`.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EnvironmentLight {
     /// Radiance seen looking straight up (linear RGB, ≥ 0). Default (0.7, 0.78, 0.95).
     pub sky: [f32; 3],
@@ -66,8 +68,9 @@ impl Default for EnvironmentLight {
 }
 
 /// Which kind of variant runs the passes.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Shader {
     /// One variant per configuration, its sample count, kernels, scale and
     /// Halton set baked in as constants and unrolled (ssgi's way).
@@ -90,6 +93,7 @@ impl std::str::FromStr for Shader {
 }
 
 impl Shader {
+    /// Lower-case name, as the command line spells it.
     pub fn name(self) -> &'static str {
         match self {
             Shader::Specialised => "specialised",
@@ -112,7 +116,8 @@ impl Shader {
 /// SSDO's upsampling writes its occlusion and bounce together, so asking for
 /// either gives both. At scale 1 the last compute-resolution stage writes
 /// the occlusion (and bounce) and the composite reads them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Outputs {
     /// The lit composite, [`Pipeline::lighting`](crate::Pipeline::lighting);
     /// needs the albedo and direct-light inputs.
@@ -129,6 +134,9 @@ impl Outputs {
     pub const ALL: Outputs = Outputs { lighting: true, occlusion: true, bounce: true };
     /// The lighting alone, through the fused resolve.
     pub const LIGHTING: Outputs = Outputs { lighting: true, occlusion: false, bounce: false };
+    /// The full-resolution occlusion alone (and SSDO's bounce, which its
+    /// upsampling writes with it): no albedo or direct light needed for SSAO.
+    pub const OCCLUSION: Outputs = Outputs { lighting: false, occlusion: true, bounce: false };
     /// No full-resolution output: the compute-resolution signals only.
     pub const NONE: Outputs = Outputs { lighting: false, occlusion: false, bounce: false };
 
@@ -175,8 +183,9 @@ impl std::str::FromStr for Outputs {
 }
 
 /// A set of sample counts (10, 20, 30, 40, 50): bit k stands for 10·(k + 1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(into = "Vec<u32>", try_from = "Vec<u32>")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(into = "Vec<u32>", try_from = "Vec<u32>"))]
 pub struct SampleSet(u8);
 
 impl SampleSet {
@@ -215,7 +224,8 @@ impl TryFrom<Vec<u32>> for SampleSet {
 }
 
 /// The paper's SSDOv: a sample count per tile, from the importance map.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Adaptive {
     /// The counts a tile may get (at least two, each generated). Default all five.
     pub counts: SampleSet,
@@ -235,8 +245,9 @@ impl Default for Adaptive {
 }
 
 /// How many samples each pixel takes.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Samples {
     /// Every pixel: 10, 20, 30, 40 or 50 (multiples of the Halton period).
     Uniform(u32),
@@ -256,7 +267,8 @@ impl Samples {
 
 /// Settings of the screen-space GI pipeline. [`Config::validate`] checks each
 /// field against its range and against the variants a registry generated.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Config {
     /// SSAO or SSDO. Default SSDO.
     pub method: Method,
@@ -297,17 +309,17 @@ pub struct Config {
     /// The full-resolution results to produce (see [`Outputs`]). Default
     /// [`Outputs::ALL`]; [`Outputs::LIGHTING`] is the fastest way to the lit
     /// composite (one fused full-resolution pass).
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub outputs: Outputs,
     /// Most bytes of GPU memory the pipeline may allocate; a frame size that
     /// needs more is an [`Error::OutOfMemory`],
     /// before anything is allocated. `None`: on a CPU adapter the host's
     /// available memory, on a GPU whatever the driver grants. Default `None`.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub memory_budget: Option<u64>,
     /// Specialised variants, or the generic ones (uniform sampling only;
     /// needs a grid with `generic: true`). Default specialised.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub shader: Shader,
 }
 

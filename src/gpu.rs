@@ -26,8 +26,11 @@ pub fn texture_2d(
 
 /// A headless device, with wgpu errors collected rather than panicking.
 pub struct Gpu {
+    /// The adapter the device was opened on.
     pub adapter: wgpu::Adapter,
+    /// The device every ssgi resource is made on.
     pub device: wgpu::Device,
+    /// Its queue.
     pub queue: wgpu::Queue,
     errors: Arc<Mutex<Vec<String>>>,
     lost: Arc<Mutex<Option<String>>>,

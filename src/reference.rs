@@ -15,13 +15,18 @@ use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 /// A float image, `channels` values per texel, rows top to bottom.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Image {
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
+    /// Values per texel (1 to 4).
     pub channels: usize,
+    /// `width × height × channels` values, row-major.
     pub data: Vec<f32>,
 }
 
 impl Image {
+    /// A zeroed image.
     pub fn new(width: u32, height: u32, channels: usize) -> Self {
         Image { width, height, channels, data: vec![0.0; width as usize * height as usize * channels] }
     }
@@ -74,6 +79,7 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// The frame of the uniforms the GPU passes read.
     pub fn new(u: &FrameUniforms) -> Frame {
         Frame {
             view_proj: Mat4::from_cols_array_2d(&u.view_proj),
@@ -81,15 +87,15 @@ impl Frame {
             sky: Vec4::from(u.sky).truncate(),
             ground: Vec4::from(u.ground).truncate(),
             up: Vec4::from(u.up).truncate(),
-            radius: u.params[0],
-            bias: u.params[1],
-            depth_sigma: u.params[2],
-            normal_power: u.params[3],
-            full: Vec2::new(u.sizes[0], u.sizes[1]),
-            compute: Vec2::new(u.sizes[2], u.sizes[3]),
-            lin: Vec2::new(u.depth_params[0], u.depth_params[1]),
-            far_depth: u.depth_params[2],
-            bounce_strength: u.depth_params[3],
+            radius: u.radius,
+            bias: u.bias,
+            depth_sigma: u.depth_sigma,
+            normal_power: u.normal_power,
+            full: Vec2::from(u.full_size),
+            compute: Vec2::from(u.compute_size),
+            lin: Vec2::from(u.depth_linearization),
+            far_depth: u.background_depth,
+            bounce_strength: u.bounce_strength,
         }
     }
 
@@ -400,16 +406,22 @@ pub fn upsample(
 pub enum Ambient<'a> {
     /// No GI: the unoccluded environment.
     None,
+    /// SSAO.
     Ssao {
+        /// Visibility, one channel.
         visibility: &'a Image,
     },
+    /// SSDO with its signals separate.
     Ssdo {
+        /// Environment irradiance through open directions (rgb), open fraction (a).
         occlusion: &'a Image,
+        /// One-bounce irradiance (rgb).
         bounce: &'a Image,
     },
     /// SSDO's environment and bounce summed in one signal (rgb), as the
     /// pipeline keeps them when only the lighting is asked for.
     SsdoSummed {
+        /// Environment plus bounce (rgb).
         ambient: &'a Image,
     },
 }

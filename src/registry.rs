@@ -1,80 +1,29 @@
 //! The static registry that `ssgi::variants!` expands to: variant key →
 //! WGSL source, entry point, workgroup size and the bindings it expects.
 
-use crate::{Error, Method};
+use crate::{Config, Error, Method, Samples};
 
-/// Which pass a variant implements.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PassKind {
-    /// Scene renderer: shadow map.
-    Shadow,
-    /// Scene renderer: G-buffer raster.
-    Gbuffer,
-    /// Depth and normals to the compute resolution.
-    Downsample,
-    /// The importance map (the paper's preprocessing step).
-    Importance,
-    /// Tile classification and indirect arguments.
-    Classify,
-    /// Screen-space ambient occlusion.
-    Ssao,
-    /// Screen-space directional occlusion with one bounce.
-    Ssdo,
-    /// Geometry-aware bilateral filter.
-    Filter,
-    /// Joint bilateral upsampling.
-    Upsample,
-    /// Final lighting from the full-resolution outputs.
-    Composite,
-    /// Joint bilateral upsampling fused with the final lighting.
-    Resolve,
-    /// The texture fetch rate microbenchmark (bench only).
-    FetchRate,
-}
-
-impl PassKind {
-    /// Lower-case name, as `ssgi variants list` prints it.
-    pub fn name(self) -> &'static str {
-        match self {
-            PassKind::Shadow => "shadow",
-            PassKind::Gbuffer => "gbuffer",
-            PassKind::Downsample => "downsample",
-            PassKind::Importance => "importance",
-            PassKind::Classify => "classify",
-            PassKind::Ssao => "ssao",
-            PassKind::Ssdo => "ssdo",
-            PassKind::Filter => "filter",
-            PassKind::Upsample => "upsample",
-            PassKind::Composite => "composite",
-            PassKind::Resolve => "resolve",
-            PassKind::FetchRate => "fetch_rate",
-        }
-    }
-}
+pub use crate::variant_key::{Key, PassKind};
 
 /// Shader stage of a variant's entry point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
+    /// A vertex shader (the scene renderer's raster passes).
     Vertex,
+    /// A fragment shader.
     Fragment,
+    /// A compute shader (every GI pass).
     Compute,
-}
-
-impl Stage {
-    pub fn naga(self) -> naga::ShaderStage {
-        match self {
-            Stage::Vertex => naga::ShaderStage::Vertex,
-            Stage::Fragment => naga::ShaderStage::Fragment,
-            Stage::Compute => naga::ShaderStage::Compute,
-        }
-    }
 }
 
 /// What a binding holds, as reflected from the validated module.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BindingType {
+    /// A uniform buffer.
     Uniform,
+    /// A storage buffer.
     Storage {
+        /// Whether the shader only reads it.
         read_only: bool,
     },
     /// `texture_2d<f32>`, bound as unfilterable float (depth included).
@@ -83,71 +32,122 @@ pub enum BindingType {
     DepthTexture,
     /// Write-only storage texture.
     StorageTexture {
+        /// Its texel format.
         format: wgpu::TextureFormat,
     },
     /// Non-filtering sampler.
     Sampler,
+    /// Comparison sampler (the scene renderer's shadow map).
     ComparisonSampler,
 }
 
 /// One binding a variant expects.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Binding {
+    /// Bind group index.
     pub group: u32,
+    /// Binding index in the group.
     pub binding: u32,
     /// The WGSL variable's name; the runtime binds resources by it.
     pub name: &'static str,
+    /// What it holds.
     pub ty: BindingType,
 }
 
 /// One generated, validated shader variant.
 #[derive(Clone, Copy, Debug)]
 pub struct Variant {
-    pub key: &'static str,
-    pub pass: PassKind,
+    /// What it is: the pass and the values it is specialised on.
+    pub key: Key,
+    /// The key's name (`ssao_s10`), as `ssgi variants list` prints it.
+    pub name: &'static str,
     /// The template file it was generated from.
     pub template: &'static str,
+    /// The specialised WGSL, as naga validated it.
     pub wgsl: &'static str,
+    /// Its entry point's name.
     pub entry_point: &'static str,
+    /// Its entry point's stage.
     pub stage: Stage,
+    /// `@workgroup_size` of a compute entry point (`[0, 0, 0]` otherwise).
     pub workgroup_size: [u32; 3],
     /// Bindings its entry point uses, sorted by (group, binding).
     pub bindings: &'static [Binding],
 }
 
-/// The grid a registry was generated from.
+/// The grid a registry was generated from: what its `ssgi::variants!`
+/// invocation asked for, each list sorted ascending.
 #[derive(Clone, Copy, Debug)]
 pub struct Grid {
+    /// `method:` the methods.
     pub methods: &'static [Method],
+    /// `samples:` uniform sample counts (10 to 50, multiples of 10).
     pub samples: &'static [u32],
+    /// `filter_kernel:` bilateral filter kernels (3 to 9, odd); empty: no filter.
     pub filter_kernels: &'static [u32],
+    /// `upsample_kernel:` upsampling kernels (3, 5).
     pub upsample_kernels: &'static [u32],
+    /// `scale:` resolution scales (1, 2, 4).
     pub scales: &'static [u32],
+    /// `tile_size:` tile edges (8, 16).
     pub tile_sizes: &'static [u32],
+    /// `adaptive:` the importance map and the tile classification.
     pub adaptive: bool,
+    /// `gbuffer:` the scene renderer's raster passes.
     pub gbuffer: bool,
+    /// `filter_2d:` the 2D filter beside the separable one.
     pub filter_2d: bool,
-    /// Whether the generic variants were generated (`generic: true`).
+    /// `generic:` the generic variants.
     pub generic: bool,
 }
 
 /// The variants one `ssgi::variants!` invocation generated.
 #[derive(Clone, Copy, Debug)]
 pub struct Registry {
+    /// What the invocation asked for.
     pub grid: Grid,
+    /// Every variant, validated.
     pub variants: &'static [Variant],
 }
 
 impl Registry {
-    /// The variant of `key`, or an error listing the keys that were generated.
-    pub fn get(&self, key: &str) -> Result<&'static Variant, Error> {
-        self.variants.iter().find(|v| v.key == key).ok_or_else(|| Error::VariantNotGenerated {
-            key: key.to_string(),
-            generated: self.variants.iter().map(|v| v.key).collect::<Vec<_>>().join(", "),
-        })
+    /// The registry's first configuration: the first method, sample count,
+    /// filter kernel (no filter if the grid has none), upsampling kernel,
+    /// scale (the smallest above 1, if any: the paper's reduced resolution)
+    /// and tile size of its grid, with [`Config::default`]'s other values
+    /// (every output). [`Pipeline::new`](crate::Pipeline::new) accepts it.
+    pub fn config(&self) -> Config {
+        let g = &self.grid;
+        let first = |list: &[u32], otherwise: u32| list.first().copied().unwrap_or(otherwise);
+        let defaults = Config::default();
+        Config {
+            method: g.methods.first().copied().unwrap_or(defaults.method),
+            samples: Samples::Uniform(first(g.samples, 10)),
+            filter_kernel: first(g.filter_kernels, 1),
+            upsample_kernel: first(g.upsample_kernels, defaults.upsample_kernel),
+            scale: g.scales.iter().copied().find(|&s| s > 1).unwrap_or(1),
+            tile_size: first(g.tile_sizes, defaults.tile_size),
+            ..defaults
+        }
     }
 
-    pub fn keys(&self) -> impl Iterator<Item = &'static str> + '_ {
-        self.variants.iter().map(|v| v.key)
+    /// The variant of `key`, or an error listing the variants that were generated.
+    pub fn get(&self, key: Key) -> Result<&'static Variant, Error> {
+        self.variants.iter().find(|v| v.key == key).ok_or_else(|| self.not_generated(key.to_string()))
+    }
+
+    /// The variant named `name` (`ssao_s10`), as [`Variant::name`] and
+    /// `ssgi variants list` spell it.
+    pub fn find(&self, name: &str) -> Result<&'static Variant, Error> {
+        self.variants.iter().find(|v| v.name == name).ok_or_else(|| self.not_generated(name.to_string()))
+    }
+
+    fn not_generated(&self, key: String) -> Error {
+        Error::VariantNotGenerated { key, generated: self.names().collect::<Vec<_>>().join(", ") }
+    }
+
+    /// The names of every variant, in generation order.
+    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.variants.iter().map(|v| v.name)
     }
 }

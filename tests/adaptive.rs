@@ -6,10 +6,11 @@
 mod common;
 
 use common::synthetic::{self, SyntheticGBuffer};
-use ssgi::frame::SceneFrame;
 use ssgi::reference::{self, Image};
-use ssgi::scenes::Scene;
-use ssgi::{Adaptive, AdaptiveBuffer, Config, Gpu, Method, Pipeline, SampleSet, Samples, Target, DEFAULT_VARIANTS};
+use ssgi::{Adaptive, AdaptiveBuffer, Config, Gpu, Method, Pipeline, SampleSet, Samples, Target};
+use ssgi_tools::frame::SceneFrame;
+use ssgi_tools::scenes::Scene;
+use ssgi_tools::DEFAULT_VARIANTS;
 
 struct Classified {
     importance: Vec<f32>,
@@ -194,7 +195,7 @@ fn only_the_configured_counts_are_compiled() {
     let gpu = common::gpu();
     let config = Config { samples: adaptive(&[20, 50], 30.0), ..Config::default() };
     let p = Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 64, 48).unwrap_or_else(|e| panic!("{e}"));
-    let keys: Vec<_> = p.variants().iter().map(|v| v.key).filter(|k| k.starts_with("ssdo_s")).collect();
+    let keys: Vec<_> = p.variants().iter().map(|v| v.name).filter(|k| k.starts_with("ssdo_s")).collect();
     assert_eq!(keys, ["ssdo_s20", "ssdo_s50"]);
 }
 

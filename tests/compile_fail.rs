@@ -8,5 +8,6 @@ fn generator_errors_fail_the_build() {
     t.compile_fail("tests/ui/samples_out_of_range.rs");
     t.compile_fail("tests/ui/samples_too_many.rs");
     t.compile_fail("tests/ui/even_kernel.rs");
+    t.compile_fail("tests/ui/mismatched_uniforms.rs");
     t.pass("tests/ui/reduced_grid.rs");
 }

@@ -5,8 +5,9 @@
 //! --release --test fuzz` is the long run recorded in the README.
 
 use proptest::prelude::*;
-use ssgi::scenes::parse_obj;
-use ssgi::{Config, Method, Samples, DEFAULT_VARIANTS};
+use ssgi::{Config, Method, Samples};
+use ssgi_tools::scenes::parse_obj;
+use ssgi_tools::DEFAULT_VARIANTS;
 
 /// OBJ-shaped lines: statements, numbers (including NaN, Inf, huge and
 /// negative indices), separators and junk.

@@ -5,7 +5,8 @@
 mod common;
 
 use common::synthetic::{self, SyntheticGBuffer};
-use ssgi::{Config, Error, Method, Samples, Shader, DEFAULT_VARIANTS};
+use ssgi::{Config, Error, Method, Samples, Shader};
+use ssgi_tools::DEFAULT_VARIANTS;
 
 const W: u32 = 96;
 const H: u32 = 64;
@@ -87,7 +88,7 @@ fn generic_runs_the_generic_variants_and_only_uniform_sampling() {
     let config = Config { shader: Shader::Generic, ..Config::default() };
     let p = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 64, 48)
         .unwrap_or_else(|e| panic!("{e}"));
-    let keys: Vec<_> = p.variants().iter().map(|v| v.key).collect();
+    let keys: Vec<_> = p.variants().iter().map(|v| v.name).collect();
     assert_eq!(
         keys,
         [

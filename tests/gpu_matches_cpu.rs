@@ -6,10 +6,11 @@ mod common;
 
 use common::{diff, max_relative_diff, read};
 use glam::Vec4;
-use ssgi::frame::SceneFrame;
 use ssgi::reference::{self, Ambient, Frame};
-use ssgi::scenes::Scene;
-use ssgi::{Config, Method, Outputs, Samples, Target, DEFAULT_VARIANTS};
+use ssgi::{Config, Method, Outputs, Samples, Target};
+use ssgi_tools::frame::SceneFrame;
+use ssgi_tools::scenes::Scene;
+use ssgi_tools::DEFAULT_VARIANTS;
 
 const W: u32 = 64;
 const H: u32 = 48;

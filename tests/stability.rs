@@ -7,7 +7,8 @@ mod common;
 
 use common::synthetic::{self, assert_defined, run, SyntheticGBuffer};
 use glam::{Mat4, Vec3};
-use ssgi::{Config, Method, Outputs, Samples, DEFAULT_VARIANTS};
+use ssgi::{Config, Method, Outputs, Samples};
+use ssgi_tools::DEFAULT_VARIANTS;
 
 const W: u32 = 48;
 const H: u32 = 32;

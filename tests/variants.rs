@@ -1,23 +1,24 @@
 //! The generated registry: every default variant translates to all five
 //! formats; keys and errors; a reduced grid from another crate.
 
-use ssgi::emit::{translate, Format};
 use ssgi::registry::PassKind;
-use ssgi::{Config, Error, Method, Samples, DEFAULT_VARIANTS};
+use ssgi::{Config, Error, Method, Samples};
+use ssgi_tools::emit::{translate, Format};
+use ssgi_tools::DEFAULT_VARIANTS;
 
 #[test]
 fn every_default_variant_translates_to_all_five_formats() {
     for v in DEFAULT_VARIANTS.variants {
         for f in Format::ALL {
             let out = translate(v, f).unwrap_or_else(|e| panic!("{e}"));
-            assert!(!out.is_empty(), "{} {}: empty output", v.key, f.ext());
+            assert!(!out.is_empty(), "{} {}: empty output", v.name, f.ext());
         }
     }
 }
 
 #[test]
 fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
-    let count = |pass| DEFAULT_VARIANTS.variants.iter().filter(|v| v.pass == pass).count();
+    let count = |pass| DEFAULT_VARIANTS.variants.iter().filter(|v| v.key.pass() == pass).count();
     // 5 counts × tile sizes 8 and 16, and one generic variant per tile size.
     // SSDO twice: its environment and bounce separate, and summed (`ssdo_ambient`).
     assert_eq!(count(PassKind::Ssao), 10 + 2);
@@ -34,7 +35,7 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 36 filter + 8 upsample
     // + 12 resolve + 4 composite = 100 for the GI, 21 generic, 4 fetch rate kernels.
     assert_eq!(DEFAULT_VARIANTS.variants.len(), 100 + 21 + 4);
-    let mut keys: Vec<_> = DEFAULT_VARIANTS.keys().collect();
+    let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();
     assert_eq!(keys.len(), 125, "keys are unique");
@@ -42,7 +43,7 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
 
 #[test]
 fn samples_are_baked_as_unrolled_literals() {
-    let v = DEFAULT_VARIANTS.get("ssao_s50").unwrap_or_else(|e| panic!("{e}"));
+    let v = DEFAULT_VARIANTS.find("ssao_s50").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(v.wgsl.matches("let SAMPLE = vec4<f32>(").count(), 50);
     assert!(!v.wgsl.contains("//#"), "directives are expanded");
     assert_eq!(v.workgroup_size, [8, 8, 1]);
@@ -52,18 +53,18 @@ fn samples_are_baked_as_unrolled_literals() {
 
 #[test]
 fn the_generic_variant_loops_over_the_sample_set_in_its_uniform() {
-    let v = DEFAULT_VARIANTS.get("ssao_generic").unwrap_or_else(|e| panic!("{e}"));
+    let v = DEFAULT_VARIANTS.find("ssao_generic").unwrap_or_else(|e| panic!("{e}"));
     assert!(!v.wgsl.contains("let SAMPLE = vec4<f32>("), "no baked samples");
     assert_eq!(v.wgsl.matches("let SAMPLE = generic.samples[sample_index];").count(), 1);
     let names: Vec<_> = v.bindings.iter().map(|b| b.name).collect();
     assert!(names.contains(&"generic"), "{names:?}");
     let layout = std::mem::size_of::<ssgi::passes::GenericUniforms>();
-    assert_eq!(layout, 16 + 50 * 16, "GenericUniforms mirrors generic.wgsl");
+    assert_eq!(layout, 16 + 50 * 16, "four counts and the 50 samples");
 }
 
 #[test]
 fn a_key_that_was_not_generated_lists_the_keys_that_were() {
-    match DEFAULT_VARIANTS.get("ssao_s15") {
+    match DEFAULT_VARIANTS.find("ssao_s15") {
         Err(Error::VariantNotGenerated { key, generated }) => {
             assert_eq!(key, "ssao_s15");
             assert!(generated.contains("ssao_s10") && generated.contains("composite_ssdo"), "{generated}");
@@ -81,7 +82,7 @@ static APP: ssgi::Registry = ssgi::variants! {
 
 #[test]
 fn a_reduced_grid_generates_only_its_variants() {
-    let mut keys: Vec<_> = APP.keys().collect();
+    let mut keys: Vec<_> = APP.names().collect();
     keys.sort_unstable();
     assert_eq!(keys, ["composite_none", "composite_ssao", "filter_ssao_k5_x", "filter_ssao_k5_y", "ssao_s20"]);
     let ok =

@@ -1,52 +1,24 @@
 //! `ssgi::variants!`: the compile-time generator of ssgi's shader variants.
 //!
-//! The WGSL templates in `shader_templates/` are baked into this crate
-//! (`include_str!`, so editing one rebuilds every user), specialised once per
+//! The WGSL templates come from the `ssgi-templates` crate (baked in there
+//! with `include_str!`, so editing one rebuilds every user), specialised once per
 //! variant the grid asks for, and validated by naga during expansion. A
 //! variant that fails is a `compile_error!` naming the template line, the
 //! variant key and naga's message. The expansion is a static
 //! `ssgi::registry::Registry`.
 
 mod grid;
-#[path = "../../src/halton.rs"]
-#[allow(dead_code)]
-mod halton;
 mod passes;
 mod reflect;
 mod template;
-#[path = "../../src/variant_key.rs"]
-#[allow(dead_code)]
-mod variant_key;
+
+use ssgi_templates::halton;
+use ssgi_templates::variant_key::{Key, Signal, Upsampling};
 
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-
-macro_rules! bundled {
-    ($($name:literal),* $(,)?) => {
-        &[$(($name, include_str!(concat!("../../shader_templates/", $name)))),*]
-    };
-}
-
-/// The templates that travel inside this crate.
-const BUNDLED: &[(&str, &str)] = bundled!(
-    "common.wgsl",
-    "ssao.wgsl",
-    "ssdo.wgsl",
-    "bilateral.wgsl",
-    "upsample.wgsl",
-    "downsample.wgsl",
-    "composite.wgsl",
-    "jbu.wgsl",
-    "shade.wgsl",
-    "resolve.wgsl",
-    "importance.wgsl",
-    "classify.wgsl",
-    "gbuffer.wgsl",
-    "generic.wgsl",
-    "fetch_rate.wgsl",
-);
 
 /// Bundled templates, with those of `template_dir` taking precedence.
 struct TemplateSet {
@@ -56,14 +28,15 @@ struct TemplateSet {
 
 impl template::Templates for TemplateSet {
     fn get(&self, name: &str) -> Option<(String, String)> {
-        self.overrides.get(name).cloned().or_else(|| {
-            BUNDLED.iter().find(|(n, _)| *n == name).map(|(n, t)| (t.to_string(), format!("shader_templates/{n}")))
-        })
+        self.overrides
+            .get(name)
+            .cloned()
+            .or_else(|| ssgi_templates::template(name).map(|t| (t.to_string(), format!("shader_templates/{name}"))))
     }
 }
 
-/// Generates the shader variants of a grid. See the `ssgi` crate's
-/// documentation of `variants!` for the grid syntax.
+/// Generates the shader variants of a grid. Use it as `ssgi::variants!`: its
+/// documentation there lists every key, its values and its default.
 #[proc_macro]
 pub fn variants(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     let grid = syn::parse_macro_input!(input as grid::Grid);
@@ -109,14 +82,14 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
     let templates = TemplateSet { overrides };
     let mut variants = Vec::new();
     for spec in passes::specs(grid) {
+        let name = spec.key.to_string();
         let subs = template::Substitutions { flags: &spec.flags, params: &spec.params, samples: &spec.samples };
         let fail = |msg: String| syn::Error::new(Span::call_site(), msg);
-        let expanded = template::expand(&templates, spec.template, &subs)
-            .map_err(|e| fail(format!("{e} (variant `{}`)", spec.key)))?;
-        let r = reflect::validate(&expanded, &spec.key, spec.entry_point, spec.stage).map_err(fail)?;
+        let expanded =
+            template::expand(&templates, spec.template, &subs).map_err(|e| fail(format!("{e} (variant `{name}`)")))?;
+        let r = reflect::validate(&expanded, &name, spec.entry_point, spec.stage).map_err(fail)?;
 
-        let key = &spec.key;
-        let pass = syn::Ident::new(spec.pass, Span::call_site());
+        let key = key_tokens(spec.key);
         let template = spec.template;
         let wgsl = &expanded.source;
         let entry = spec.entry_point;
@@ -133,7 +106,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
         variants.push(quote! {
             ::ssgi::registry::Variant {
                 key: #key,
-                pass: ::ssgi::registry::PassKind::#pass,
+                name: #name,
                 template: #template,
                 wgsl: #wgsl,
                 entry_point: #entry,
@@ -179,4 +152,59 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
             }
         }
     })
+}
+
+/// The tokens of `key` as an `ssgi::variant_key::Key` expression.
+fn key_tokens(key: Key) -> TokenStream {
+    let k = quote! { ::ssgi::variant_key };
+    let opt = |v: Option<u32>| match v {
+        Some(v) => quote! { ::core::option::Option::Some(#v) },
+        None => quote! { ::core::option::Option::None },
+    };
+    let signal = |s: Signal| {
+        let ident = syn::Ident::new(&format!("{s:?}"), Span::call_site());
+        quote! { #k::Signal::#ident }
+    };
+    let upsampling = |u: Option<Upsampling>| match u {
+        Some(Upsampling { kernel, scale }) => {
+            quote! { ::core::option::Option::Some(#k::Upsampling { kernel: #kernel, scale: #scale }) }
+        }
+        None => quote! { ::core::option::Option::None },
+    };
+    match key {
+        Key::ShadowVertex => quote! { #k::Key::ShadowVertex },
+        Key::GbufferVertex => quote! { #k::Key::GbufferVertex },
+        Key::GbufferFragment => quote! { #k::Key::GbufferFragment },
+        Key::ClassifyLevels => quote! { #k::Key::ClassifyLevels },
+        Key::Classify => quote! { #k::Key::Classify },
+        Key::ClassifyArgs => quote! { #k::Key::ClassifyArgs },
+        Key::Downsample { scale } => {
+            let scale = opt(scale);
+            quote! { #k::Key::Downsample { scale: #scale } }
+        }
+        Key::Importance { tile } => quote! { #k::Key::Importance { tile: #tile } },
+        Key::Occlusion { signal: s, samples, tile } => {
+            let (s, samples) = (signal(s), opt(samples));
+            quote! { #k::Key::Occlusion { signal: #s, samples: #samples, tile: #tile } }
+        }
+        Key::Filter { signal: s, kernel, axis } => {
+            let (s, kernel) = (signal(s), opt(kernel));
+            let axis = syn::Ident::new(&format!("{axis:?}"), Span::call_site());
+            quote! { #k::Key::Filter { signal: #s, kernel: #kernel, axis: #k::Axis::#axis } }
+        }
+        Key::Upsample { signal: s, upsampling: u } => {
+            let (s, u) = (signal(s), upsampling(u));
+            quote! { #k::Key::Upsample { signal: #s, upsampling: #u } }
+        }
+        Key::Resolve { signal: s, upsampling: u } => {
+            let (s, u) = (signal(s), upsampling(u));
+            quote! { #k::Key::Resolve { signal: #s, upsampling: #u } }
+        }
+        Key::Composite { signal: None } => quote! { #k::Key::Composite { signal: ::core::option::Option::None } },
+        Key::Composite { signal: Some(s) } => {
+            let s = signal(s);
+            quote! { #k::Key::Composite { signal: ::core::option::Option::Some(#s) } }
+        }
+        Key::FetchRate { scattered, fetch } => quote! { #k::Key::FetchRate { scattered: #scattered, fetch: #fetch } },
+    }
 }

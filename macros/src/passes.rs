@@ -4,13 +4,12 @@
 
 use crate::grid::Grid;
 use crate::halton;
-use crate::variant_key as key;
+use ssgi_templates::constants::TILE_SIZE;
+use ssgi_templates::variant_key::{Axis, Key, Signal, Upsampling};
 use std::collections::BTreeMap;
 
 pub struct Spec {
-    pub key: String,
-    /// `ssgi::registry::PassKind` variant name.
-    pub pass: &'static str,
+    pub key: Key,
     pub template: &'static str,
     pub entry_point: &'static str,
     pub stage: naga::ShaderStage,
@@ -20,16 +19,95 @@ pub struct Spec {
     pub samples: Vec<String>,
 }
 
-fn spec(key: String, pass: &'static str, template: &'static str) -> Spec {
-    Spec {
+/// A compute variant of `key` with its specialisation constants and flags.
+fn spec(key: Key) -> Spec {
+    let mut s = Spec {
         key,
-        pass,
-        template,
+        template: template(key),
         entry_point: "main",
         stage: naga::ShaderStage::Compute,
         flags: Vec::new(),
-        params: BTreeMap::from([("TILE_SIZE", format!("{}u", key::TILE_SIZE))]),
+        params: BTreeMap::new(),
         samples: Vec::new(),
+    };
+    let mut param = |name, value: String| s.params.insert(name, value);
+    match key {
+        Key::ShadowVertex | Key::GbufferVertex | Key::GbufferFragment => {
+            (s.entry_point, s.stage) = match key {
+                Key::ShadowVertex => ("vs_shadow", naga::ShaderStage::Vertex),
+                Key::GbufferVertex => ("vs_main", naga::ShaderStage::Vertex),
+                _ => ("fs_main", naga::ShaderStage::Fragment),
+            };
+        }
+        Key::ClassifyLevels => s.entry_point = "build_levels",
+        Key::Classify => {}
+        Key::ClassifyArgs => s.entry_point = "write_args",
+        Key::Downsample { scale } => {
+            param("TILE_SIZE", format!("{TILE_SIZE}u"));
+            if let Some(scale) = scale {
+                param("SCALE", format!("{scale}u"));
+            }
+        }
+        Key::Importance { tile } => {
+            param("TILE_SIZE", format!("{tile}u"));
+        }
+        Key::Occlusion { signal, samples, tile } => {
+            param("TILE_SIZE", format!("{tile}u"));
+            if let Some(n) = samples {
+                param("SAMPLE_COUNT", format!("{n}u"));
+                s.samples = sample_literals(n);
+            }
+            s.flags.extend(signal.occlusion_flags());
+        }
+        Key::Filter { signal, kernel, axis } => {
+            param("TILE_SIZE", format!("{TILE_SIZE}u"));
+            param("AXIS", format!("{}u", axis.index()));
+            if let Some(k) = kernel {
+                param("KERNEL", k.to_string());
+            }
+            s.flags.extend(signal.stage_flags());
+        }
+        Key::Upsample { signal, upsampling } | Key::Resolve { signal, upsampling } => {
+            param("TILE_SIZE", format!("{TILE_SIZE}u"));
+            if let Some(Upsampling { kernel, scale }) = upsampling {
+                param("KERNEL", kernel.to_string());
+                param("SCALE", format!("{scale}u"));
+            }
+            s.flags.extend(signal.stage_flags());
+        }
+        Key::Composite { signal } => {
+            param("TILE_SIZE", format!("{TILE_SIZE}u"));
+            match signal {
+                Some(signal) => s.flags.extend(signal.stage_flags()),
+                None => s.flags.push("none"),
+            }
+        }
+        Key::FetchRate { scattered, fetch } => {
+            param("TILE_SIZE", format!("{TILE_SIZE}u"));
+            param("SCATTERED", scattered.to_string());
+            param("FETCH", fetch.to_string());
+        }
+    }
+    if key.is_generic() {
+        s.flags.push("generic");
+    }
+    s
+}
+
+/// The template a key's variant is generated from.
+fn template(key: Key) -> &'static str {
+    match key {
+        Key::ShadowVertex | Key::GbufferVertex | Key::GbufferFragment => "gbuffer.wgsl",
+        Key::Downsample { .. } => "downsample.wgsl",
+        Key::Importance { .. } => "importance.wgsl",
+        Key::ClassifyLevels | Key::Classify | Key::ClassifyArgs => "classify.wgsl",
+        Key::Occlusion { signal: Signal::Ssao, .. } => "ssao.wgsl",
+        Key::Occlusion { .. } => "ssdo.wgsl",
+        Key::Filter { .. } => "bilateral.wgsl",
+        Key::Upsample { .. } => "upsample.wgsl",
+        Key::Resolve { .. } => "resolve.wgsl",
+        Key::Composite { .. } => "composite.wgsl",
+        Key::FetchRate { .. } => "fetch_rate.wgsl",
     }
 }
 
@@ -41,202 +119,86 @@ fn sample_literals(count: u32) -> Vec<String> {
         .collect()
 }
 
+/// Every variant the grid asks for.
 pub fn specs(grid: &Grid) -> Vec<Spec> {
+    keys(grid).into_iter().map(spec).collect()
+}
+
+/// The keys of every variant the grid asks for, pass by pass in frame order.
+fn keys(grid: &Grid) -> Vec<Key> {
     let mut out = Vec::new();
-    if grid.gbuffer {
-        for (k, pass, entry, stage) in [
-            (key::SHADOW_VERTEX, "Shadow", "vs_shadow", naga::ShaderStage::Vertex),
-            (key::GBUFFER_VERTEX, "Gbuffer", "vs_main", naga::ShaderStage::Vertex),
-            (key::GBUFFER_FRAGMENT, "Gbuffer", "fs_main", naga::ShaderStage::Fragment),
-        ] {
-            let mut s = spec(k.to_string(), pass, "gbuffer.wgsl");
-            s.params.clear();
-            s.entry_point = entry;
-            s.stage = stage;
-            out.push(s);
+    let reduced: Vec<u32> = grid.scales.iter().copied().filter(|&s| s > 1).collect();
+    // The generic variant of a pass, next to the specialised ones, on request.
+    let generic = |out: &mut Vec<Key>, key| {
+        if grid.generic {
+            out.push(key)
         }
+    };
+    if grid.gbuffer {
+        out.extend([Key::ShadowVertex, Key::GbufferVertex, Key::GbufferFragment]);
     }
-    for &scale in grid.scales.iter().filter(|&&s| s > 1) {
-        let mut s = spec(key::downsample(scale), "Downsample", "downsample.wgsl");
-        s.params.insert("SCALE", format!("{scale}u"));
-        out.push(s);
+    out.extend(reduced.iter().map(|&scale| Key::Downsample { scale: Some(scale) }));
+    if !reduced.is_empty() {
+        generic(&mut out, Key::Downsample { scale: None });
     }
     if grid.adaptive {
-        for &tile in &grid.tile_sizes {
-            let mut s = spec(key::importance(tile), "Importance", "importance.wgsl");
-            s.params.insert("TILE_SIZE", format!("{tile}u"));
-            out.push(s);
-        }
-        for (k, entry) in
-            [(key::CLASSIFY_LEVELS, "build_levels"), (key::CLASSIFY, "main"), (key::CLASSIFY_ARGS, "write_args")]
-        {
-            let mut s = spec(k.to_string(), "Classify", "classify.wgsl");
-            s.params.clear();
-            s.entry_point = entry;
-            out.push(s);
-        }
+        out.extend(grid.tile_sizes.iter().map(|&tile| Key::Importance { tile }));
+        out.extend([Key::ClassifyLevels, Key::Classify, Key::ClassifyArgs]);
     }
-    for layout in layouts(grid) {
-        let (pass, template) = layout.occlusion_pass();
+    // The separable x and y passes are the filter; the 2D kernel on request.
+    let mut axes = vec![Axis::X, Axis::Y];
+    if grid.filter_2d {
+        axes.push(Axis::Both);
+    }
+    for signal in signals(grid) {
         for &tile in &grid.tile_sizes {
-            for &n in &grid.samples {
-                let mut s = spec(key::occlusion(layout.name, n, tile), pass, template);
-                s.params.insert("SAMPLE_COUNT", format!("{n}u"));
-                s.params.insert("TILE_SIZE", format!("{tile}u"));
-                s.samples = sample_literals(n);
-                s.flags.extend(layout.occlusion_flags);
-                out.push(s);
-            }
+            out.extend(grid.samples.iter().map(|&n| Key::Occlusion { signal, samples: Some(n), tile }));
+            generic(&mut out, Key::Occlusion { signal, samples: None, tile });
         }
-        for &k in &grid.filter_kernels {
-            // The separable x and y passes are the filter; the 2D kernel on request.
-            let mut axes = vec![(0, key::filter_axis(layout.name, k, "x")), (1, key::filter_axis(layout.name, k, "y"))];
-            if grid.filter_2d {
-                axes.push((2, key::filter(layout.name, k)));
-            }
-            for (axis, name) in axes {
-                let mut s = spec(name, "Filter", "bilateral.wgsl");
-                s.params.insert("KERNEL", k.to_string());
-                s.params.insert("AXIS", format!("{axis}u"));
-                s.flags.extend(layout.stage_flags);
-                out.push(s);
-            }
+        for &axis in &axes {
+            out.extend(grid.filter_kernels.iter().map(|&k| Key::Filter { signal, kernel: Some(k), axis }));
+            generic(&mut out, Key::Filter { signal, kernel: None, axis });
         }
-        for &scale in grid.scales.iter().filter(|&&s| s > 1) {
-            for &k in &grid.upsample_kernels {
-                // The separate upsampling (its outputs are the separate
-                // signals), and the fused resolve into the lighting.
-                let mut passes = vec![(key::resolve(layout.name, k, scale), "Resolve", "resolve.wgsl")];
-                if !layout.ambient {
-                    passes.push((key::upsample(layout.name, k, scale), "Upsample", "upsample.wgsl"));
-                }
-                for (k_, pass, template) in passes {
-                    let mut s = spec(k_, pass, template);
-                    s.params.insert("KERNEL", k.to_string());
-                    s.params.insert("SCALE", format!("{scale}u"));
-                    s.flags.extend(layout.stage_flags);
-                    out.push(s);
+        if !reduced.is_empty() {
+            // The fused resolve into the lighting, and the separate
+            // upsampling (whose outputs are the separate signals).
+            let mut upsamplings: Vec<Option<Upsampling>> = Vec::new();
+            for &scale in &reduced {
+                upsamplings.extend(grid.upsample_kernels.iter().map(|&kernel| Some(Upsampling { kernel, scale })));
+            }
+            if grid.generic {
+                upsamplings.push(None);
+            }
+            for &upsampling in &upsamplings {
+                out.push(Key::Resolve { signal, upsampling });
+                if signal != Signal::SsdoSummed {
+                    out.push(Key::Upsample { signal, upsampling });
                 }
             }
         }
     }
-    if grid.generic {
-        out.extend(generic_specs(grid));
-    }
+    // Composite for each signal layout, and without GI for comparison.
+    out.push(Key::Composite { signal: None });
+    out.extend(signals(grid).into_iter().map(|signal| Key::Composite { signal: Some(signal) }));
     if grid.fetch_rate {
         for scattered in [false, true] {
-            for fetch in [true, false] {
-                let mut s = spec(key::fetch_rate(scattered, fetch), "FetchRate", "fetch_rate.wgsl");
-                s.params.insert("FETCHES", format!("{}u", key::FETCH_RATE_FETCHES));
-                s.params.insert("SCATTERED", scattered.to_string());
-                s.params.insert("FETCH", fetch.to_string());
-                out.push(s);
-            }
+            out.extend([true, false].map(|fetch| Key::FetchRate { scattered, fetch }));
         }
-    }
-    // Composite for each signal layout, and without GI ("none") for comparison.
-    let mut s = spec(key::composite("none"), "Composite", "composite.wgsl");
-    s.flags.push("none");
-    out.push(s);
-    for layout in layouts(grid) {
-        let mut s = spec(key::composite(layout.name), "Composite", "composite.wgsl");
-        s.flags.extend(layout.stage_flags);
-        out.push(s);
     }
     out
-}
-
-/// How a method's signal travels from the occlusion pass to the lighting.
-struct Layout {
-    /// The name in variant keys: `ssao`, `ssdo`, or [`key::SSDO_AMBIENT`].
-    name: &'static str,
-    /// Flags of the occlusion pass, and of the passes after it.
-    occlusion_flags: &'static [&'static str],
-    stage_flags: &'static [&'static str],
-    /// SSDO's environment and bounce summed into one signal: only the
-    /// lighting can be made from it, so it has no separate upsampling.
-    ambient: bool,
-}
-
-impl Layout {
-    fn occlusion_pass(&self) -> (&'static str, &'static str) {
-        if self.name == "ssao" {
-            ("Ssao", "ssao.wgsl")
-        } else {
-            ("Ssdo", "ssdo.wgsl")
-        }
-    }
 }
 
 /// The signal layouts of the grid's methods: SSAO's visibility; SSDO's
 /// environment and bounce, separate (for apps that want them at full
 /// resolution) and summed (for the lighting alone).
-fn layouts(grid: &Grid) -> Vec<Layout> {
+fn signals(grid: &Grid) -> Vec<Signal> {
     let mut out = Vec::new();
     for method in &grid.methods {
-        match method_flag(method) {
-            "ssao" => {
-                out.push(Layout { name: "ssao", occlusion_flags: &["ssao"], stage_flags: &["ssao"], ambient: false })
-            }
-            "ssdo" => {
-                out.push(Layout { name: "ssdo", occlusion_flags: &["ssdo"], stage_flags: &["ssdo"], ambient: false });
-                out.push(Layout {
-                    name: key::SSDO_AMBIENT,
-                    occlusion_flags: &["ssdo", "ambient"],
-                    stage_flags: &["ambient"],
-                    ambient: true,
-                });
-            }
+        match method.as_str() {
+            "ssao" => out.push(Signal::Ssao),
+            "ssdo" => out.extend([Signal::Ssdo, Signal::SsdoSummed]),
             _ => {}
         }
     }
     out
-}
-
-/// One variant per pass for every sample count, kernel and scale, which it
-/// reads from the `generic` uniform (only the tile size, which is the
-/// workgroup size, and the filter axis stay constants).
-fn generic_specs(grid: &Grid) -> Vec<Spec> {
-    let mut out = Vec::new();
-    let generic = |key: String, pass, template, flags: &[&'static str]| {
-        let mut s = spec(key, pass, template);
-        s.flags.push("generic");
-        s.flags.extend(flags);
-        s
-    };
-    if grid.scales.iter().any(|&s| s > 1) {
-        out.push(generic(key::DOWNSAMPLE_GENERIC.to_string(), "Downsample", "downsample.wgsl", &[]));
-    }
-    for layout in layouts(grid) {
-        let (pass, template) = layout.occlusion_pass();
-        for &tile in &grid.tile_sizes {
-            let mut s = generic(key::occlusion_generic(layout.name, tile), pass, template, layout.occlusion_flags);
-            s.params.insert("TILE_SIZE", format!("{tile}u"));
-            out.push(s);
-        }
-        let mut axes = vec![(0, "x"), (1, "y")];
-        if grid.filter_2d {
-            axes.push((2, ""));
-        }
-        for (axis, name) in axes {
-            let mut s = generic(key::filter_generic(layout.name, name), "Filter", "bilateral.wgsl", layout.stage_flags);
-            s.params.insert("AXIS", format!("{axis}u"));
-            out.push(s);
-        }
-        if grid.scales.iter().any(|&s| s > 1) {
-            if !layout.ambient {
-                out.push(generic(key::upsample_generic(layout.name), "Upsample", "upsample.wgsl", layout.stage_flags));
-            }
-            out.push(generic(key::resolve_generic(layout.name), "Resolve", "resolve.wgsl", layout.stage_flags));
-        }
-    }
-    out
-}
-
-fn method_flag(method: &str) -> &'static str {
-    match method {
-        "ssao" => "ssao",
-        "ssdo" => "ssdo",
-        _ => "none",
-    }
 }

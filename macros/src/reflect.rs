@@ -55,6 +55,7 @@ pub fn validate(expanded: &Expanded, key: &str, entry: &str, stage: naga::Shader
         .find(|(_, ep)| ep.name == entry && ep.stage == stage)
         .ok_or_else(|| format!("variant `{key}`: the template has no {stage:?} entry point `{entry}`"))?;
     let uses = info.get_entry_point(index);
+    check_uniform_layouts(&module).map_err(|e| format!("variant `{key}`: {e}"))?;
 
     let mut bindings = Vec::new();
     for (handle, var) in module.global_variables.iter() {
@@ -107,4 +108,34 @@ fn binding_type(module: &naga::Module, var: &naga::GlobalVariable) -> Result<Tok
         },
         other => return Err(format!("address space {other:?} is not supported")),
     })
+}
+
+/// Checks each struct the runtime shares (`ssgi_templates::uniforms::LAYOUTS`)
+/// against the module's struct of the same name: the same members, in the
+/// same order, at the same offsets, and the same size.
+fn check_uniform_layouts(module: &naga::Module) -> Result<(), String> {
+    for (_, ty) in module.types.iter() {
+        let (Some(name), naga::TypeInner::Struct { members, span }) = (&ty.name, &ty.inner) else {
+            continue;
+        };
+        let Some(layout) = ssgi_templates::uniforms::LAYOUTS.iter().find(|l| l.name == name) else {
+            continue;
+        };
+        let wgsl: Vec<(String, usize)> =
+            members.iter().map(|m| (m.name.clone().unwrap_or_default(), m.offset as usize)).collect();
+        let rust: Vec<(String, usize)> = layout.members.iter().map(|&(n, o)| (n.to_string(), o)).collect();
+        if wgsl != rust || *span as usize != layout.size {
+            return Err(format!(
+                "the WGSL struct `{name}` ({span} bytes: {}) does not match ssgi_templates::uniforms::{name} ({} bytes: {}); change both together",
+                describe(&wgsl),
+                layout.size,
+                describe(&rust)
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn describe(members: &[(String, usize)]) -> String {
+    members.iter().map(|(n, o)| format!("{n}@{o}")).collect::<Vec<_>>().join(", ")
 }

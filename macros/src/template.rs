@@ -4,7 +4,8 @@
 //! - `//#include FILE` inlines another template;
 //! - `//#if FLAG` (or `//#if !FLAG`), `//#else`, `//#endif` keep or drop lines
 //!   by the variant's flags; a flag outside [`FLAGS`] is an error;
-//! - `const NAME: T = DEFAULT; //#param` takes the variant's value of NAME;
+//! - `const NAME: T = DEFAULT; //#param` takes the variant's value of NAME,
+//!   or the shared constant NAME (`ssgi_templates::constants::WGSL`);
 //! - `//#unroll COUNT` … `//#endunroll` repeats its body once per sample, each
 //!   copy in its own block that redefines `SAMPLE` as that sample's literal;
 //!   in a generic variant (flag `generic`) it is one loop over the uniform
@@ -181,12 +182,17 @@ pub fn expand(templates: &dyn Templates, file: &str, subs: &Substitutions) -> Re
 }
 
 /// Rewrites `const NAME: T = DEFAULT; //#param` with the variant's value.
-fn substitute_param<'p>(line: &str, params: &'p BTreeMap<&'static str, String>) -> Result<(&'p str, String), String> {
+fn substitute_param(line: &str, params: &BTreeMap<&'static str, String>) -> Result<(&'static str, String), String> {
     let decl = line.trim().strip_prefix("const ").ok_or("`//#param` marks a `const NAME: T = VALUE;` line")?;
     let name = decl.split(|c: char| c == ':' || c == '=' || c.is_whitespace()).next().unwrap_or("");
-    let (key, value) = params
-        .get_key_value(name)
-        .ok_or_else(|| format!("the template declares `//#param {name}`, which this pass does not set"))?;
     let eq = line.find('=').ok_or("`//#param` line has no `=`")?;
-    Ok((key, format!("{}= {value};", &line[..eq])))
+    if let Some((key, value)) = params.get_key_value(name) {
+        return Ok((*key, format!("{}= {value};", &line[..eq])));
+    }
+    // A constant the CPU side shares: the same value in every variant.
+    let (key, value) = ssgi_templates::constants::WGSL
+        .iter()
+        .find(|(n, _)| *n == name)
+        .ok_or_else(|| format!("the template declares `//#param {name}`, which this pass does not set"))?;
+    Ok((*key, format!("{}= {value}u;", &line[..eq])))
 }

@@ -60,24 +60,25 @@ pub fn group_layout(device: &wgpu::Device, label: &str, variants: &[&Variant]) -
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries: &entries })
 }
 
+/// The shader module of `variant`'s WGSL.
 pub fn shader_module(device: &wgpu::Device, variant: &Variant) -> wgpu::ShaderModule {
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(variant.key),
+        label: Some(variant.name),
         source: wgpu::ShaderSource::Wgsl(variant.wgsl.into()),
     })
 }
 
 /// A compute pipeline and its group-0 layout for `variant`.
 pub fn compute_pipeline(device: &wgpu::Device, variant: &Variant) -> (wgpu::ComputePipeline, wgpu::BindGroupLayout) {
-    let layout = group_layout(device, variant.key, &[variant]);
+    let layout = group_layout(device, variant.name, &[variant]);
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(variant.key),
+        label: Some(variant.name),
         bind_group_layouts: &[Some(&layout)],
         immediate_size: 0,
     });
     let module = shader_module(device, variant);
     let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some(variant.key),
+        label: Some(variant.name),
         layout: Some(&pipeline_layout),
         module: &module,
         entry_point: Some(variant.entry_point),
@@ -89,10 +90,13 @@ pub fn compute_pipeline(device: &wgpu::Device, variant: &Variant) -> (wgpu::Comp
 
 /// A resource that can be bound by name.
 pub enum Resource<'a> {
+    /// A whole buffer.
     Buffer(&'a wgpu::Buffer),
     /// A buffer from `offset`, `size` bytes.
     BufferRange(&'a wgpu::Buffer, u64, u64),
+    /// A texture view.
     View(&'a wgpu::TextureView),
+    /// A sampler.
     Sampler(&'a wgpu::Sampler),
 }
 
@@ -109,7 +113,7 @@ pub fn bind_group<'a>(
             if entries.iter().any(|e| e.binding == b.binding) {
                 continue;
             }
-            let resource = match lookup(b.name).ok_or(Error::UnboundResource { key: v.key, name: b.name })? {
+            let resource = match lookup(b.name).ok_or(Error::UnboundResource { key: v.name, name: b.name })? {
                 Resource::Buffer(buf) => buf.as_entire_binding(),
                 Resource::BufferRange(buf, offset, size) => wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                     buffer: buf,
@@ -122,5 +126,9 @@ pub fn bind_group<'a>(
             entries.push(wgpu::BindGroupEntry { binding: b.binding, resource });
         }
     }
-    Ok(device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(variants[0].key), layout, entries: &entries }))
+    Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(variants[0].name),
+        layout,
+        entries: &entries,
+    }))
 }

@@ -19,10 +19,12 @@ mod bind;
 mod uniforms;
 
 pub use bind::{bind_group, compute_pipeline, group_layout, shader_module, Resource};
-pub use uniforms::{AdaptiveUniforms, Camera, FrameUniforms, GenericUniforms};
+pub use uniforms::{
+    adaptive_uniforms, frame_uniforms, generic_uniforms, AdaptiveUniforms, Camera, FrameUniforms, GenericUniforms,
+};
 
 use crate::registry::{Registry, Variant};
-use crate::variant_key as key;
+use crate::variant_key::{Axis, Key, Signal, Upsampling};
 use crate::{Config, Error, Method, Samples, Shader};
 
 /// The app's G-buffer, at the pipeline's full resolution.
@@ -36,6 +38,8 @@ pub struct Inputs<'a> {
     /// Outgoing radiance of the direct (shadowed) light in rgb; needed by
     /// SSDO's bounce and by the composite.
     pub direct_light: Option<&'a wgpu::TextureView>,
+    /// The camera the G-buffer was rendered with (its matrices reconstruct
+    /// positions from depth).
     pub camera: Camera,
 }
 
@@ -54,9 +58,11 @@ pub enum Target {
     RawBounce,
     /// Between the two passes of the separable filter.
     FilteredX,
+    /// The bounce between the two passes of the separable filter.
     FilteredXBounce,
     /// After the bilateral filter.
     Filtered,
+    /// The bounce after the bilateral filter.
     FilteredBounce,
     /// Full-resolution output of the method (see [`Pipeline::occlusion`]).
     Occlusion,
@@ -67,6 +73,7 @@ pub enum Target {
 }
 
 impl Target {
+    /// Lower-case name, as summaries print it.
     pub fn name(self) -> &'static str {
         match self {
             Target::LowDepth => "low_depth",
@@ -260,66 +267,47 @@ struct PassKeys<'a> {
 }
 
 impl PassKeys<'_> {
-    fn generic(&self) -> bool {
-        self.config.shader == Shader::Generic
+    /// `value` for a specialised variant, `None` for the generic one.
+    fn specialised<T>(&self, value: T) -> Option<T> {
+        (self.config.shader == Shader::Specialised).then_some(value)
     }
 
-    /// The signal layout's name in the keys (see [`Config::ssdo_summed`]).
-    fn signal(&self) -> &'static str {
-        if self.config.ssdo_summed() {
-            key::SSDO_AMBIENT
-        } else {
-            self.config.method.name()
+    /// The signal layout (see [`Config::ssdo_summed`]).
+    fn signal(&self) -> Signal {
+        match self.config.method {
+            Method::Ssao => Signal::Ssao,
+            _ if self.config.ssdo_summed() => Signal::SsdoSummed,
+            _ => Signal::Ssdo,
         }
     }
 
-    fn downsample(&self) -> String {
-        if self.generic() {
-            key::DOWNSAMPLE_GENERIC.into()
-        } else {
-            key::downsample(self.config.scale)
-        }
+    fn downsample(&self) -> Key {
+        Key::Downsample { scale: self.specialised(self.config.scale) }
     }
 
-    fn occlusion(&self, samples: u32) -> String {
-        let (method, tile) = (self.signal(), self.config.tile_size);
-        if self.generic() {
-            key::occlusion_generic(method, tile)
-        } else {
-            key::occlusion(method, samples, tile)
-        }
+    fn occlusion(&self, samples: u32) -> Key {
+        Key::Occlusion { signal: self.signal(), samples: self.specialised(samples), tile: self.config.tile_size }
     }
 
-    /// `axis` "x" or "y" for a pass of the separable filter, "" for the 2D kernel.
-    fn filter(&self, axis: &str) -> String {
-        let (method, kernel) = (self.signal(), self.config.filter_kernel);
-        match (self.generic(), axis) {
-            (true, _) => key::filter_generic(method, axis),
-            (false, "") => key::filter(method, kernel),
-            (false, _) => key::filter_axis(method, kernel, axis),
-        }
+    fn filter(&self, axis: Axis) -> Key {
+        Key::Filter { signal: self.signal(), kernel: self.specialised(self.config.filter_kernel), axis }
     }
 
-    fn upsample(&self) -> String {
-        self.upsampling(key::upsample, key::upsample_generic)
+    /// The joint bilateral upsampling's specialisation (jbu.wgsl).
+    fn upsampling(&self) -> Option<Upsampling> {
+        self.specialised(Upsampling { kernel: self.config.upsample_kernel, scale: self.config.scale })
     }
 
-    fn resolve(&self) -> String {
-        self.upsampling(key::resolve, key::resolve_generic)
+    fn upsample(&self) -> Key {
+        Key::Upsample { signal: self.signal(), upsampling: self.upsampling() }
     }
 
-    /// A pass of the joint bilateral upsampling (jbu.wgsl): specialised on
-    /// its kernel and scale, or generic.
-    fn upsampling(&self, specialised: fn(&str, u32, u32) -> String, generic: fn(&str) -> String) -> String {
-        if self.generic() {
-            generic(self.signal())
-        } else {
-            specialised(self.signal(), self.config.upsample_kernel, self.config.scale)
-        }
+    fn resolve(&self) -> Key {
+        Key::Resolve { signal: self.signal(), upsampling: self.upsampling() }
     }
 
-    fn composite(&self) -> String {
-        key::composite(self.signal())
+    fn composite(&self) -> Key {
+        Key::Composite { signal: (self.config.method != Method::None).then(|| self.signal()) }
     }
 }
 
@@ -347,10 +335,10 @@ impl Pipeline {
 
         let mut passes = Vec::new();
         let mut specs: Vec<(Target, wgpu::TextureFormat, Extent)> = Vec::new();
-        let make = |name: Option<&'static str>, key: String, wiring: Vec<(&'static str, Slot)>, dispatch| {
-            let variant = registry.get(&key)?;
+        let make = |name: Option<&'static str>, key: Key, wiring: Vec<(&'static str, Slot)>, dispatch| {
+            let variant = registry.get(key)?;
             let (pipeline, layout) = compute_pipeline(device, variant);
-            let name = name.unwrap_or(variant.key);
+            let name = name.unwrap_or(variant.name);
             Ok::<_, Error>(Pass { name, variant, pipeline, layout, wiring, dispatch, clears: Vec::new() })
         };
         use AdaptiveBuffer as B;
@@ -427,7 +415,7 @@ impl Pipeline {
                     ]);
                     let mut importance = make(
                         Some("importance"),
-                        key::importance(config.tile_size),
+                        Key::Importance { tile: config.tile_size },
                         wiring,
                         Dispatch::Texels(Extent::Tiles),
                     )?;
@@ -441,19 +429,14 @@ impl Pipeline {
                         ("histogram", Buffer(B::Histogram)),
                         ("level_table", Buffer(B::LevelTable)),
                     ];
-                    passes.push(make(
-                        Some("classify_levels"),
-                        key::CLASSIFY_LEVELS.into(),
-                        classify.clone(),
-                        Dispatch::Once,
-                    )?);
+                    passes.push(make(Some("classify_levels"), Key::ClassifyLevels, classify.clone(), Dispatch::Once)?);
                     passes.push(make(
                         Some("classify"),
-                        key::CLASSIFY.into(),
+                        Key::Classify,
                         classify.clone(),
                         Dispatch::Texels(Extent::Tiles),
                     )?);
-                    passes.push(make(Some("classify_args"), key::CLASSIFY_ARGS.into(), classify, Dispatch::Once)?);
+                    passes.push(make(Some("classify_args"), Key::ClassifyArgs, classify, Dispatch::Once)?);
                     for (level, n) in adaptive.counts.counts().into_iter().enumerate() {
                         let mut wiring = occlusion_wiring.clone();
                         wiring.push(("tile_list", Slot::LevelTiles(level as u32)));
@@ -478,14 +461,14 @@ impl Pipeline {
                 allocate(between);
                 allocate(filtered);
                 let wiring = stage_wiring(previous, between, &[]);
-                passes.push(make(Some("filter_x"), keys.filter("x"), wiring, Dispatch::Texels(between.2))?);
+                passes.push(make(Some("filter_x"), keys.filter(Axis::X), wiring, Dispatch::Texels(between.2))?);
                 let wiring = stage_wiring(between, filtered, &[]);
-                passes.push(make(Some("filter_y"), keys.filter("y"), wiring, Dispatch::Texels(filtered.2))?);
+                passes.push(make(Some("filter_y"), keys.filter(Axis::Y), wiring, Dispatch::Texels(filtered.2))?);
                 previous = filtered;
             } else if filter {
                 allocate(filtered);
                 let wiring = stage_wiring(previous, filtered, &[]);
-                passes.push(make(Some("filter"), keys.filter(""), wiring, Dispatch::Texels(filtered.2))?);
+                passes.push(make(Some("filter"), keys.filter(Axis::Both), wiring, Dispatch::Texels(filtered.2))?);
                 previous = filtered;
             }
             let full_geometry = [("full_depth_tex", Depth), ("full_normal_tex", Normals)];
@@ -539,7 +522,7 @@ impl Pipeline {
         });
         let generic = match config.samples {
             Samples::Uniform(n) if generic => {
-                let values = GenericUniforms::new(&config, n);
+                let values = generic_uniforms(&config, n);
                 let buffer = device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("ssgi generic uniforms"),
                     size: std::mem::size_of::<GenericUniforms>() as u64,
@@ -641,7 +624,7 @@ impl Pipeline {
                 std::mem::size_of::<AdaptiveUniforms>() as u64,
                 wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             );
-            let values = AdaptiveUniforms::new(&a, layout.tiles, layout.list_stride);
+            let values = adaptive_uniforms(&a, layout.tiles, layout.list_stride);
             self.queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&values));
             let levels = a.counts.counts().len() as u64;
             adaptive = vec![
@@ -658,6 +641,7 @@ impl Pipeline {
         (textures, Buffers { all_tiles, adaptive })
     }
 
+    /// The configuration it runs.
     pub fn config(&self) -> &Config {
         &self.config
     }
@@ -770,7 +754,7 @@ impl Pipeline {
 
     /// The uniforms every pass reads for a frame seen by `camera`.
     pub fn frame_uniforms(&self, camera: &Camera) -> FrameUniforms {
-        FrameUniforms::new(&self.config, camera, self.layout.full, self.layout.compute)
+        frame_uniforms(&self.config, camera, self.layout.full, self.layout.compute)
     }
 
     /// Writes the frame's uniforms and encodes every pass.

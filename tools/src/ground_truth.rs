@@ -18,13 +18,13 @@
 //! halves: noise ≈ RMSE(half A, half B) / 2.
 
 use crate::scenes::{Mesh, Scene};
-use crate::{Camera, EnvironmentLight};
 use glam::{Vec3, Vec4};
 use glam_obvhs::Vec3A;
 use obvhs::cwbvh::CwBvh;
 use obvhs::ray::{Ray, RayHit};
 use obvhs::triangle::Triangle;
 use rayon::prelude::*;
+use ssgi::{Camera, EnvironmentLight};
 
 /// A BVH over a mesh's triangles (obvhs, compressed 8-wide).
 pub struct Tracer {

@@ -2,11 +2,12 @@
 //! public API, and list or emit the generated shader variants.
 
 use clap::{Args, Parser, Subcommand};
-use ssgi::emit::Format;
-use ssgi::frame::{AdaptiveFrame, SceneFrame};
-use ssgi::output::{self, Stats, PREVIEW_EXPOSURE as EXPOSURE};
-use ssgi::scenes::Scene;
-use ssgi::{Adaptive, Config, Error, Gpu, Method, SampleSet, Samples, DEFAULT_VARIANTS};
+use ssgi::{Adaptive, Config, Gpu, Method, SampleSet, Samples};
+use ssgi_tools::emit::Format;
+use ssgi_tools::frame::{AdaptiveFrame, SceneFrame};
+use ssgi_tools::output::{self, Stats, PREVIEW_EXPOSURE as EXPOSURE};
+use ssgi_tools::scenes::Scene;
+use ssgi_tools::{Error, DEFAULT_VARIANTS};
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
@@ -178,7 +179,7 @@ fn main() {
 fn list_variants() {
     println!("{:<24} {:<11} {:>10}", "key", "pass", "wgsl bytes");
     for v in DEFAULT_VARIANTS.variants {
-        println!("{:<24} {:<11} {:>10}", v.key, v.pass.name(), v.wgsl.len());
+        println!("{:<24} {:<11} {:>10}", v.name, v.key.pass().name(), v.wgsl.len());
     }
     println!("{} variants", DEFAULT_VARIANTS.variants.len());
 }
@@ -204,8 +205,8 @@ fn emit<'a>(
     let mut written = 0;
     for v in variants {
         for &f in formats {
-            let bytes = ssgi::emit::translate(v, f)?;
-            let path = out.join(format!("{}.{}", v.key, f.ext()));
+            let bytes = ssgi_tools::emit::translate(v, f)?;
+            let path = out.join(format!("{}.{}", v.name, f.ext()));
             output::write_atomic(&path, |tmp| std::fs::write(tmp, &bytes).map_err(|e| e.to_string()))?;
             written += 1;
         }
@@ -221,20 +222,20 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     if args.report {
         let path = args.out.join("results.json");
         let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
-        let results: ssgi::bench::Results = serde_json::from_str(&text)
+        let results: ssgi_tools::bench::Results = serde_json::from_str(&text)
             .map_err(|e| Error::Output { path: path.clone(), message: format!("not a bench results file: {e}") })?;
         return write_report(&results, &args.out);
     }
     let mut options = if args.quick {
-        ssgi::bench::Options::quick(args.cache.clone())
+        ssgi_tools::bench::Options::quick(args.cache.clone())
     } else {
-        ssgi::bench::Options::full(args.cache.clone())
+        ssgi_tools::bench::Options::full(args.cache.clone())
     };
     options.sweep = match (args.filters, args.shaders, args.triangles) {
-        (true, _, _) => ssgi::bench::Sweep::Filters,
-        (_, true, _) => ssgi::bench::Sweep::Shaders,
-        (_, _, true) => ssgi::bench::Sweep::Triangles,
-        _ => ssgi::bench::Sweep::All,
+        (true, _, _) => ssgi_tools::bench::Sweep::Filters,
+        (_, true, _) => ssgi_tools::bench::Sweep::Shaders,
+        (_, _, true) => ssgi_tools::bench::Sweep::Triangles,
+        _ => ssgi_tools::bench::Sweep::All,
     };
     if let Some(s) = &args.scenes {
         options.scenes = s.clone();
@@ -247,7 +248,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     }
     options.images = Some(args.out.clone());
     let gpu = Gpu::new()?;
-    let mut results = ssgi::bench::run(&gpu, &options)?;
+    let mut results = ssgi_tools::bench::run(&gpu, &options)?;
     let command: Vec<String> = std::env::args().skip(1).collect();
     results.command = format!("ssgi {}", command.join(" "));
     std::fs::create_dir_all(&args.out).map_err(|source| Error::Io { path: args.out.clone(), source })?;
@@ -259,9 +260,9 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
 }
 
 /// results.md and the Pareto charts of `results`, into `out`.
-fn write_report(results: &ssgi::bench::Results, out: &Path) -> Result<(), Error> {
-    write_text(&out.join("results.md"), &ssgi::bench::markdown(results))?;
-    let charts = ssgi::bench::charts(results, out)?;
+fn write_report(results: &ssgi_tools::bench::Results, out: &Path) -> Result<(), Error> {
+    write_text(&out.join("results.md"), &ssgi_tools::bench::markdown(results))?;
+    let charts = ssgi_tools::bench::charts(results, out)?;
     let scenes: std::collections::BTreeSet<_> = results.records.iter().map(|r| &r.scene).collect();
     println!(
         "{} configurations on {} scenes; wrote results.md and {} charts to {}",
@@ -274,29 +275,26 @@ fn write_report(results: &ssgi::bench::Results, out: &Path) -> Result<(), Error>
 }
 
 fn run_tune(args: &TuneArgs) -> Result<(), Error> {
-    let results: ssgi::bench::Results = match std::fs::read(&args.results) {
+    let results: ssgi_tools::bench::Results = match std::fs::read(&args.results) {
         Ok(bytes) => serde_json::from_slice(&bytes)
             .map_err(|e| Error::Output { path: args.results.clone(), message: format!("not a results.json: {e}") })?,
         Err(_) => {
             eprintln!("{} not found: sweeping {} now", args.results.display(), args.scene);
-            let mut options = ssgi::bench::Options::full("bench/cache".into());
+            let mut options = ssgi_tools::bench::Options::full("bench/cache".into());
             options.scenes = vec![args.scene.clone()];
-            ssgi::bench::run(&Gpu::new()?, &options)?
+            ssgi_tools::bench::run(&Gpu::new()?, &options)?
         }
     };
     if !results.records.iter().any(|r| r.scene == args.scene) {
         return Err(Error::UnknownScene(format!("{} (not in {})", args.scene, args.results.display())));
     }
-    let Some(best) = ssgi::bench::tune(&results, &args.scene, args.budget_ms) else {
+    let Some(best) = ssgi_tools::bench::tune(&results, &args.scene, args.budget_ms) else {
         let fastest = results.records.iter().filter(|r| r.scene == args.scene).map(|r| r.ms).fold(f64::MAX, f64::min);
-        return Err(Error::InvalidConfig {
-            field: "budget-ms",
-            value: args.budget_ms.to_string(),
-            expected: format!(
-                "at least {fastest:.2} ms, the fastest configuration of {} on {}",
-                args.scene, results.device
-            ),
-        });
+        return Err(Error::invalid(
+            "budget-ms",
+            args.budget_ms,
+            format!("at least {fastest:.2} ms, the fastest configuration of {} on {}", args.scene, results.device),
+        ));
     };
     println!(
         "{}: {} {} samples, scale 1/{}, filter {}, upsample {}: {:.2} ms, RMSE {:.4} (on {})",
@@ -310,9 +308,9 @@ fn run_tune(args: &TuneArgs) -> Result<(), Error> {
         best.rmse,
         results.device
     );
-    println!("{}", ssgi::bench::grid_for(best));
+    println!("{}", ssgi_tools::bench::grid_for(best));
     if let Some(dir) = &args.emit {
-        let config = ssgi::bench::config_for(best)?;
+        let config = ssgi_tools::bench::config_for(best)?;
         let gpu = Gpu::new()?;
         let pipeline = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 64, 48)?;
         let variants = pipeline.variants();
@@ -327,7 +325,7 @@ struct Summary<'a> {
     scene: &'a str,
     faces: usize,
     object_faces: usize,
-    mesh: &'a ssgi::scenes::LoadReport,
+    mesh: &'a ssgi_tools::scenes::LoadReport,
     size: [u32; 2],
     compute_size: [u32; 2],
     device: String,
@@ -339,7 +337,7 @@ struct Summary<'a> {
     adaptive: Option<AdaptiveFrame>,
     gpu_bytes_allocated: u64,
     buffers: Vec<(&'static str, Stats)>,
-    timings: Option<ssgi::timing::PassTimes>,
+    timings: Option<ssgi_tools::timing::PassTimes>,
 }
 
 fn render(args: &RenderArgs) -> Result<(), Error> {
@@ -350,11 +348,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
             budget: args.budget,
             ..Adaptive::default()
         }),
-        n => Samples::Uniform(n.parse().map_err(|_| Error::InvalidConfig {
-            field: "samples",
-            value: n.to_string(),
-            expected: "10, 20, 30, 40, 50 or `adaptive`".into(),
-        })?),
+        n => Samples::Uniform(n.parse().map_err(|_| Error::invalid("samples", n, "10, 20, 30, 40, 50 or `adaptive`"))?),
     };
     let config = Config {
         method: args.method,
@@ -377,7 +371,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     // depth, distance, normals and direct light, then an output and its EXR
     // copy); on a CPU adapter the device's textures share the host's memory.
     let device_in_host = if ssgi::memory::in_host_memory(&gpu.device) {
-        frame.pipeline.allocated_bytes() + ssgi::scenes::GBuffer::bytes(width, height)
+        frame.pipeline.allocated_bytes() + ssgi_tools::scenes::GBuffer::bytes(width, height)
     } else {
         0
     };
@@ -386,7 +380,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     // Timing renders the frame too; its first run is the cold one (pipeline compiles).
     let timings = if args.timings {
         let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
-        let t = ssgi::timing::time_passes(&gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), 3, 20)?;
+        let t = ssgi_tools::timing::time_passes(&gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), 3, 20)?;
         print_timings(&t);
         Some(t)
     } else {
@@ -470,7 +464,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         config: pipeline.config(),
         outputs: pipeline.config().outputs.names(),
         passes: pipeline.pass_names(),
-        variants: pipeline.variants().iter().map(|v| v.key).collect(),
+        variants: pipeline.variants().iter().map(|v| v.name).collect(),
         adaptive,
         gpu_bytes_allocated: pipeline.allocated_bytes(),
         buffers,
@@ -483,7 +477,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         "rendered {} ({} faces) with {} at {}x{} into {}",
         frame.scene.name,
         summary.faces,
-        pipeline.variants().iter().map(|v| v.key).collect::<Vec<_>>().join(" + "),
+        pipeline.variants().iter().map(|v| v.name).collect::<Vec<_>>().join(" + "),
         width,
         height,
         out.display()
@@ -491,7 +485,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     Ok(())
 }
 
-fn print_timings(t: &ssgi::timing::PassTimes) {
+fn print_timings(t: &ssgi_tools::timing::PassTimes) {
     println!("{:<12} {:>12} {:>14}", "pass", "median ms", "first run ms");
     for ((p, m), f) in t.passes.iter().zip(&t.median_ms).zip(&t.first_ms) {
         println!("{p:<12} {m:>12.2} {f:>14.2}");
@@ -514,7 +508,7 @@ fn write_adaptive_maps(
     width: u32,
     height: u32,
 ) -> Result<AdaptiveFrame, Error> {
-    let frame = ssgi::frame::read_adaptive(gpu, pipeline)?;
+    let frame = ssgi_tools::frame::read_adaptive(gpu, pipeline)?;
     let (importance, level_of) = (&frame.importance, &frame.level_of);
     let counts = pipeline.config().samples.counts();
     let (tx, ty) = pipeline.tiles();

@@ -1,11 +1,12 @@
 //! Embedding ssgi in an app that has its own renderer: this example makes its
 //! own device and its own G-buffer (a sphere on a floor, ray-cast on the CPU
 //! and uploaded), generates only the variants it needs, runs SSDO at half
-//! resolution and writes the composite to `out/embed.png`.
+//! resolution and writes the composite to `out/embed.ppm`.
 //!
-//! cargo run --example embed
+//! cargo run --release --manifest-path examples/embed/Cargo.toml
 
-use glam::{Mat4, Vec3, Vec4};
+use ssgi::glam::{Mat4, Vec3, Vec4};
+use ssgi::wgpu;
 
 // Only what this app runs: SSDO, 10 samples, 5x5 filter, 3x3 upsampling from 1/2.
 static VARIANTS: ssgi::Registry = ssgi::variants! {
@@ -74,15 +75,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let lighting = pipeline.lighting().ok_or("the lighting was asked for")?;
     let pixels = read_rgba16f(&device, &queue, lighting)?;
-    let mut img = image::RgbImage::new(W, H);
-    for (i, p) in img.pixels_mut().enumerate() {
-        let c = |k: usize| (ssgi::output::tonemap(pixels[4 * i + k], 1.5) * 255.0) as u8;
-        *p = image::Rgb([c(0), c(1), c(2)]);
-    }
+    // A binary PPM: the app's own image writer, tone-mapped and sRGB-encoded.
+    let mut ppm = format!("P6\n{W} {H}\n255\n").into_bytes();
+    ppm.extend(pixels.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).map(|v| (tonemap(v) * 255.0 + 0.5) as u8));
     std::fs::create_dir_all("out")?;
-    img.save("out/embed.png")?;
-    println!("passes {:?}; wrote out/embed.png", pipeline.pass_names());
+    std::fs::write("out/embed.ppm", ppm)?;
+    println!("passes {:?}; wrote out/embed.ppm", pipeline.pass_names());
     Ok(())
+}
+
+/// ACES (Narkowicz) at exposure 1.5, then the sRGB curve.
+fn tonemap(v: f32) -> f32 {
+    let x = (v * 1.5).max(0.0);
+    let c = ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0);
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 struct GBuffer {

@@ -4,7 +4,8 @@
 //! timestamp queries are timed by timestamps between the passes of one
 //! submission.
 
-use crate::{Error, Gpu, Inputs, Pipeline};
+use crate::Error;
+use ssgi::{Gpu, Inputs, Pipeline};
 use std::time::Instant;
 
 /// Per-pass times in milliseconds.
@@ -44,7 +45,7 @@ pub fn median(values: &mut [f64]) -> f64 {
 /// Times `encode` (a unit of GPU work) as one submission, in milliseconds.
 pub fn time_submission(
     gpu: &Gpu,
-    encode: impl FnOnce(&mut wgpu::CommandEncoder) -> Result<(), Error>,
+    encode: impl FnOnce(&mut wgpu::CommandEncoder) -> Result<(), ssgi::Error>,
 ) -> Result<f64, Error> {
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     encode(&mut encoder)?;
@@ -161,7 +162,7 @@ fn time_by_timestamps(
     read.map_async(wgpu::MapMode::Read, .., |_| {});
     gpu.finish()?;
     let ticks: Vec<u64> = {
-        let view = read.get_mapped_range(..).map_err(|e| Error::Gpu(e.to_string()))?;
+        let view = read.get_mapped_range(..).map_err(|e| Error::gpu(e.to_string()))?;
         bytemuck::cast_slice(&view).to_vec()
     };
     read.unmap();

@@ -6,7 +6,8 @@
 
 use crate::frame::SceneFrame;
 use crate::timing::{median, time_submission};
-use crate::{Error, Gpu};
+use crate::Error;
+use ssgi::Gpu;
 
 /// One interleaved comparison: how many times longer B takes than A.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]

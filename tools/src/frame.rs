@@ -3,7 +3,9 @@
 //! share it.
 
 use crate::scenes::{Renderer, Scene};
-use crate::{AdaptiveBuffer, Camera, Config, Error, Gpu, Inputs, Pipeline, Registry, Target};
+use crate::Error;
+use ssgi::variant_key::Key;
+use ssgi::{AdaptiveBuffer, Camera, Config, Gpu, Inputs, Pipeline, Registry, Target};
 
 pub struct SceneFrame {
     pub scene: Scene,
@@ -34,7 +36,7 @@ impl SceneFrame {
         let pipeline = Pipeline::new(&gpu.device, &gpu.queue, registry, config, width, height)?;
         // On a CPU adapter the pipeline's memory is not touched yet, so count it here.
         let gbuffer = crate::scenes::GBuffer::bytes(width, height);
-        crate::memory::check(
+        ssgi::memory::check(
             &gpu.device,
             "the scene's G-buffer",
             (width, height),
@@ -75,7 +77,7 @@ impl SceneFrame {
         self.renderer.encode(&mut encoder, &self.camera);
         self.pipeline.encode_warm_up(&mut encoder, &self.inputs())?;
         gpu.queue.submit([encoder.finish()]);
-        gpu.finish()
+        Ok(gpu.finish()?)
     }
 
     /// Renders the G-buffer, then GI, and waits.
@@ -84,7 +86,7 @@ impl SceneFrame {
         self.renderer.encode(&mut encoder, &self.camera);
         self.pipeline.encode(&mut encoder, &self.inputs())?;
         gpu.queue.submit([encoder.finish()]);
-        gpu.finish()
+        Ok(gpu.finish()?)
     }
 }
 
@@ -119,7 +121,7 @@ pub struct AdaptiveFrame {
 /// Reads back the importance map and tile lists of `pipeline`'s last
 /// adaptive frame and tallies them.
 pub fn read_adaptive(gpu: &Gpu, pipeline: &Pipeline) -> Result<AdaptiveFrame, Error> {
-    let missing = |what: &str| Error::Gpu(format!("adaptive frame without its {what}"));
+    let missing = |what: &str| Error::gpu(format!("adaptive frame without its {what}"));
     let importance = gpu.read_texture(pipeline.target(Target::Importance).ok_or_else(|| missing("importance map"))?)?;
     let words =
         gpu.read_buffer(pipeline.adaptive_buffer(AdaptiveBuffer::TileLists).ok_or_else(|| missing("tile lists"))?)?;
@@ -145,7 +147,12 @@ pub fn read_adaptive(gpu: &Gpu, pipeline: &Pipeline) -> Result<AdaptiveFrame, Er
             }
         }
         covered_pixels += pixels;
-        let variant = crate::variant_key::occlusion(pipeline.config().method.name(), counts[l], tile);
+        // The variant the level ran: the occlusion pass specialised on its count.
+        let variant = pipeline
+            .variants()
+            .iter()
+            .find(|v| matches!(v.key, Key::Occlusion { samples: Some(n), .. } if n == counts[l]))
+            .map_or_else(String::new, |v| v.name.to_string());
         levels.push(Level { samples: counts[l], variant, tiles: list.len(), pixels });
     }
     Ok(AdaptiveFrame {

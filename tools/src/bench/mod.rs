@@ -13,8 +13,9 @@ use crate::ground_truth::{self, GroundTruth, Setup, Tracer};
 use crate::metrics::{self, Errors};
 use crate::scenes::Scene;
 use crate::timing::time_passes;
-use crate::{Adaptive, Config, Error, Gpu, Method, Outputs, SampleSet, Samples, Shader, DEFAULT_VARIANTS};
+use crate::{Error, DEFAULT_VARIANTS};
 use glam::Vec3;
+use ssgi::{Adaptive, Config, Gpu, Method, Outputs, SampleSet, Samples, Shader};
 use std::path::{Path, PathBuf};
 
 /// Which configurations a run sweeps.
@@ -356,7 +357,7 @@ fn judged(
     bounce: Option<&[f32]>,
     normals: &[f32],
     covered: &[bool],
-    env: &crate::EnvironmentLight,
+    env: &ssgi::EnvironmentLight,
 ) -> Vec<f32> {
     (0..covered.len())
         .map(|i| {
@@ -529,13 +530,12 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             // The same configuration with its full-resolution signals, for the
             // error: a second pipeline on the G-buffer the timing left.
             let judged_config = Config { outputs: JUDGED, ..*p.config() };
-            let judge = crate::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, judged_config, w, h)?;
+            let judge = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, judged_config, w, h)?;
             let mut encoder = gpu.device.create_command_encoder(&Default::default());
             judge.encode(&mut encoder, &frame.inputs())?;
             gpu.queue.submit([encoder.finish()]);
             gpu.finish()?;
-            let occlusion =
-                gpu.read_texture(judge.occlusion().ok_or_else(|| Error::Gpu("no occlusion output".into()))?)?;
+            let occlusion = gpu.read_texture(judge.occlusion().ok_or_else(|| Error::gpu("no occlusion output"))?)?;
             let bounce = judge.bounce().map(|b| gpu.read_texture(b)).transpose()?;
             drop(judge);
             let values = judged(case.method, &occlusion, bounce.as_deref(), &normals, &covered, &scene.environment);
@@ -1113,7 +1113,7 @@ fn fetch_limit(results: &Results) -> String {
     }
     let mut md = format!(
         "## The limit: texture fetch rate\n\nMicrobenchmark (shader_templates/fetch_rate.wgsl): {} point-sampled `textureSampleLevel` fetches per invocation over a {}×{} texture, minus the same kernel without the fetches; median of {} runs.\n\n| pattern | texel | fetches/s | ms with fetches | ms without |\n|---|---|---|---|---|\n",
-        crate::variant_key::FETCH_RATE_FETCHES,
+        ssgi::constants::FETCH_RATE_FETCHES,
         results.width,
         results.height,
         results.frames
@@ -1408,11 +1408,7 @@ pub fn grid_for(record: &Record) -> String {
 
 /// The configuration a record was measured with.
 pub fn config_for(record: &Record) -> Result<Config, Error> {
-    let method: Method = record.method.parse().map_err(|e: String| Error::InvalidConfig {
-        field: "method",
-        value: record.method.clone(),
-        expected: e,
-    })?;
+    let method: Method = record.method.parse().map_err(|e: String| Error::invalid("method", &record.method, e))?;
     let samples = match (&record.counts, record.budget) {
         (Some(c), Some(b)) => {
             Samples::Adaptive(Adaptive { counts: SampleSet::new(c)?, budget: b, ..Adaptive::default() })

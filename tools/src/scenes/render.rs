@@ -3,12 +3,12 @@
 //! normals, albedo and the shadowed direct light.
 
 use super::Scene;
-use crate::gpu::texture_2d;
-use crate::passes::{bind_group, group_layout, shader_module, Camera, Resource};
-use crate::registry::Registry;
-use crate::variant_key as key;
 use crate::Error;
 use glam::{Mat4, Vec3};
+use ssgi::gpu::texture_2d;
+use ssgi::passes::{bind_group, group_layout, shader_module, Camera, Resource};
+use ssgi::registry::Registry;
+use ssgi::variant_key::Key;
 use wgpu::util::DeviceExt;
 
 const SHADOW_SIZE: u32 = 2048;
@@ -48,7 +48,7 @@ impl GBuffer {
 
     /// Bytes of a `width` × `height` G-buffer.
     pub fn bytes(width: u32, height: u32) -> u64 {
-        Self::FORMATS.iter().map(|&f| crate::memory::texture_bytes(f, width, height)).sum()
+        Self::FORMATS.iter().map(|&f| ssgi::memory::texture_bytes(f, width, height)).sum()
     }
 
     fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
@@ -148,11 +148,11 @@ impl Renderer {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
         };
-        let shadow_vs = registry.get(key::SHADOW_VERTEX)?;
-        let gbuffer_vs = registry.get(key::GBUFFER_VERTEX)?;
-        let gbuffer_fs = registry.get(key::GBUFFER_FRAGMENT)?;
+        let shadow_vs = registry.get(Key::ShadowVertex)?;
+        let gbuffer_vs = registry.get(Key::GbufferVertex)?;
+        let gbuffer_fs = registry.get(Key::GbufferFragment)?;
         let pipeline = |label: &str,
-                        variants: &[&'static crate::registry::Variant],
+                        variants: &[&'static ssgi::registry::Variant],
                         targets: &[Option<wgpu::ColorTargetState>],
                         bias| {
             let layout = group_layout(device, label, variants);
@@ -225,7 +225,7 @@ impl Renderer {
             light_dir,
             light_color: scene.light_color,
             shadow_rendered: std::sync::atomic::AtomicBool::new(false),
-            gbuffer: crate::memory::allocate(
+            gbuffer: ssgi::memory::allocate(
                 device,
                 "the scene's G-buffer",
                 (width, height),

@@ -2,10 +2,12 @@
 //! shader_templates/fetch_rate.wgsl), and each pass's time against the time
 //! its fetches alone would take at that rate (its fetch bound).
 
-use crate::passes::{bind_group, compute_pipeline, Resource};
 use crate::timing::{median, time_submission};
-use crate::variant_key as key;
-use crate::{Config, Error, Gpu, Method, Registry};
+use crate::Error;
+use ssgi::constants::FETCH_RATE_FETCHES;
+use ssgi::passes::{bind_group, compute_pipeline, Resource};
+use ssgi::variant_key::Key;
+use ssgi::{Config, Gpu, Method, Registry};
 
 /// Where a pass's reads land.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -47,7 +49,7 @@ pub fn measure(
     frames: usize,
 ) -> Result<Vec<FetchRate>, Error> {
     let device = &gpu.device;
-    let texture = |format, usage| crate::gpu::texture_2d(device, "fetch rate", (width, height), format, usage);
+    let texture = |format, usage| ssgi::gpu::texture_2d(device, "fetch rate", (width, height), format, usage);
     let sum = texture(wgpu::TextureFormat::R32Float, wgpu::TextureUsages::STORAGE_BINDING);
     let sum_view = sum.create_view(&Default::default());
     let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -75,18 +77,17 @@ pub fn measure(
         let source_view = source.create_view(&Default::default());
         for pattern in [Pattern::Coherent, Pattern::Scattered] {
             let scattered = pattern == Pattern::Scattered;
-            let kernels =
-                [key::fetch_rate(scattered, true), key::fetch_rate(scattered, false)].map(|k| -> Result<_, Error> {
-                    let variant = registry.get(&k)?;
-                    let (pipeline, layout) = compute_pipeline(device, variant);
-                    let group = bind_group(device, &layout, &[variant], |name| match name {
-                        "source" => Some(Resource::View(&source_view)),
-                        "point_sampler" => Some(Resource::Sampler(&sampler)),
-                        "sum_out" => Some(Resource::View(&sum_view)),
-                        _ => None,
-                    })?;
-                    Ok((pipeline, group, variant.workgroup_size))
-                });
+            let kernels = [true, false].map(|fetch| -> Result<_, Error> {
+                let variant = registry.get(Key::FetchRate { scattered, fetch })?;
+                let (pipeline, layout) = compute_pipeline(device, variant);
+                let group = bind_group(device, &layout, &[variant], |name| match name {
+                    "source" => Some(Resource::View(&source_view)),
+                    "point_sampler" => Some(Resource::Sampler(&sampler)),
+                    "sum_out" => Some(Resource::View(&sum_view)),
+                    _ => None,
+                })?;
+                Ok((pipeline, group, variant.workgroup_size))
+            });
             let [fetch, alu] = kernels;
             let (fetch, alu) = (fetch?, alu?);
             let run = |(pipeline, group, size): &(wgpu::ComputePipeline, wgpu::BindGroup, [u32; 3])| {
@@ -108,7 +109,7 @@ pub fn measure(
                 without.push(run(&alu)?);
             }
             let (fetch_ms, alu_ms) = (median(&mut with), median(&mut without));
-            let fetches = (texels * u64::from(key::FETCH_RATE_FETCHES)) as f64;
+            let fetches = (texels * u64::from(FETCH_RATE_FETCHES)) as f64;
             // A difference within the noise leaves the rate unknown (NaN), not infinite.
             let per_ms = if fetch_ms > alu_ms { fetches / (fetch_ms - alu_ms) } else { f64::NAN };
             rates.push(FetchRate { pattern, texel, per_ms, fetch_ms, alu_ms });
@@ -188,8 +189,8 @@ pub fn bounds(
     let pass = |rest: Fetches| depth + rest * covered;
     let neighbour = depth + normal + signal(1.0);
     let samples = match config.samples {
-        crate::Samples::Uniform(n) => f64::from(n),
-        crate::Samples::Adaptive(_) => f64::NAN,
+        ssgi::Samples::Uniform(n) => f64::from(n),
+        ssgi::Samples::Adaptive(_) => f64::NAN,
     };
     let k = f64::from(config.filter_kernel);
     let model = |name: &str| -> Option<(Fetches, (u32, u32))> {

@@ -1,8 +1,8 @@
 //! Translation of generated variants through naga's back ends, for users who
 //! ship SPIR-V, MSL, HLSL or GLSL instead of WGSL.
 
-use crate::registry::Variant;
 use crate::Error;
+use ssgi::registry::Variant;
 use std::str::FromStr;
 
 /// A shading language naga can write.
@@ -42,7 +42,7 @@ impl FromStr for Format {
 
 /// Parses and validates a variant's WGSL (as the macro did at build time).
 pub fn module(variant: &Variant) -> Result<(naga::Module, naga::valid::ModuleInfo), Error> {
-    let fail = |message: String| Error::Translate { key: variant.key.to_string(), format: "naga IR".into(), message };
+    let fail = |message: String| Error::Translate { key: variant.name.to_string(), format: "naga IR".into(), message };
     let module = naga::front::wgsl::parse_str(variant.wgsl).map_err(|e| fail(e.emit_to_string(variant.wgsl)))?;
     let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
         .validate(&module)
@@ -54,8 +54,8 @@ pub fn module(variant: &Variant) -> Result<(naga::Module, naga::valid::ModuleInf
 pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
     let (module, info) = module(variant)?;
     let fail =
-        |message: String| Error::Translate { key: variant.key.to_string(), format: format.ext().into(), message };
-    let stage = variant.stage.naga();
+        |message: String| Error::Translate { key: variant.name.to_string(), format: format.ext().into(), message };
+    let stage = naga_stage(variant.stage);
     let entry = variant.entry_point.to_string();
     Ok(match format {
         Format::Wgsl => variant.wgsl.as_bytes().to_vec(),
@@ -103,4 +103,12 @@ pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
             text.into_bytes()
         }
     })
+}
+
+fn naga_stage(stage: ssgi::registry::Stage) -> naga::ShaderStage {
+    match stage {
+        ssgi::registry::Stage::Vertex => naga::ShaderStage::Vertex,
+        ssgi::registry::Stage::Fragment => naga::ShaderStage::Fragment,
+        ssgi::registry::Stage::Compute => naga::ShaderStage::Compute,
+    }
 }

@@ -7,8 +7,9 @@ mod render;
 pub use mesh::{compute_normals, load_obj, parse_obj, LoadReport, Mesh};
 pub use render::{GBuffer, Renderer};
 
-use crate::{Camera, EnvironmentLight, Error};
+use crate::Error;
 use glam::{Mat4, Vec3};
+use ssgi::{Camera, EnvironmentLight};
 use std::path::{Path, PathBuf};
 
 /// The named scenes, in the order of the paper's Table 1.

@@ -1,0 +1,39 @@
+//! Constants and ranges shared by the CPU side and the WGSL, defined once.
+//! The generator substitutes each into every template that declares it as
+//! `const NAME: T = …; //#param` ([`WGSL`]); the macro checks a grid against
+//! the ranges, and the runtime sizes its buffers and uniforms with them.
+
+/// The Halton period: sample counts are multiples of it (see [`crate::halton`]).
+pub const SAMPLE_PERIOD: u32 = 10;
+/// The sample counts a variant may bake in.
+pub const SAMPLE_COUNTS: [u32; 5] = [10, 20, 30, 40, 50];
+/// The largest sample count; also the length of the generic variants' sample array.
+pub const MAX_SAMPLES: u32 = 50;
+/// Edges of the bilateral filter's kernel (1, no filter, needs no variant).
+pub const FILTER_KERNELS: [u32; 4] = [3, 5, 7, 9];
+/// Edges of the joint bilateral upsampling's kernel.
+pub const UPSAMPLE_KERNELS: [u32; 2] = [3, 5];
+/// Resolution scales: the compute resolution is 1/scale of the frame.
+pub const SCALES: [u32; 3] = [1, 2, 4];
+/// The default tile edge in pixels at the compute resolution; also the
+/// workgroup edge of the per-pixel passes (8 × 8 = 64 invocations).
+pub const TILE_SIZE: u32 = 8;
+/// The tile edges a grid may ask for.
+pub const TILE_SIZES: [u32; 2] = [8, 16];
+/// Bins of the importance histogram that the adaptive budget is met over.
+pub const HISTOGRAM_BINS: u32 = 64;
+/// Sample-count levels the adaptive classification can hold (two `vec4<u32>`).
+pub const MAX_LEVELS: u32 = 8;
+/// Fetches per invocation of the fetch rate microbenchmark.
+pub const FETCH_RATE_FETCHES: u32 = 32;
+
+/// The constants a template may declare with `//#param`, as WGSL literals.
+pub const WGSL: [(&str, u32); 4] = [
+    ("HISTOGRAM_BINS", HISTOGRAM_BINS),
+    ("MAX_LEVELS", MAX_LEVELS),
+    ("MAX_SAMPLES", MAX_SAMPLES),
+    ("FETCHES", FETCH_RATE_FETCHES),
+];
+
+const _: () = assert!(MAX_SAMPLES == SAMPLE_COUNTS[SAMPLE_COUNTS.len() - 1]);
+const _: () = assert!(SAMPLE_COUNTS.len() as u32 <= MAX_LEVELS);

@@ -1,0 +1,48 @@
+//! The WGSL templates of ssgi's shader variants, and the Rust that the
+//! generator (`ssgi-macros`, at compile time) and the runtime (`ssgi`) share,
+//! so that what one generates is what the other asks for:
+//!
+//! - [`TEMPLATES`]: every template's text, baked in, so the macro never reads
+//!   a user's directory;
+//! - [`halton`]: the sample sets the variants bake in and the CPU reference reads;
+//! - [`variant_key`]: the typed key of every variant;
+//! - [`uniforms`]: the uniform structs, whose WGSL twins the generator checks;
+//! - [`constants`]: the constants and ranges that the CPU side and the WGSL
+//!   share, substituted into the templates through `//#param`.
+//!
+//! The directives the templates use are described in this crate's README.
+
+pub mod constants;
+pub mod halton;
+pub mod uniforms;
+pub mod variant_key;
+
+macro_rules! templates {
+    ($($name:literal),* $(,)?) => {
+        &[$(($name, include_str!(concat!("../", $name)))),*]
+    };
+}
+
+/// Every template: file name → WGSL text with `//#` directives.
+pub const TEMPLATES: &[(&str, &str)] = templates!(
+    "bilateral.wgsl",
+    "classify.wgsl",
+    "common.wgsl",
+    "composite.wgsl",
+    "downsample.wgsl",
+    "fetch_rate.wgsl",
+    "gbuffer.wgsl",
+    "generic.wgsl",
+    "importance.wgsl",
+    "jbu.wgsl",
+    "resolve.wgsl",
+    "shade.wgsl",
+    "ssao.wgsl",
+    "ssdo.wgsl",
+    "upsample.wgsl",
+);
+
+/// The text of template `name` (`"ssao.wgsl"`), if there is one.
+pub fn template(name: &str) -> Option<&'static str> {
+    TEMPLATES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}

@@ -1,0 +1,290 @@
+//! The typed key of every shader variant, shared by the generator
+//! (`ssgi-macros`), which makes one variant per key, and the runtime, which
+//! asks the registry for the key a configuration needs: what one generates is
+//! what the other finds. A key's [`Display`](std::fmt::Display) is the
+//! variant's name (`ssao_s10`, `filter_ssdo_k7_x`, `resolve_ssdo_ambient_k3_x2`),
+//! which `ssgi variants list` prints and file names use.
+
+use crate::constants::TILE_SIZE;
+use std::fmt;
+
+/// Which pass a variant implements.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PassKind {
+    /// Scene renderer: shadow map.
+    Shadow,
+    /// Scene renderer: G-buffer raster.
+    Gbuffer,
+    /// Depth and normals to the compute resolution.
+    Downsample,
+    /// The importance map (the paper's preprocessing step).
+    Importance,
+    /// Tile classification and indirect arguments.
+    Classify,
+    /// Screen-space ambient occlusion.
+    Ssao,
+    /// Screen-space directional occlusion with one bounce.
+    Ssdo,
+    /// Geometry-aware bilateral filter.
+    Filter,
+    /// Joint bilateral upsampling.
+    Upsample,
+    /// Final lighting from the full-resolution outputs.
+    Composite,
+    /// Joint bilateral upsampling fused with the final lighting.
+    Resolve,
+    /// The texture fetch rate microbenchmark (bench only).
+    FetchRate,
+}
+
+impl PassKind {
+    /// Lower-case name, as `ssgi variants list` prints it.
+    pub fn name(self) -> &'static str {
+        match self {
+            PassKind::Shadow => "shadow",
+            PassKind::Gbuffer => "gbuffer",
+            PassKind::Downsample => "downsample",
+            PassKind::Importance => "importance",
+            PassKind::Classify => "classify",
+            PassKind::Ssao => "ssao",
+            PassKind::Ssdo => "ssdo",
+            PassKind::Filter => "filter",
+            PassKind::Upsample => "upsample",
+            PassKind::Composite => "composite",
+            PassKind::Resolve => "resolve",
+            PassKind::FetchRate => "fetch_rate",
+        }
+    }
+}
+
+/// How a method's signal travels from the occlusion pass to the lighting.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Signal {
+    /// SSAO's visibility.
+    Ssao,
+    /// SSDO's environment term and bounce, separate (for apps that want them
+    /// at full resolution).
+    Ssdo,
+    /// SSDO's environment and bounce summed into one signal: only the
+    /// lighting can be made from it, so it has no separate upsampling.
+    SsdoSummed,
+}
+
+impl Signal {
+    /// The name in variant keys.
+    pub fn name(self) -> &'static str {
+        match self {
+            Signal::Ssao => "ssao",
+            Signal::Ssdo => "ssdo",
+            Signal::SsdoSummed => "ssdo_ambient",
+        }
+    }
+
+    /// The template flags of the occlusion pass.
+    pub fn occlusion_flags(self) -> &'static [&'static str] {
+        match self {
+            Signal::Ssao => &["ssao"],
+            Signal::Ssdo => &["ssdo"],
+            Signal::SsdoSummed => &["ssdo", "ambient"],
+        }
+    }
+
+    /// The template flags of the passes after it (filter, upsampling, composite).
+    pub fn stage_flags(self) -> &'static [&'static str] {
+        match self {
+            Signal::Ssao => &["ssao"],
+            Signal::Ssdo => &["ssdo"],
+            Signal::SsdoSummed => &["ambient"],
+        }
+    }
+}
+
+/// Which pass of the bilateral filter: the separable x and y passes (the
+/// filter) or the 2D kernel (for comparison).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Axis {
+    /// Horizontal pass of the separable filter.
+    X,
+    /// Vertical pass of the separable filter.
+    Y,
+    /// The whole 2D kernel in one pass.
+    Both,
+}
+
+impl Axis {
+    /// The template's `AXIS` constant.
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+
+    fn suffix(self) -> &'static str {
+        match self {
+            Axis::X => "_x",
+            Axis::Y => "_y",
+            Axis::Both => "",
+        }
+    }
+}
+
+/// A joint bilateral upsampling's specialisation: kernel edge and scale.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Upsampling {
+    /// Kernel edge at the compute resolution (3 or 5).
+    pub kernel: u32,
+    /// The compute resolution is 1/scale of the frame (2 or 4).
+    pub scale: u32,
+}
+
+/// The key of one shader variant. `None` in a specialisable field is the
+/// generic variant, which reads that value from a uniform at run time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Key {
+    /// Scene renderer: the shadow map's vertex stage.
+    ShadowVertex,
+    /// Scene renderer: the G-buffer's vertex stage.
+    GbufferVertex,
+    /// Scene renderer: the G-buffer's fragment stage.
+    GbufferFragment,
+    /// Depth and normals to 1/`scale`.
+    Downsample {
+        /// 2 or 4; `None`: generic.
+        scale: Option<u32>,
+    },
+    /// The importance map, one value per `tile`-pixel tile.
+    Importance {
+        /// Tile edge in pixels.
+        tile: u32,
+    },
+    /// The budget's table from importance bins to sample-count levels.
+    ClassifyLevels,
+    /// Tile classification into one list per sample count.
+    Classify,
+    /// Indirect dispatch arguments from the tile lists.
+    ClassifyArgs,
+    /// The occlusion pass (SSAO or SSDO) over `tile`-pixel tiles.
+    Occlusion {
+        /// Which method and signal layout.
+        signal: Signal,
+        /// Samples per pixel, baked in; `None`: generic.
+        samples: Option<u32>,
+        /// Tile edge in pixels (the workgroup edge).
+        tile: u32,
+    },
+    /// One pass of the geometry-aware bilateral filter.
+    Filter {
+        /// The signal it filters.
+        signal: Signal,
+        /// Kernel edge; `None`: generic.
+        kernel: Option<u32>,
+        /// Which pass.
+        axis: Axis,
+    },
+    /// Joint bilateral upsampling into the full-resolution signals.
+    Upsample {
+        /// The signal it upsamples.
+        signal: Signal,
+        /// Kernel and scale; `None`: generic.
+        upsampling: Option<Upsampling>,
+    },
+    /// The fused resolve: joint bilateral upsampling into the lighting.
+    Resolve {
+        /// The signal it upsamples.
+        signal: Signal,
+        /// Kernel and scale; `None`: generic.
+        upsampling: Option<Upsampling>,
+    },
+    /// The lighting from full-resolution signals; `None`: without GI.
+    Composite {
+        /// The signal it lights with.
+        signal: Option<Signal>,
+    },
+    /// The fetch rate microbenchmark.
+    FetchRate {
+        /// Scattered addresses (else coherent).
+        scattered: bool,
+        /// With the fetches (else only their address arithmetic).
+        fetch: bool,
+    },
+}
+
+impl Key {
+    /// The pass the variant implements.
+    pub fn pass(self) -> PassKind {
+        match self {
+            Key::ShadowVertex => PassKind::Shadow,
+            Key::GbufferVertex | Key::GbufferFragment => PassKind::Gbuffer,
+            Key::Downsample { .. } => PassKind::Downsample,
+            Key::Importance { .. } => PassKind::Importance,
+            Key::ClassifyLevels | Key::Classify | Key::ClassifyArgs => PassKind::Classify,
+            Key::Occlusion { signal: Signal::Ssao, .. } => PassKind::Ssao,
+            Key::Occlusion { .. } => PassKind::Ssdo,
+            Key::Filter { .. } => PassKind::Filter,
+            Key::Upsample { .. } => PassKind::Upsample,
+            Key::Resolve { .. } => PassKind::Resolve,
+            Key::Composite { .. } => PassKind::Composite,
+            Key::FetchRate { .. } => PassKind::FetchRate,
+        }
+    }
+
+    /// Whether this is a generic variant (its specialisation read at run time).
+    pub fn is_generic(self) -> bool {
+        matches!(
+            self,
+            Key::Downsample { scale: None }
+                | Key::Occlusion { samples: None, .. }
+                | Key::Filter { kernel: None, .. }
+                | Key::Upsample { upsampling: None, .. }
+                | Key::Resolve { upsampling: None, .. }
+        )
+    }
+}
+
+/// Suffix of the tile-size-specialised keys: none for the default size.
+fn tile_suffix(tile: u32) -> String {
+    if tile == TILE_SIZE {
+        String::new()
+    } else {
+        format!("_t{tile}")
+    }
+}
+
+impl fmt::Display for Key {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let jbu = |f: &mut fmt::Formatter<'_>, pass: &str, signal: Signal, u: Option<Upsampling>| match u {
+            Some(u) => write!(f, "{pass}_{}_k{}_x{}", signal.name(), u.kernel, u.scale),
+            None => write!(f, "{pass}_{}_generic", signal.name()),
+        };
+        match *self {
+            Key::ShadowVertex => f.write_str("shadow_vertex"),
+            Key::GbufferVertex => f.write_str("gbuffer_vertex"),
+            Key::GbufferFragment => f.write_str("gbuffer_fragment"),
+            Key::Downsample { scale: Some(s) } => write!(f, "downsample_x{s}"),
+            Key::Downsample { scale: None } => f.write_str("downsample_generic"),
+            Key::Importance { tile } => write!(f, "importance{}", tile_suffix(tile)),
+            Key::ClassifyLevels => f.write_str("classify_levels"),
+            Key::Classify => f.write_str("classify"),
+            Key::ClassifyArgs => f.write_str("classify_args"),
+            Key::Occlusion { signal, samples: Some(n), tile } => {
+                write!(f, "{}_s{n}{}", signal.name(), tile_suffix(tile))
+            }
+            Key::Occlusion { signal, samples: None, tile } => {
+                write!(f, "{}_generic{}", signal.name(), tile_suffix(tile))
+            }
+            Key::Filter { signal, kernel: Some(k), axis } => {
+                write!(f, "filter_{}_k{k}{}", signal.name(), axis.suffix())
+            }
+            Key::Filter { signal, kernel: None, axis } => {
+                write!(f, "filter_{}_generic{}", signal.name(), axis.suffix())
+            }
+            Key::Upsample { signal, upsampling } => jbu(f, "upsample", signal, upsampling),
+            Key::Resolve { signal, upsampling } => jbu(f, "resolve", signal, upsampling),
+            Key::Composite { signal } => write!(f, "composite_{}", signal.map_or("none", Signal::name)),
+            Key::FetchRate { scattered, fetch } => write!(
+                f,
+                "fetch_rate_{}{}",
+                if scattered { "scattered" } else { "coherent" },
+                if fetch { "" } else { "_alu" }
+            ),
+        }
+    }
+}

@@ -1,0 +1,36 @@
+//! ssgi-tools: the `ssgi` command and what it is built from, on top of the
+//! embeddable `ssgi` library: the paper's scenes and OBJ loading
+//! ([`scenes`]), the G-buffer renderer and frame driver ([`frame`]), GPU
+//! timing ([`timing`]), PNG/EXR output ([`output`]), the ray-traced ground
+//! truth ([`ground_truth`]), error metrics ([`metrics`]), the bench
+//! ([`bench`]) and shader emission with naga's back ends ([`emit`]).
+
+pub mod bench;
+pub mod emit;
+pub mod error;
+pub mod frame;
+pub mod ground_truth;
+pub mod metrics;
+pub mod output;
+pub mod scenes;
+pub mod timing;
+
+pub use error::{Error, Result};
+
+/// The default grid: both methods, every sample count, every kernel,
+/// scale and tile size, the adaptive passes, the 2D filter (for measuring against the
+/// separable one, which is the default), the generic variants and the fetch
+/// rate microbenchmark (for the bench) and the scene renderer's raster passes.
+pub static DEFAULT_VARIANTS: ssgi::Registry = ssgi::variants! {
+    method: [ssao, ssdo],
+    samples: [10, 20, 30, 40, 50],
+    filter_kernel: [3, 5, 7, 9],
+    upsample_kernel: [3, 5],
+    scale: [1, 2, 4],
+    tile_size: [8, 16],
+    adaptive: true,
+    gbuffer: true,
+    filter_2d: true,
+    generic: true,
+    fetch_rate: true,
+};
