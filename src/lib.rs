@@ -32,13 +32,13 @@
 //!     depth: &wgpu::TextureView,   // the app's hardware depth, TEXTURE_BINDING
 //!     normals: &wgpu::TextureView, // world-space normals, TEXTURE_BINDING
 //!     camera: ssgi::Camera,
-//!     (width, height): (u32, u32),
 //! ) -> Result<(), ssgi::Error> {
 //!     // The grid's first configuration, with only the occlusion asked for
 //!     // (the lighting would need albedo and direct light too).
 //!     let config = ssgi::Config { outputs: ssgi::Outputs::OCCLUSION, radius: 0.5, ..VARIANTS.config() };
-//!     let pipeline = ssgi::Pipeline::new(device, queue, &VARIANTS, config, width, height)?;
+//!     // The inputs a configuration reads are checked here; the frame size is theirs.
 //!     let inputs = ssgi::Inputs { depth, normals, albedo: None, direct_light: None, camera };
+//!     let pipeline = ssgi::Pipeline::new(device, queue, &VARIANTS, config, &inputs)?;
 //!     let mut encoder = device.create_command_encoder(&Default::default());
 //!     pipeline.encode(&mut encoder, &inputs)?;
 //!     queue.submit([encoder.finish()]);

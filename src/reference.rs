@@ -280,6 +280,21 @@ pub fn ssdo(f: &Frame, depth: &Image, normals: &Image, direct: &Image, samples: 
     (vis, bounce_out)
 }
 
+/// The compute-resolution neighbour `q` of a bilateral kernel: its uv, view
+/// distance and normal, or `None` outside the `size` texture or on the
+/// background (the filter and the upsampling skip both).
+fn neighbour(f: &Frame, depth: &Image, normals: &Image, q: (i32, i32), size: (i32, i32)) -> Option<(Vec2, f32, Vec3)> {
+    if q.0 < 0 || q.1 < 0 || q.0 >= size.0 || q.1 >= size.1 {
+        return None;
+    }
+    let uv = uv_of(q.0 as u32, q.1 as u32, f.compute);
+    let d = depth.sample(uv).x;
+    if f.is_background(d) {
+        return None;
+    }
+    Some((uv, f.view_distance(d), decode_normal(normals.sample(uv).truncate())))
+}
+
 /// The geometry-aware bilateral filter of `signals` (one or two images) at
 /// the compute resolution; `axis` 0 and 1 are the separable passes (x, y),
 /// 2 the 2D kernel.
@@ -307,18 +322,11 @@ pub fn bilateral(f: &Frame, depth: &Image, normals: &Image, signals: &[&Image], 
             let reach_x = if axis == 1 { 0 } else { half };
             for dy in -reach_y..=reach_y {
                 for dx in -reach_x..=reach_x {
-                    let (qx, qy) = (x + dx, y + dy);
-                    if qx < 0 || qy < 0 || qx >= w || qy >= h {
+                    let Some((quv, qd, qn)) = neighbour(f, depth, normals, (x + dx, y + dy), (w, h)) else {
                         continue;
-                    }
-                    let quv = uv_of(qx as u32, qy as u32, f.compute);
-                    let qd = depth.sample(quv).x;
-                    if f.is_background(qd) {
-                        continue;
-                    }
-                    let qn = decode_normal(normals.sample(quv).truncate());
+                    };
                     let spatial = (-((dx * dx + dy * dy) as f32) * inv_two_sigma2).exp();
-                    let wgt = spatial * f.geometry_weight(d0, n0, f.view_distance(qd), qn);
+                    let wgt = spatial * f.geometry_weight(d0, n0, qd, qn);
                     for (sum, s) in sums.iter_mut().zip(signals) {
                         *sum += wgt * s.sample(quv);
                     }
@@ -372,19 +380,13 @@ pub fn upsample(
             let mut weight_sum = 0.0;
             for dy in -half..=half {
                 for dx in -half..=half {
-                    let (qx, qy) = (nearest.0 + dx, nearest.1 + dy);
-                    if qx < 0 || qy < 0 || qx >= low_size.0 || qy >= low_size.1 {
+                    let q = (nearest.0 + dx, nearest.1 + dy);
+                    let Some((quv, qd, qn)) = neighbour(f, low_depth, low_normals, q, low_size) else {
                         continue;
-                    }
-                    let quv = uv_of(qx as u32, qy as u32, f.compute);
-                    let qd = low_depth.sample(quv).x;
-                    if f.is_background(qd) {
-                        continue;
-                    }
-                    let qn = decode_normal(low_normals.sample(quv).truncate());
-                    let offset = Vec2::new(qx as f32, qy as f32) - low;
+                    };
+                    let offset = Vec2::new(q.0 as f32, q.1 as f32) - low;
                     let spatial = (-offset.dot(offset) * inv_two_sigma2).exp();
-                    let wgt = spatial * f.geometry_weight(d0, n0, f.view_distance(qd), qn);
+                    let wgt = spatial * f.geometry_weight(d0, n0, qd, qn);
                     for (sum, s) in sums.iter_mut().zip(signals) {
                         *sum += wgt * s.sample(quv);
                     }

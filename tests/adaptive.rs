@@ -7,7 +7,7 @@ mod common;
 
 use common::synthetic::{self, SyntheticGBuffer};
 use ssgi::reference::{self, Image};
-use ssgi::{Adaptive, AdaptiveBuffer, Config, Gpu, Method, Pipeline, SampleSet, Samples, Target};
+use ssgi::{Adaptive, AdaptiveBuffer, Config, Gpu, Method, SampleSet, Samples, Target};
 use ssgi_tools::frame::SceneFrame;
 use ssgi_tools::scenes::Scene;
 use ssgi_tools::DEFAULT_VARIANTS;
@@ -192,10 +192,9 @@ fn quarter_resolution_is_classified() {
 
 #[test]
 fn only_the_configured_counts_are_compiled() {
-    let gpu = common::gpu();
     let config = Config { samples: adaptive(&[20, 50], 30.0), ..Config::default() };
-    let p = Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 64, 48).unwrap_or_else(|e| panic!("{e}"));
-    let keys: Vec<_> = p.variants().iter().map(|v| v.name).filter(|k| k.starts_with("ssdo_s")).collect();
+    let plan = common::plan(&DEFAULT_VARIANTS, &config);
+    let keys: Vec<_> = plan.passes().iter().map(|p| p.variant.name).filter(|k| k.starts_with("ssdo_s")).collect();
     assert_eq!(keys, ["ssdo_s20", "ssdo_s50"]);
 }
 

@@ -41,22 +41,20 @@ fn a_value_the_registry_did_not_generate_lists_what_it_has() {
 #[test]
 fn size_zero_is_a_frame_size_error() {
     let gpu = common::gpu();
+    let mut p = pipeline(&gpu, Config::default(), (8, 8)).unwrap_or_else(|e| panic!("{e}"));
     for (w, h) in [(0, 10), (10, 0)] {
-        let r = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, Config::default(), w, h);
-        match r {
+        match p.resize(w, h) {
             Err(Error::FrameSize { .. }) => {}
             Err(e) => panic!("{w}x{h}: {e}"),
-            Ok(_) => panic!("{w}x{h} was accepted"),
+            Ok(()) => panic!("{w}x{h} was accepted"),
         }
     }
 }
 
 #[test]
-fn ssdo_without_direct_light_is_a_missing_input_error() {
+fn ssdo_without_direct_light_is_a_missing_input_error_at_new() {
     let gpu = common::gpu();
     let config = Config { outputs: ssgi::Outputs { lighting: false, ..ssgi::Outputs::ALL }, ..Config::default() };
-    let pipeline =
-        ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 8, 8).unwrap_or_else(|e| panic!("{e}"));
     let tex = |format| {
         ssgi::gpu::texture_2d(&gpu.device, "input", (8, 8), format, wgpu::TextureUsages::TEXTURE_BINDING)
             .create_view(&Default::default())
@@ -64,9 +62,11 @@ fn ssdo_without_direct_light_is_a_missing_input_error() {
     let (depth, normals) = (tex(wgpu::TextureFormat::R32Float), tex(wgpu::TextureFormat::Rgba16Float));
     let camera = common::synthetic::standard_camera(8, 8);
     let inputs = ssgi::Inputs { depth: &depth, normals: &normals, albedo: None, direct_light: None, camera };
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    let err = pipeline.encode(&mut encoder, &inputs).map_err(|e| e.to_string());
-    assert_eq!(err, Err("input `direct_light` is required by SSDO's bounce".into()));
+    let err = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, &inputs).map(|_| ());
+    assert_eq!(err.map_err(|e| e.to_string()), Err("input `direct_light` is required by SSDO's bounce".into()));
+    // SSAO's occlusion alone reads neither.
+    let ssao = Config { method: Method::Ssao, ..config };
+    assert!(ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, ssao, &inputs).is_ok());
 }
 
 #[test]
@@ -82,8 +82,8 @@ fn a_lost_device_is_a_typed_error_not_a_panic() {
     }
 }
 
-fn pipeline(gpu: &ssgi::Gpu, config: Config, (w, h): (u32, u32)) -> Result<ssgi::Pipeline, Error> {
-    ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, w, h)
+fn pipeline(gpu: &ssgi::Gpu, config: Config, size: (u32, u32)) -> Result<ssgi::Pipeline, Error> {
+    common::pipeline(gpu, &DEFAULT_VARIANTS, config, size)
 }
 
 #[test]
@@ -98,12 +98,16 @@ fn a_frame_over_the_memory_budget_is_out_of_memory_before_allocating() {
             other => panic!("expected OutOfMemory, got {:?}", other.map(|p| p.allocated_bytes())),
         }
     }
-    // The largest frame the adapter allows, against a 1 GiB budget.
+    // The largest frame the adapter allows, against a 1 GiB budget: the
+    // check Pipeline::new runs on its plan before allocating (an app cannot
+    // even make a G-buffer that size here, so the plan is checked directly).
     let max = gpu.device.limits().max_texture_dimension_2d;
     let config = Config { scale: 1, memory_budget: Some(1 << 30), ..Config::default() };
-    let message = match pipeline(&gpu, config, (max, max)) {
+    let needed = common::plan(&DEFAULT_VARIANTS, &config).bytes(max, max, &gpu.device.limits());
+    let message = match ssgi::memory::check(&gpu.device, "the GI pipeline", (max, max), needed, config.memory_budget, 0)
+    {
         Err(e @ Error::OutOfMemory { .. }) => e.to_string(),
-        other => panic!("expected OutOfMemory, got {:?}", other.map(|p| p.allocated_bytes())),
+        other => panic!("expected OutOfMemory, got {other:?}"),
     };
     let size = format!("{max}x{max}");
     for needle in [size.as_str(), "MiB", "Config::memory_budget", "smaller frame"] {
@@ -157,10 +161,14 @@ fn the_lighting_alone_still_needs_albedo_and_direct_light() {
     let g = common::synthetic::SyntheticGBuffer::new(16, 16, common::synthetic::standard_camera(16, 16));
     let textures = g.upload(&gpu);
     let config = Config { outputs: ssgi::Outputs::LIGHTING, ..Config::default() };
-    let pipeline = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &ssgi_tools::DEFAULT_VARIANTS, config, 16, 16)
-        .unwrap_or_else(|e| panic!("{e}"));
     let mut inputs = textures.inputs(g.camera);
     inputs.albedo = None;
+    // At Pipeline::new, and again at encode for a frame's inputs.
+    let new = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, &inputs);
+    let err = new.err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(err.contains("albedo") && err.contains("Config::outputs.lighting"), "{err}");
+    let pipeline = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, &textures.inputs(g.camera))
+        .unwrap_or_else(|e| panic!("{e}"));
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     let err = pipeline.encode(&mut encoder, &inputs).err().map(|e| e.to_string()).unwrap_or_default();
     assert!(err.contains("albedo") && err.contains("Config::outputs.lighting"), "{err}");

@@ -84,11 +84,9 @@ fn generic_with_the_2d_filter_matches() {
 
 #[test]
 fn generic_runs_the_generic_variants_and_only_uniform_sampling() {
-    let gpu = common::gpu();
     let config = Config { shader: Shader::Generic, ..Config::default() };
-    let p = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 64, 48)
-        .unwrap_or_else(|e| panic!("{e}"));
-    let keys: Vec<_> = p.variants().iter().map(|v| v.name).collect();
+    let plan = common::plan(&DEFAULT_VARIANTS, &config);
+    let keys: Vec<_> = plan.passes().iter().map(|p| p.variant.name).collect();
     assert_eq!(
         keys,
         [

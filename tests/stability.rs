@@ -110,7 +110,8 @@ fn frame_of_the_largest_side_the_adapter_allows() {
         assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{max}x8 {outputs:?}"));
     }
     let config = Config { scale: 2, ..base(Method::Ssdo) };
-    let too_big = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, max + 1, 8);
+    let mut p = common::pipeline(&gpu, &DEFAULT_VARIANTS, config, (8, 8)).unwrap_or_else(|e| panic!("{e}"));
+    let too_big = p.resize(max + 1, 8);
     assert!(matches!(too_big, Err(ssgi::Error::FrameSize { .. })), "a side above the limit is a FrameSize error");
 }
 
@@ -377,7 +378,7 @@ fn only_the_requested_outputs_are_built() {
     let gpu = common::gpu();
     let build = |method, scale, outputs| {
         let config = Config { method, scale, outputs, ..base(method) };
-        ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, W, H).unwrap_or_else(|e| panic!("{e}"))
+        common::pipeline(&gpu, &DEFAULT_VARIANTS, config, (W, H)).unwrap_or_else(|e| panic!("{e}"))
     };
     let tail =
         |p: &ssgi::Pipeline| p.pass_names().into_iter().skip_while(|n| *n != "filter_y").skip(1).collect::<Vec<_>>();

@@ -15,17 +15,26 @@
 //! the importance map and classification with uniform sampling) are neither
 //! compiled nor dispatched.
 
+mod adaptive;
 mod bind;
+mod composite;
+mod downsample;
+mod filter;
+mod occlusion;
+mod plan;
 mod uniforms;
+mod upsample;
 
 pub use bind::{bind_group, compute_pipeline, group_layout, shader_module, Resource};
 pub use uniforms::{
     adaptive_uniforms, frame_uniforms, generic_uniforms, AdaptiveUniforms, Camera, FrameUniforms, GenericUniforms,
 };
 
+pub use plan::{InputNeeds, Plan, PlannedPass};
+
 use crate::registry::{Registry, Variant};
-use crate::variant_key::{Axis, Key, Signal, Upsampling};
-use crate::{Config, Error, Method, Samples, Shader};
+use crate::{Config, Error, Samples};
+use plan::TargetSpec;
 
 /// The app's G-buffer, at the pipeline's full resolution.
 pub struct Inputs<'a> {
@@ -107,11 +116,11 @@ pub enum AdaptiveBuffer {
     DispatchArgs,
 }
 
-const HISTOGRAM_BINS: u64 = 64;
+const HISTOGRAM_BINS: u64 = crate::constants::HISTOGRAM_BINS as u64;
 
 /// What a WGSL binding of a pass is wired to.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Slot {
+pub(crate) enum Slot {
     Frame,
     /// The generic variants' `GenericUniforms`.
     Generic,
@@ -128,16 +137,18 @@ enum Slot {
     Buffer(AdaptiveBuffer),
 }
 
+/// The size a texture or a dispatch has.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Extent {
+pub(crate) enum Extent {
     Full,
     Compute,
     /// One texel per tile.
     Tiles,
 }
 
+/// How a pass is dispatched.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Dispatch {
+pub(crate) enum Dispatch {
     /// One invocation per texel of the extent.
     Texels(Extent),
     /// One workgroup per entry of the all-tiles list.
@@ -148,16 +159,11 @@ enum Dispatch {
     Once,
 }
 
+/// A planned pass with its compute pipeline.
 struct Pass {
-    name: &'static str,
-    variant: &'static Variant,
+    plan: PlannedPass,
     pipeline: wgpu::ComputePipeline,
-    layout: wgpu::BindGroupLayout,
-    /// WGSL binding name → what it binds.
-    wiring: Vec<(&'static str, Slot)>,
-    dispatch: Dispatch,
-    /// Buffers zeroed before the pass (the histogram and list lengths).
-    clears: Vec<AdaptiveBuffer>,
+    group_layout: wgpu::BindGroupLayout,
 }
 
 struct Texture {
@@ -177,7 +183,7 @@ pub struct Pipeline {
     queue: wgpu::Queue,
     config: Config,
     /// The frame's sizes, as allocated.
-    layout: Layout,
+    sizes: FrameSizes,
     frame: wgpu::Buffer,
     /// `GenericUniforms`, with the generic shader.
     generic: Option<wgpu::Buffer>,
@@ -185,8 +191,10 @@ pub struct Pipeline {
     passes: Vec<Pass>,
     /// The last compute-resolution stage's signal and bounce targets.
     signal: Option<(Target, Target)>,
-    /// (target, format, extent) of each texture, fixed by the configuration.
-    target_specs: Vec<(Target, wgpu::TextureFormat, Extent)>,
+    /// The textures, fixed by the configuration.
+    targets: Vec<TargetSpec>,
+    /// The inputs the passes read.
+    needs: InputNeeds,
     textures: Vec<Texture>,
     buffers: Buffers,
 }
@@ -198,7 +206,7 @@ fn ceil_div(a: u32, b: u32) -> u32 {
 /// The sizes that follow from a configuration and a frame size: what
 /// [`Pipeline::resize`] allocates, known before it allocates anything.
 #[derive(Default)]
-struct Layout {
+struct FrameSizes {
     full: (u32, u32),
     compute: (u32, u32),
     tiles: (u32, u32),
@@ -207,13 +215,13 @@ struct Layout {
     list_stride: u32,
 }
 
-impl Layout {
+impl FrameSizes {
     fn new(config: &Config, width: u32, height: u32, limits: &wgpu::Limits) -> Self {
         let compute = (ceil_div(width, config.scale), ceil_div(height, config.scale));
         let tiles = (ceil_div(compute.0, config.tile_size), ceil_div(compute.1, config.tile_size));
         let align = limits.min_storage_buffer_offset_alignment.max(4) / 4;
         let list_stride = (tiles.0 * tiles.1 + 1).div_ceil(align) * align;
-        Layout { full: (width, height), compute, tiles, list_stride }
+        FrameSizes { full: (width, height), compute, tiles, list_stride }
     }
 
     fn extent(&self, extent: Extent) -> (u32, u32) {
@@ -236,13 +244,14 @@ impl Layout {
         levels * u64::from(self.list_stride) * 4
     }
 
-    /// Bytes of the textures in `specs` and of the buffers (not the frame uniforms).
-    fn bytes(&self, config: &Config, specs: &[(Target, wgpu::TextureFormat, Extent)]) -> u64 {
-        let textures: u64 = specs
+    /// Bytes of the textures `targets`, and of the buffers and uniforms of
+    /// `config`, at these sizes.
+    fn bytes(&self, config: &Config, targets: &[TargetSpec]) -> u64 {
+        let textures: u64 = targets
             .iter()
-            .map(|&(_, format, extent)| {
-                let (w, h) = self.extent(extent);
-                crate::memory::texture_bytes(format, w, h)
+            .map(|t| {
+                let (w, h) = self.extent(t.extent);
+                crate::memory::texture_bytes(t.format, w, h)
             })
             .sum();
         let adaptive = match config.samples {
@@ -255,265 +264,61 @@ impl Layout {
             }
             Samples::Uniform(_) => 0,
         };
-        textures + self.all_tiles_bytes() + adaptive
+        textures + self.all_tiles_bytes() + adaptive + uniform_bytes(config)
     }
 }
 
-/// The variant key of each GI pass: specialised on the configuration's
-/// values, or, with the generic shader, the variant that reads them from a
-/// uniform.
-struct PassKeys<'a> {
-    config: &'a Config,
-}
-
-impl PassKeys<'_> {
-    /// `value` for a specialised variant, `None` for the generic one.
-    fn specialised<T>(&self, value: T) -> Option<T> {
-        (self.config.shader == Shader::Specialised).then_some(value)
-    }
-
-    /// The signal layout (see [`Config::ssdo_summed`]).
-    fn signal(&self) -> Signal {
-        match self.config.method {
-            Method::Ssao => Signal::Ssao,
-            _ if self.config.ssdo_summed() => Signal::SsdoSummed,
-            _ => Signal::Ssdo,
-        }
-    }
-
-    fn downsample(&self) -> Key {
-        Key::Downsample { scale: self.specialised(self.config.scale) }
-    }
-
-    fn occlusion(&self, samples: u32) -> Key {
-        Key::Occlusion { signal: self.signal(), samples: self.specialised(samples), tile: self.config.tile_size }
-    }
-
-    fn filter(&self, axis: Axis) -> Key {
-        Key::Filter { signal: self.signal(), kernel: self.specialised(self.config.filter_kernel), axis }
-    }
-
-    /// The joint bilateral upsampling's specialisation (jbu.wgsl).
-    fn upsampling(&self) -> Option<Upsampling> {
-        self.specialised(Upsampling { kernel: self.config.upsample_kernel, scale: self.config.scale })
-    }
-
-    fn upsample(&self) -> Key {
-        Key::Upsample { signal: self.signal(), upsampling: self.upsampling() }
-    }
-
-    fn resolve(&self) -> Key {
-        Key::Resolve { signal: self.signal(), upsampling: self.upsampling() }
-    }
-
-    fn composite(&self) -> Key {
-        Key::Composite { signal: (self.config.method != Method::None).then(|| self.signal()) }
-    }
+/// Bytes of the frame uniforms, and of the generic variants' uniforms.
+fn uniform_bytes(config: &Config) -> u64 {
+    let generic = match config.samples {
+        Samples::Uniform(_) if config.shader == crate::Shader::Generic => std::mem::size_of::<GenericUniforms>(),
+        _ => 0,
+    };
+    (std::mem::size_of::<FrameUniforms>() + generic) as u64
 }
 
 impl Pipeline {
-    /// Builds the passes `config` needs from `registry`'s variants, for a
-    /// `width` × `height` G-buffer. Fails if the configuration is out of range
-    /// or names a variant the registry did not generate.
+    /// Builds the passes `config` needs from `registry`'s variants for the
+    /// app's G-buffer `inputs`, at their size. Fails, before allocating
+    /// anything, if the configuration is out of range, names a variant the
+    /// registry did not generate, lacks an input it reads, or does not fit
+    /// the memory there is.
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         registry: &Registry,
         config: Config,
-        width: u32,
-        height: u32,
+        inputs: &Inputs,
     ) -> Result<Self, Error> {
-        config.validate(registry)?;
+        let plan = Plan::new(registry, &config)?;
+        let (width, height) = (inputs.depth.texture().width(), inputs.depth.texture().height());
         check_size(device, width, height)?;
-        // SSDO's environment and bounce: two signals, or one summed (`Config::ssdo_summed`).
-        let ssdo = config.method == Method::Ssdo;
-        let bounce = ssdo && !config.ssdo_summed();
-        let signal = if ssdo { wgpu::TextureFormat::Rgba16Float } else { wgpu::TextureFormat::R32Float };
-        let scale = config.scale;
-        let generic = config.shader == Shader::Generic;
-        let keys = PassKeys { config: &config };
+        check_inputs(inputs, plan.inputs(), (width, height))?;
+        Self::build(device, queue, plan, (width, height))
+    }
 
-        let mut passes = Vec::new();
-        let mut specs: Vec<(Target, wgpu::TextureFormat, Extent)> = Vec::new();
-        let make = |name: Option<&'static str>, key: Key, wiring: Vec<(&'static str, Slot)>, dispatch| {
-            let variant = registry.get(key)?;
-            let (pipeline, layout) = compute_pipeline(device, variant);
-            let name = name.unwrap_or(variant.name);
-            Ok::<_, Error>(Pass { name, variant, pipeline, layout, wiring, dispatch, clears: Vec::new() })
-        };
-        use AdaptiveBuffer as B;
-        use Slot::{Buffer, Depth, DirectLight, Frame, Normals, Sampler, Target as T};
-        let common = [("frame", Frame), ("point_sampler", Sampler), ("generic", Slot::Generic)];
-
-        if matches!(config.samples, Samples::Adaptive(_)) && config.method != Method::None {
-            specs.push((Target::Importance, wgpu::TextureFormat::R32Float, Extent::Tiles));
-        }
-        // The last compute-resolution stage's (signal, bounce).
-        let mut last_stage = None;
-        if config.method != Method::None {
-            // Compute-resolution geometry: the app's own at scale 1.
-            let (depth, normals) = if scale > 1 {
-                specs.push((Target::LowDepth, wgpu::TextureFormat::R32Float, Extent::Compute));
-                specs.push((Target::LowNormals, wgpu::TextureFormat::Rgba16Float, Extent::Compute));
-                let wiring = vec![
-                    ("frame", Frame),
-                    ("generic", Slot::Generic),
-                    ("full_depth_tex", Depth),
-                    ("full_normal_tex", Normals),
-                    ("depth_out", T(Target::LowDepth)),
-                    ("normal_out", T(Target::LowNormals)),
-                ];
-                passes.push(make(Some("downsample"), keys.downsample(), wiring, Dispatch::Texels(Extent::Compute))?);
-                (T(Target::LowDepth), T(Target::LowNormals))
-            } else {
-                (Depth, Normals)
-            };
-            let geometry = [("depth_tex", depth), ("normal_tex", normals)];
-
-            // Each stage writes a new signal texture. At scale 1 the last
-            // stage writes the full-resolution outputs; at a reduced scale the
-            // upsampling (when the app asks for the full-resolution signals)
-            // or the fused resolve (the lighting alone) reads the last
-            // compute-resolution stage.
-            let filter = config.filter_kernel > 1;
-            let reduced = scale > 1;
-            let upsample = reduced && config.outputs.signals();
-            let output = (Target::Occlusion, Target::Bounce, Extent::Full);
-            let raw = if filter || reduced { (Target::Raw, Target::RawBounce, Extent::Compute) } else { output };
-            let filtered = if reduced { (Target::Filtered, Target::FilteredBounce, Extent::Compute) } else { output };
-            let mut allocate = |(s, b, extent): (Target, Target, Extent)| {
-                specs.push((s, signal, extent));
-                if bounce {
-                    specs.push((b, wgpu::TextureFormat::Rgba16Float, extent));
-                }
-            };
-
-            allocate(raw);
-            let mut occlusion_wiring: Vec<_> = common.iter().chain(&geometry).copied().collect();
-            if ssdo {
-                occlusion_wiring.extend([("visibility_out", T(raw.0)), ("direct_tex", DirectLight)]);
-                if bounce {
-                    occlusion_wiring.push(("bounce_out", T(raw.1)));
-                }
-            } else {
-                occlusion_wiring.push(("occlusion_out", T(raw.0)));
-            }
-            match config.samples {
-                Samples::Uniform(n) => {
-                    let mut wiring = occlusion_wiring;
-                    wiring.push(("tile_list", Slot::AllTiles));
-                    passes.push(make(Some(config.method.name()), keys.occlusion(n), wiring, Dispatch::AllTiles)?);
-                }
-                Samples::Adaptive(adaptive) => {
-                    // The paper's preprocessing at one value per tile, then the
-                    // GPU's classification into one list per count.
-                    let mut wiring: Vec<_> = [("frame", Frame)].iter().chain(&geometry).copied().collect();
-                    wiring.extend([
-                        ("adaptive", Buffer(B::Uniforms)),
-                        ("importance_out", T(Target::Importance)),
-                        ("histogram", Buffer(B::Histogram)),
-                    ]);
-                    let mut importance = make(
-                        Some("importance"),
-                        Key::Importance { tile: config.tile_size },
-                        wiring,
-                        Dispatch::Texels(Extent::Tiles),
-                    )?;
-                    importance.clears = vec![B::Histogram, B::TileLists];
-                    passes.push(importance);
-                    let classify = vec![
-                        ("adaptive", Buffer(B::Uniforms)),
-                        ("importance_tex", T(Target::Importance)),
-                        ("tile_lists", Buffer(B::TileLists)),
-                        ("dispatch_args", Buffer(B::DispatchArgs)),
-                        ("histogram", Buffer(B::Histogram)),
-                        ("level_table", Buffer(B::LevelTable)),
-                    ];
-                    passes.push(make(Some("classify_levels"), Key::ClassifyLevels, classify.clone(), Dispatch::Once)?);
-                    passes.push(make(
-                        Some("classify"),
-                        Key::Classify,
-                        classify.clone(),
-                        Dispatch::Texels(Extent::Tiles),
-                    )?);
-                    passes.push(make(Some("classify_args"), Key::ClassifyArgs, classify, Dispatch::Once)?);
-                    for (level, n) in adaptive.counts.counts().into_iter().enumerate() {
-                        let mut wiring = occlusion_wiring.clone();
-                        wiring.push(("tile_list", Slot::LevelTiles(level as u32)));
-                        passes.push(make(None, keys.occlusion(n), wiring, Dispatch::Indirect(level as u32))?);
-                    }
-                }
-            }
-
-            // Filter and upsampling read the previous stage and write the next.
-            let stage_wiring =
-                |from: (Target, Target, Extent), to: (Target, Target, Extent), extra: &[(&'static str, Slot)]| {
-                    let mut wiring: Vec<_> = common.iter().chain(&geometry).chain(extra).copied().collect();
-                    wiring.extend([("signal_in", T(from.0)), ("signal_out", T(to.0))]);
-                    if bounce {
-                        wiring.extend([("bounce_in", T(from.1)), ("bounce_out", T(to.1))]);
-                    }
-                    wiring
-                };
-            let mut previous = raw;
-            if filter && !config.filter_2d {
-                let between = (Target::FilteredX, Target::FilteredXBounce, Extent::Compute);
-                allocate(between);
-                allocate(filtered);
-                let wiring = stage_wiring(previous, between, &[]);
-                passes.push(make(Some("filter_x"), keys.filter(Axis::X), wiring, Dispatch::Texels(between.2))?);
-                let wiring = stage_wiring(between, filtered, &[]);
-                passes.push(make(Some("filter_y"), keys.filter(Axis::Y), wiring, Dispatch::Texels(filtered.2))?);
-                previous = filtered;
-            } else if filter {
-                allocate(filtered);
-                let wiring = stage_wiring(previous, filtered, &[]);
-                passes.push(make(Some("filter"), keys.filter(Axis::Both), wiring, Dispatch::Texels(filtered.2))?);
-                previous = filtered;
-            }
-            let full_geometry = [("full_depth_tex", Depth), ("full_normal_tex", Normals)];
-            if upsample {
-                allocate(output);
-                let wiring = stage_wiring(previous, output, &full_geometry);
-                passes.push(make(Some("upsample"), keys.upsample(), wiring, Dispatch::Texels(Extent::Full))?);
-            } else if reduced && config.outputs.lighting {
-                specs.push((Target::Lighting, wgpu::TextureFormat::Rgba16Float, Extent::Full));
-                let mut wiring: Vec<_> = common.iter().chain(&geometry).chain(&full_geometry).copied().collect();
-                wiring.extend([
-                    ("albedo_tex", Slot::Albedo),
-                    ("direct_tex", DirectLight),
-                    ("signal_in", T(previous.0)),
-                    ("lighting_out", T(Target::Lighting)),
-                ]);
-                if bounce {
-                    wiring.push(("bounce_in", T(previous.1)));
-                }
-                passes.push(make(Some("resolve"), keys.resolve(), wiring, Dispatch::Texels(Extent::Full))?);
-            }
-            last_stage = Some((previous.0, previous.1));
-        }
-
-        // The paper's separate composite, from the full-resolution outputs
-        // (or, without GI, from the environment alone).
-        let composite = config.outputs.lighting && !specs.iter().any(|s| s.0 == Target::Lighting);
-        if composite {
-            specs.push((Target::Lighting, wgpu::TextureFormat::Rgba16Float, Extent::Full));
-            let mut wiring = vec![
-                ("frame", Frame),
-                ("point_sampler", Sampler),
-                ("full_depth_tex", Depth),
-                ("full_normal_tex", Normals),
-                ("albedo_tex", Slot::Albedo),
-                ("direct_tex", DirectLight),
-                ("occlusion_tex", T(Target::Occlusion)),
-                ("lighting_out", T(Target::Lighting)),
-            ];
-            if bounce {
-                wiring.push(("bounce_tex", T(Target::Bounce)));
-            }
-            passes.push(make(Some("composite"), keys.composite(), wiring, Dispatch::Texels(Extent::Full))?);
-        }
-
+    /// The GPU side of `plan`: its compute pipelines, uniforms and (through
+    /// [`resize`](Self::resize)) its textures and buffers.
+    fn build(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        plan: Plan,
+        (width, height): (u32, u32),
+    ) -> Result<Self, Error> {
+        // The memory check before the first pipeline is compiled.
+        let sizes = FrameSizes::new(&plan.config, width, height, &device.limits());
+        let needed = sizes.bytes(&plan.config, &plan.targets);
+        crate::memory::check(device, "the GI pipeline", sizes.full, needed, plan.config.memory_budget, 0)?;
+        let config = plan.config;
+        let needs = plan.inputs();
+        let passes = plan
+            .passes
+            .into_iter()
+            .map(|planned| {
+                let (pipeline, group_layout) = compute_pipeline(device, planned.variant);
+                Pass { plan: planned, pipeline, group_layout }
+            })
+            .collect();
         let frame = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("ssgi frame uniforms"),
             size: std::mem::size_of::<FrameUniforms>() as u64,
@@ -521,7 +326,7 @@ impl Pipeline {
             mapped_at_creation: false,
         });
         let generic = match config.samples {
-            Samples::Uniform(n) if generic => {
+            Samples::Uniform(n) if config.shader == crate::Shader::Generic => {
                 let values = generic_uniforms(&config, n);
                 let buffer = device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("ssgi generic uniforms"),
@@ -554,13 +359,14 @@ impl Pipeline {
             device: device.clone(),
             queue: queue.clone(),
             config,
-            layout: Layout::default(),
+            sizes: FrameSizes::default(),
             frame,
             generic,
             sampler,
             passes,
-            signal: last_stage,
-            target_specs: specs,
+            signal: plan.signal,
+            targets: plan.targets,
+            needs,
             textures: Vec::new(),
             buffers: Buffers { all_tiles: placeholder("ssgi tile list"), adaptive: Vec::new() },
         };
@@ -572,23 +378,23 @@ impl Pipeline {
     /// On an error the pipeline keeps its previous size and resources.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), Error> {
         check_size(&self.device, width, height)?;
-        let layout = Layout::new(&self.config, width, height, &self.device.limits());
-        let needed = layout.bytes(&self.config, &self.target_specs) + self.uniform_bytes();
-        crate::memory::check(&self.device, "the GI pipeline", layout.full, needed, self.config.memory_budget, 0)?;
+        let sizes = FrameSizes::new(&self.config, width, height, &self.device.limits());
+        let needed = sizes.bytes(&self.config, &self.targets);
+        crate::memory::check(&self.device, "the GI pipeline", sizes.full, needed, self.config.memory_budget, 0)?;
         let (textures, buffers) =
-            crate::memory::allocate(&self.device, "the GI pipeline", layout.full, needed, || self.allocate(&layout))?;
-        self.layout = layout;
+            crate::memory::allocate(&self.device, "the GI pipeline", sizes.full, needed, || self.allocate(&sizes))?;
+        self.sizes = sizes;
         self.textures = textures;
         self.buffers = buffers;
         Ok(())
     }
 
-    fn allocate(&self, layout: &Layout) -> (Vec<Texture>, Buffers) {
+    fn allocate(&self, sizes: &FrameSizes) -> (Vec<Texture>, Buffers) {
         let textures = self
-            .target_specs
+            .targets
             .iter()
-            .map(|&(target, format, extent)| {
-                let (w, h) = layout.extent(extent);
+            .map(|&TargetSpec { target, format, extent }| {
+                let (w, h) = sizes.extent(extent);
                 let usage = wgpu::TextureUsages::STORAGE_BINDING
                     | wgpu::TextureUsages::TEXTURE_BINDING
                     | wgpu::TextureUsages::COPY_SRC;
@@ -599,9 +405,9 @@ impl Pipeline {
             .collect();
 
         // The list of every tile (uniform sampling, and the warm-up).
-        let (tiles_x, tiles_y) = layout.tiles;
-        let mut words = Vec::with_capacity(layout.tile_count() as usize + 1);
-        words.push(layout.tile_count());
+        let (tiles_x, tiles_y) = sizes.tiles;
+        let mut words = Vec::with_capacity(sizes.tile_count() as usize + 1);
+        words.push(sizes.tile_count());
         for y in 0..tiles_y {
             words.extend((0..tiles_x).map(|x| x | (y << 16)));
         }
@@ -614,7 +420,7 @@ impl Pipeline {
             })
         };
         let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
-        let all_tiles = buffer("ssgi tile list (all tiles)", layout.all_tiles_bytes(), storage);
+        let all_tiles = buffer("ssgi tile list (all tiles)", sizes.all_tiles_bytes(), storage);
         self.queue.write_buffer(&all_tiles, 0, bytemuck::cast_slice(&words));
 
         let mut adaptive = Vec::new();
@@ -624,14 +430,14 @@ impl Pipeline {
                 std::mem::size_of::<AdaptiveUniforms>() as u64,
                 wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             );
-            let values = adaptive_uniforms(&a, layout.tiles, layout.list_stride);
+            let values = adaptive_uniforms(&a, sizes.tiles, sizes.list_stride);
             self.queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&values));
             let levels = a.counts.counts().len() as u64;
             adaptive = vec![
                 (AdaptiveBuffer::Uniforms, uniforms),
                 (AdaptiveBuffer::Histogram, buffer("ssgi importance histogram", HISTOGRAM_BINS * 4, storage)),
                 (AdaptiveBuffer::LevelTable, buffer("ssgi level table", HISTOGRAM_BINS * 4, storage)),
-                (AdaptiveBuffer::TileLists, buffer("ssgi tile lists", layout.tile_lists_bytes(levels), storage)),
+                (AdaptiveBuffer::TileLists, buffer("ssgi tile lists", sizes.tile_lists_bytes(levels), storage)),
                 (
                     AdaptiveBuffer::DispatchArgs,
                     buffer("ssgi dispatch args", levels * 12, storage | wgpu::BufferUsages::INDIRECT),
@@ -648,12 +454,12 @@ impl Pipeline {
 
     /// Full resolution (width, height).
     pub fn size(&self) -> (u32, u32) {
-        self.layout.full
+        self.sizes.full
     }
 
     /// Compute resolution: the full resolution divided by the scale, rounded up.
     pub fn compute_size(&self) -> (u32, u32) {
-        self.layout.compute
+        self.sizes.compute
     }
 
     /// Tile edge in pixels at the compute resolution.
@@ -663,18 +469,18 @@ impl Pipeline {
 
     /// Tiles across and down at the compute resolution.
     pub fn tiles(&self) -> (u32, u32) {
-        self.layout.tiles
+        self.sizes.tiles
     }
 
     /// Names of the passes this configuration runs, in order (an adaptive
     /// frame has one occlusion pass per sample count, named by its variant).
     pub fn pass_names(&self) -> Vec<&'static str> {
-        self.passes.iter().map(|p| p.name).collect()
+        self.passes.iter().map(|p| p.plan.name).collect()
     }
 
     /// The variants this configuration can run, in pass order.
     pub fn variants(&self) -> Vec<&'static Variant> {
-        self.passes.iter().map(|p| p.variant).collect()
+        self.passes.iter().map(|p| p.plan.variant).collect()
     }
 
     /// A texture the pipeline allocated, if this configuration has it.
@@ -691,7 +497,7 @@ impl Pipeline {
     /// tile entries (x | y << 16) per level.
     pub fn decode_tile_lists(&self, words: &[u32]) -> Vec<Vec<u32>> {
         let levels = self.config.samples.counts().len();
-        let stride = self.layout.list_stride as usize;
+        let stride = self.sizes.list_stride as usize;
         (0..levels)
             .map(|l| {
                 let list = &words[l * stride..(l + 1) * stride];
@@ -745,16 +551,16 @@ impl Pipeline {
             .map(|t| crate::memory::texture_bytes(t.texture.format(), t.texture.width(), t.texture.height()))
             .sum();
         let buffers: u64 = self.buffers.adaptive.iter().map(|(_, b)| b.size()).sum();
-        textures + buffers + self.buffers.all_tiles.size() + self.uniform_bytes()
-    }
-
-    fn uniform_bytes(&self) -> u64 {
-        self.frame.size() + self.generic.as_ref().map_or(0, |b| b.size())
+        textures
+            + buffers
+            + self.buffers.all_tiles.size()
+            + self.frame.size()
+            + self.generic.as_ref().map_or(0, |b| b.size())
     }
 
     /// The uniforms every pass reads for a frame seen by `camera`.
     pub fn frame_uniforms(&self, camera: &Camera) -> FrameUniforms {
-        frame_uniforms(&self.config, camera, self.layout.full, self.layout.compute)
+        frame_uniforms(&self.config, camera, self.sizes.full, self.sizes.compute)
     }
 
     /// Writes the frame's uniforms and encodes every pass.
@@ -782,39 +588,7 @@ impl Pipeline {
     /// Checks the inputs and writes the frame's uniforms (done by
     /// [`encode`](Self::encode); call it once before [`encode_pass`](Self::encode_pass)).
     pub fn prepare(&self, inputs: &Inputs) -> Result<(), Error> {
-        let check = |input: &'static str, view: &wgpu::TextureView| {
-            let t = view.texture();
-            if (t.width(), t.height()) != self.layout.full {
-                return Err(Error::InputMismatch {
-                    input,
-                    got: format!("{}x{}", t.width(), t.height()),
-                    expected: format!(
-                        "{}x{} (the pipeline's size; call resize)",
-                        self.layout.full.0, self.layout.full.1
-                    ),
-                });
-            }
-            Ok(())
-        };
-        check("depth", inputs.depth)?;
-        check("normals", inputs.normals)?;
-        for (name, view, needed) in [
-            ("albedo", inputs.albedo, self.config.outputs.lighting),
-            ("direct_light", inputs.direct_light, self.config.outputs.lighting || self.config.method == Method::Ssdo),
-        ] {
-            match view {
-                Some(v) => check(name, v)?,
-                None if needed => {
-                    let needed_by = if self.config.outputs.lighting {
-                        "the lighting (Config::outputs.lighting)"
-                    } else {
-                        "SSDO's bounce"
-                    };
-                    return Err(Error::MissingInput { input: name, needed_by });
-                }
-                None => {}
-            }
-        }
+        check_inputs(inputs, self.needs, self.sizes.full)?;
         let uniforms = self.frame_uniforms(&inputs.camera);
         self.queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
         Ok(())
@@ -833,7 +607,7 @@ impl Pipeline {
         index: usize,
         warm_up: bool,
     ) -> Result<(), Error> {
-        let Some(pass) = self.passes.get(index) else {
+        let Some(Pass { plan: pass, pipeline, group_layout }) = self.passes.get(index) else {
             return Err(Error::Gpu(format!("pass index {index} out of range ({} passes)", self.passes.len())));
         };
         // The warm-up runs each level's variant directly on the first tile.
@@ -848,7 +622,7 @@ impl Pipeline {
                 Slot::AllTiles => Resource::Buffer(&self.buffers.all_tiles),
                 Slot::LevelTiles(_) if warm_level => Resource::Buffer(&self.buffers.all_tiles),
                 Slot::LevelTiles(level) => {
-                    let bytes = u64::from(self.layout.list_stride) * 4;
+                    let bytes = u64::from(self.sizes.list_stride) * 4;
                     Resource::BufferRange(adaptive(AdaptiveBuffer::TileLists)?, u64::from(level) * bytes, bytes)
                 }
                 Slot::Depth => Resource::View(inputs.depth),
@@ -859,7 +633,7 @@ impl Pipeline {
                 Slot::Buffer(b) => Resource::Buffer(adaptive(b)?),
             })
         };
-        let group = bind_group(&self.device, &pass.layout, &[pass.variant], lookup)?;
+        let group = bind_group(&self.device, group_layout, &[pass.variant], lookup)?;
         for &b in &pass.clears {
             if let Some(buffer) = adaptive(b) {
                 encoder.clear_buffer(buffer, 0, None);
@@ -867,17 +641,17 @@ impl Pipeline {
         }
         let mut cpass =
             encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(pass.name), timestamp_writes: None });
-        cpass.set_pipeline(&pass.pipeline);
+        cpass.set_pipeline(pipeline);
         cpass.set_bind_group(0, &group, &[]);
         match pass.dispatch {
             _ if warm_level => cpass.dispatch_workgroups(1, 1, 1),
             Dispatch::Texels(extent) => {
-                let (w, h) = self.layout.extent(extent);
+                let (w, h) = self.sizes.extent(extent);
                 let [gx, gy, _] = pass.variant.workgroup_size;
                 cpass.dispatch_workgroups(ceil_div(w, gx), ceil_div(h, gy), 1);
             }
             Dispatch::AllTiles => {
-                let (x, y) = tile_dispatch(self.layout.tile_count());
+                let (x, y) = tile_dispatch(self.sizes.tile_count());
                 cpass.dispatch_workgroups(x, y, 1);
             }
             Dispatch::Indirect(level) => {
@@ -899,6 +673,33 @@ pub fn tile_dispatch(count: u32) -> (u32, u32) {
     } else {
         (65535, count.div_ceil(65535))
     }
+}
+
+/// Checks that `inputs` has what `needs` asks for, each input `size`.
+fn check_inputs(inputs: &Inputs, needs: InputNeeds, size: (u32, u32)) -> Result<(), Error> {
+    let check = |input: &'static str, view: &wgpu::TextureView| {
+        let t = view.texture();
+        if (t.width(), t.height()) != size {
+            return Err(Error::InputMismatch {
+                input,
+                got: format!("{}x{}", t.width(), t.height()),
+                expected: format!("{}x{} (the depth's size, the pipeline's; call resize)", size.0, size.1),
+            });
+        }
+        Ok(())
+    };
+    check("depth", inputs.depth)?;
+    check("normals", inputs.normals)?;
+    for (input, view, needed_by) in
+        [("albedo", inputs.albedo, needs.albedo), ("direct_light", inputs.direct_light, needs.direct_light)]
+    {
+        match (view, needed_by) {
+            (Some(v), _) => check(input, v)?,
+            (None, Some(needed_by)) => return Err(Error::MissingInput { input, needed_by }),
+            (None, None) => {}
+        }
+    }
+    Ok(())
 }
 
 fn check_size(device: &wgpu::Device, width: u32, height: u32) -> Result<(), Error> {

@@ -8,6 +8,36 @@ pub mod synthetic;
 use ssgi::reference::Image;
 use ssgi::Gpu;
 
+/// A pipeline for `config` at `size`, built against blank inputs of that
+/// size with every input given (as an app with a whole G-buffer would); the
+/// inputs are the app's and are dropped here, the pipeline keeps none.
+pub fn pipeline(
+    gpu: &Gpu,
+    registry: &ssgi::Registry,
+    config: ssgi::Config,
+    (w, h): (u32, u32),
+) -> Result<ssgi::Pipeline, ssgi::Error> {
+    let tex = |format| {
+        ssgi::gpu::texture_2d(&gpu.device, "input", (w, h), format, wgpu::TextureUsages::TEXTURE_BINDING)
+            .create_view(&Default::default())
+    };
+    let rgba = wgpu::TextureFormat::Rgba16Float;
+    let (depth, normals, albedo, direct) = (tex(wgpu::TextureFormat::R32Float), tex(rgba), tex(rgba), tex(rgba));
+    let inputs = ssgi::Inputs {
+        depth: &depth,
+        normals: &normals,
+        albedo: Some(&albedo),
+        direct_light: Some(&direct),
+        camera: synthetic::standard_camera(w, h),
+    };
+    ssgi::Pipeline::new(&gpu.device, &gpu.queue, registry, config, &inputs)
+}
+
+/// The plan of `config`: its pass and variant names, no device needed.
+pub fn plan(registry: &ssgi::Registry, config: &ssgi::Config) -> ssgi::passes::Plan {
+    ssgi::passes::Plan::new(registry, config).unwrap_or_else(|e| panic!("{e}"))
+}
+
 pub fn gpu() -> Gpu {
     match Gpu::new() {
         Ok(g) => g,

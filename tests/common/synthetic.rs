@@ -177,7 +177,7 @@ pub fn run(gpu: &Gpu, registry: &Registry, config: Config, g: &SyntheticGBuffer)
     let (w, h) = (g.width, g.height);
     let textures = g.upload(gpu);
     let inputs = textures.inputs(g.camera);
-    let pipeline = Pipeline::new(&gpu.device, &gpu.queue, registry, config, w, h).unwrap_or_else(|e| panic!("{e}"));
+    let pipeline = Pipeline::new(&gpu.device, &gpu.queue, registry, config, &inputs).unwrap_or_else(|e| panic!("{e}"));
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     pipeline.encode(&mut encoder, &inputs).unwrap_or_else(|e| panic!("{e}"));
     gpu.queue.submit([encoder.finish()]);

@@ -4,6 +4,7 @@
 
 use crate::scenes::{Renderer, Scene};
 use crate::Error;
+use ssgi::passes::Plan;
 use ssgi::variant_key::Key;
 use ssgi::{AdaptiveBuffer, Camera, Config, Gpu, Inputs, Pipeline, Registry, Target};
 
@@ -33,31 +34,23 @@ impl SceneFrame {
             config.radius = scene.radius;
         }
         config.environment = scene.environment;
-        let pipeline = Pipeline::new(&gpu.device, &gpu.queue, registry, config, width, height)?;
-        // On a CPU adapter the pipeline's memory is not touched yet, so count it here.
+        // Both memory checks before anything is allocated: the pipeline's
+        // (as its plan counts it), then the G-buffer's beside it.
+        let plan = Plan::new(registry, &config)?;
+        let pipeline_bytes = plan.bytes(width, height, &gpu.device.limits());
+        let size = (width, height);
+        ssgi::memory::check(&gpu.device, "the GI pipeline", size, pipeline_bytes, config.memory_budget, 0)?;
         let gbuffer = crate::scenes::GBuffer::bytes(width, height);
-        ssgi::memory::check(
-            &gpu.device,
-            "the scene's G-buffer",
-            (width, height),
-            gbuffer,
-            None,
-            pipeline.allocated_bytes(),
-        )?;
+        ssgi::memory::check(&gpu.device, "the scene's G-buffer", size, gbuffer, None, pipeline_bytes)?;
         let renderer = Renderer::new(&gpu.device, &gpu.queue, registry, &scene, width, height)?;
         let camera = scene.camera(width, height);
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let g = &renderer.gbuffer;
-        Ok(SceneFrame {
-            depth: view(&g.depth),
-            normals: view(&g.normals),
-            albedo: view(&g.albedo),
-            direct: view(&g.direct),
-            scene,
-            camera,
-            renderer,
-            pipeline,
-        })
+        let (depth, normals, albedo, direct) = (view(&g.depth), view(&g.normals), view(&g.albedo), view(&g.direct));
+        let inputs =
+            Inputs { depth: &depth, normals: &normals, albedo: Some(&albedo), direct_light: Some(&direct), camera };
+        let pipeline = Pipeline::new(&gpu.device, &gpu.queue, registry, config, &inputs)?;
+        Ok(SceneFrame { depth, normals, albedo, direct, scene, camera, renderer, pipeline })
     }
 
     pub fn inputs(&self) -> Inputs<'_> {

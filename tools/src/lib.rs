@@ -3,7 +3,7 @@
 //! ([`scenes`]), the G-buffer renderer and frame driver ([`frame`]), GPU
 //! timing ([`timing`]), PNG/EXR output ([`output`]), the ray-traced ground
 //! truth ([`ground_truth`]), error metrics ([`metrics`]), the bench
-//! ([`bench`]) and shader emission with naga's back ends ([`emit`]).
+//! ([`bench`](mod@bench)) and shader emission with naga's back ends ([`emit`]).
 
 pub mod bench;
 pub mod emit;

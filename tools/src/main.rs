@@ -84,7 +84,7 @@ struct TuneArgs {
 enum VariantsCommand {
     /// Print key, pass and WGSL size of every variant.
     List,
-    /// Write every variant through naga's back ends as <key>.<ext>.
+    /// Write every variant through naga's back ends as NAME.EXT files.
     Emit {
         #[arg(long)]
         out: PathBuf,
@@ -311,9 +311,9 @@ fn run_tune(args: &TuneArgs) -> Result<(), Error> {
     println!("{}", ssgi_tools::bench::grid_for(best));
     if let Some(dir) = &args.emit {
         let config = ssgi_tools::bench::config_for(best)?;
-        let gpu = Gpu::new()?;
-        let pipeline = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, 64, 48)?;
-        let variants = pipeline.variants();
+        // The plan names the variants; no device needed.
+        let plan = ssgi::passes::Plan::new(&DEFAULT_VARIANTS, &config)?;
+        let variants: Vec<_> = plan.passes().iter().map(|p| p.variant).collect();
         let n = emit(variants.iter().copied(), dir, &Format::ALL)?;
         println!("wrote {n} files ({} variants x 5 formats) to {}", variants.len(), dir.display());
     }

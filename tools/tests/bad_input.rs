@@ -168,14 +168,15 @@ fn render_over_the_memory_budget_fails_cleanly() {
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
-/// A real refusal by the driver: under a 2 GB address-space limit lavapipe's
-/// allocation fails, and the error scope around it turns that into the same
+/// A real refusal by the driver: under a 3.5 GB address-space limit the
+/// G-buffer (1.5 GiB, allocated first) fits and lavapipe's allocation of the
+/// pipeline (3.5 GiB) fails, and the error scope around it turns that into the same
 /// typed error (the host-memory check passes, since /proc/meminfo does not
 /// see the limit).
 #[test]
 fn a_driver_that_refuses_the_allocation_is_out_of_memory() {
     let args = ["--scene", "boxes", "--size", "8192x8192", "--scale", "1"];
-    let stderr = failed_render("oom-driver", &args, Some(2_000_000));
+    let stderr = failed_render("oom-driver", &args, Some(3_500_000));
     assert!(
         stderr.contains("out of memory: the GI pipeline at 8192x8192") && stderr.contains("driver refused"),
         "{stderr}"

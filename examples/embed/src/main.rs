@@ -59,16 +59,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let direct = texture("direct", rgba, bytemuck::cast_slice(&gbuffer.direct), 16);
 
     // ssgi: the lit composite out, alone (the fused resolve: the fewest passes and bytes).
-    let config = ssgi::Config {
-        method: ssgi::Method::Ssdo,
-        radius: 0.6,
-        filter_kernel: 5,
-        outputs: ssgi::Outputs::LIGHTING,
-        ..Default::default()
-    };
-    let pipeline = ssgi::Pipeline::new(&device, &queue, &VARIANTS, config, W, H)?;
+    // The grid's one configuration (SSDO, 10 samples, 5x5, 3x3 from 1/2).
+    let config = ssgi::Config { radius: 0.6, outputs: ssgi::Outputs::LIGHTING, ..VARIANTS.config() };
     let inputs =
         ssgi::Inputs { depth: &depth, normals: &normals, albedo: Some(&albedo), direct_light: Some(&direct), camera };
+    let pipeline = ssgi::Pipeline::new(&device, &queue, &VARIANTS, config, &inputs)?;
     let mut encoder = device.create_command_encoder(&Default::default());
     pipeline.encode(&mut encoder, &inputs)?;
     queue.submit([encoder.finish()]);

@@ -530,7 +530,8 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             // The same configuration with its full-resolution signals, for the
             // error: a second pipeline on the G-buffer the timing left.
             let judged_config = Config { outputs: JUDGED, ..*p.config() };
-            let judge = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, judged_config, w, h)?;
+            let judge =
+                ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, judged_config, &frame.inputs())?;
             let mut encoder = gpu.device.create_command_encoder(&Default::default());
             judge.encode(&mut encoder, &frame.inputs())?;
             gpu.queue.submit([encoder.finish()]);

@@ -1,0 +1,30 @@
+//! The geometry-aware bilateral filter (bilateral.wgsl): two separable
+//! passes, x then y, or the 2D kernel in one (`Config::filter_2d`).
+
+use super::plan::{stage_wiring, Planner, Stage, OUTPUT};
+use super::{Dispatch, Extent, Slot, Target};
+use crate::registry::Key;
+use crate::variant_key::Axis;
+use crate::Error;
+
+/// Plans the filter of stage `from`; returns the stage it writes (the
+/// full-resolution outputs at scale 1).
+pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], from: Stage) -> Result<Stage, Error> {
+    let to = if p.config.scale > 1 { (Target::Filtered, Target::FilteredBounce, Extent::Compute) } else { OUTPUT };
+    let key =
+        |p: &Planner, axis| Key::Filter { signal: p.signal(), kernel: p.specialised(p.config.filter_kernel), axis };
+    if p.config.filter_2d {
+        p.stage(to);
+        let wiring = stage_wiring(p, geometry, from, to, &[]);
+        p.pass(Some("filter"), key(p, Axis::Both), wiring, Dispatch::Texels(to.2))?;
+    } else {
+        let between = (Target::FilteredX, Target::FilteredXBounce, Extent::Compute);
+        p.stage(between);
+        p.stage(to);
+        let wiring = stage_wiring(p, geometry, from, between, &[]);
+        p.pass(Some("filter_x"), key(p, Axis::X), wiring, Dispatch::Texels(between.2))?;
+        let wiring = stage_wiring(p, geometry, between, to, &[]);
+        p.pass(Some("filter_y"), key(p, Axis::Y), wiring, Dispatch::Texels(to.2))?;
+    }
+    Ok(to)
+}

@@ -1,0 +1,33 @@
+//! Joint bilateral upsampling to the full resolution (jbu.wgsl): into the
+//! full-resolution signals (upsample.wgsl) when the app asks for them, or
+//! straight into the lighting (resolve.wgsl, the fused resolve) when it asks
+//! for the lighting alone.
+
+use super::plan::{stage_wiring, Planner, Stage, COMMON, FULL_GEOMETRY, OUTPUT};
+use super::{Dispatch, Extent, Slot, Target};
+use crate::registry::Key;
+use crate::Error;
+
+/// Plans the upsampling of stage `from` (scale > 1).
+pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], from: Stage) -> Result<(), Error> {
+    let (signal, upsampling) = (p.signal(), p.upsampling());
+    if p.config.outputs.signals() {
+        p.stage(OUTPUT);
+        let wiring = stage_wiring(p, geometry, from, OUTPUT, &FULL_GEOMETRY);
+        p.pass(Some("upsample"), Key::Upsample { signal, upsampling }, wiring, Dispatch::Texels(Extent::Full))?;
+    } else if p.config.outputs.lighting {
+        p.texture(Target::Lighting, wgpu::TextureFormat::Rgba16Float, Extent::Full);
+        let mut wiring: Vec<_> = COMMON.iter().chain(geometry).chain(&FULL_GEOMETRY).copied().collect();
+        wiring.extend([
+            ("albedo_tex", Slot::Albedo),
+            ("direct_tex", Slot::DirectLight),
+            ("signal_in", Slot::Target(from.0)),
+            ("lighting_out", Slot::Target(Target::Lighting)),
+        ]);
+        if p.separate_bounce() {
+            wiring.push(("bounce_in", Slot::Target(from.1)));
+        }
+        p.pass(Some("resolve"), Key::Resolve { signal, upsampling }, wiring, Dispatch::Texels(Extent::Full))?;
+    }
+    Ok(())
+}
