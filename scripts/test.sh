@@ -8,7 +8,9 @@ cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace --no-fail-fast
 # Every public item documented, every intra-doc link resolved.
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
-# Each crate packages, and builds from its packaged sources alone.
+# Each crate packages, and builds from its packaged sources alone (a stale
+# package of an earlier run would stand in for a dependency: start afresh).
+rm -rf target/package
 cargo package --workspace --quiet
 # An app outside the workspace with its own grid, depending on ssgi only: it
 # builds and runs on lavapipe.
