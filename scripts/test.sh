@@ -8,9 +8,11 @@ cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace --no-fail-fast
 # Every public item documented, every intra-doc link resolved.
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
-# Each crate packages, and builds from its packaged sources alone (a stale
-# package of an earlier run would stand in for a dependency: start afresh).
-rm -rf target/package
+# Each crate packages, and builds from its packaged sources alone. Cargo
+# verifies each crate against the others' packages through a local registry
+# and keeps their unpacked sources by name and version: a stale unpacking of
+# an earlier run would stand in for today's package, so start afresh.
+rm -rf target/package "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-*0.1.0 "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-0.1.0
 cargo package --workspace --quiet
 # An app outside the workspace with its own grid, depending on ssgi only: it
 # builds and runs on lavapipe.
