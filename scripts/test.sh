@@ -9,11 +9,11 @@ cargo test --workspace --no-fail-fast
 # Every public item documented, every intra-doc link resolved.
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 # Each crate packages, and builds from its packaged sources alone. Cargo
-# verifies each crate against the others' packages through a local registry
-# and keeps their unpacked sources by name and version: a stale unpacking of
-# an earlier run would stand in for today's package, so start afresh.
-rm -rf target/package "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-*0.1.0 "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-0.1.0
-cargo package --workspace --quiet
+# verifies each crate against the others' packages through a local registry,
+# and takes a registry crate of the same name and version to be unchanged
+# (its unpacked sources, its build): so nothing of an earlier run is kept.
+rm -rf target/packaged "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-*0.1.0 "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-0.1.0
+cargo package --workspace --quiet --target-dir target/packaged
 # An app outside the workspace with its own grid, depending on ssgi only: it
 # builds and runs on lavapipe.
 (cd examples/embed && cargo fmt --check && cargo run --quiet)
