@@ -21,6 +21,12 @@ for side in baseline current; do
     mkdir -p "$app"
     cp -r "$work/current/examples/embed/src" "$work/current/examples/embed/Cargo.toml" "$app/"
     sed -i "s|path = \"../..\"|path = \"$root\"|" "$app/Cargo.toml"
+    if [[ $side == baseline ]]; then
+        # The same app in the baseline's API: it sized the pipeline by hand
+        # and had no Registry::config.
+        sed -i -e 's|Pipeline::new(&device, &queue, &VARIANTS, config, &inputs)|Pipeline::new(\&device, \&queue, \&VARIANTS, config, W, H)|' \
+            -e 's|\.\.VARIANTS\.config() }|method: ssgi::Method::Ssdo, filter_kernel: 5, ..Default::default() }|' "$app/src/main.rs"
+    fi
     (cd "$app" && cargo generate-lockfile --quiet)
     crates=$(cd "$app" && cargo tree -e normal --prefix none -p ssgi | sed 's/ (.*//' | sort -u | wc -l)
     native=$(cd "$app" && cargo tree -e normal,build --prefix none -p ssgi | grep -cE '^(cc|cmake) ' || true)
