@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # What ssgi costs an app that embeds it: the normal-dependency crate count,
 # any C/C++ build in the tree, and the clean release build time of
-# examples/embed (its own one-configuration grid), built against HEAD and
-# against BASELINE (a commit, default: the last one before the crate split),
-# one after the other on this machine. Both from clean checkouts of the
+# examples/embed (its own one-configuration grid, Vulkan only), built against
+# HEAD, against HEAD with ssgi's default features (wgpu's default backends),
+# and against BASELINE (a commit, default: the last one before the crate
+# split, which had no backend features), one after the other on this machine. Both from clean checkouts of the
 # commits (not the working tree); nothing else should be compiling meanwhile.
 #
 #   ./scripts/embedder-cost.sh [BASELINE]
@@ -15,12 +16,15 @@ git worktree add --quiet --detach "$work/baseline" "$baseline"
 git worktree add --quiet --detach "$work/current" HEAD
 trap 'git worktree remove --force "$work/baseline"; git worktree remove --force "$work/current"; rm -rf "$work"' EXIT
 
-for side in baseline current; do
-    root="$work/$side"
+for side in baseline current-defaults current; do
+    root="$work/${side%-defaults}"
     app="$work/app-$side"
     mkdir -p "$app"
     cp -r "$work/current/examples/embed/src" "$work/current/examples/embed/Cargo.toml" "$app/"
     sed -i "s|path = \"../..\"|path = \"$root\"|" "$app/Cargo.toml"
+    if [[ $side != current ]]; then
+        sed -i 's|, default-features = false, features = \["vulkan"\]||' "$app/Cargo.toml"
+    fi
     if [[ $side == baseline ]]; then
         # The same app in the baseline's API: it sized the pipeline by hand
         # and had no Registry::config.
@@ -33,7 +37,7 @@ for side in baseline current; do
     start=$(date +%s.%N)
     (cd "$app" && CARGO_TARGET_DIR="$app/target" cargo build --release --quiet)
     end=$(date +%s.%N)
-    printf '%-8s ssgi normal dependencies: %3d crates; cc/cmake builds: %d; clean release build of the app: %.0f s\n' \
+    printf '%-16s ssgi normal dependencies: %3d crates; cc/cmake builds: %d; clean release build of the app: %.0f s\n' \
         "$side" "$crates" "$native" "$(echo "$end - $start" | bc)"
 done
 wgpu=$(cargo tree -e normal --prefix none -p wgpu | sed 's/ (.*//' | sort -u | wc -l)

@@ -1,5 +1,6 @@
 //! The one settings struct of an ssgi [`Pipeline`](crate::Pipeline).
 
+use crate::constants::{one_of, FILTER_KERNELS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
 use crate::registry::Registry;
 use crate::Error;
 
@@ -196,8 +197,8 @@ impl SampleSet {
     pub fn new(counts: &[u32]) -> Result<Self, Error> {
         let mut bits = 0u8;
         for &c in counts {
-            if !(c % 10 == 0 && (10..=50).contains(&c)) {
-                return Err(invalid("adaptive counts", c, "10, 20, 30, 40 or 50"));
+            if !SAMPLE_COUNTS.contains(&c) {
+                return Err(invalid("adaptive counts", c, &one_of(&SAMPLE_COUNTS)));
             }
             bits |= 1 << (c / 10 - 1);
         }
@@ -372,8 +373,8 @@ impl Config {
     /// this configuration runs.
     pub fn validate(&self, registry: &Registry) -> Result<(), Error> {
         match self.samples {
-            Samples::Uniform(n) if ![10, 20, 30, 40, 50].contains(&n) => {
-                return Err(invalid("samples", n, "10, 20, 30, 40 or 50"));
+            Samples::Uniform(n) if !SAMPLE_COUNTS.contains(&n) => {
+                return Err(invalid("samples", n, &one_of(&SAMPLE_COUNTS)));
             }
             Samples::Adaptive(a) => {
                 let counts = a.counts.counts();
@@ -408,17 +409,18 @@ impl Config {
         if !(self.bias >= 0.0 && self.bias < 1.0) {
             return Err(invalid("bias", self.bias, "a fraction of the radius in [0, 1)"));
         }
-        if ![1, 2, 4].contains(&self.scale) {
-            return Err(invalid("scale", self.scale, "1, 2 or 4"));
+        if !SCALES.contains(&self.scale) {
+            return Err(invalid("scale", self.scale, &one_of(&SCALES)));
         }
-        if ![8, 16].contains(&self.tile_size) {
-            return Err(invalid("tile_size", self.tile_size, "8 or 16"));
+        if !TILE_SIZES.contains(&self.tile_size) {
+            return Err(invalid("tile_size", self.tile_size, &one_of(&TILE_SIZES)));
         }
-        if !(self.filter_kernel == 1 || (3..=9).contains(&self.filter_kernel)) || self.filter_kernel.is_multiple_of(2) {
-            return Err(invalid("filter_kernel", self.filter_kernel, "1 (off) or an odd kernel from 3 to 9"));
+        if !(self.filter_kernel == 1 || FILTER_KERNELS.contains(&self.filter_kernel)) {
+            let expected = format!("1 (off) or an odd kernel: {}", one_of(&FILTER_KERNELS));
+            return Err(invalid("filter_kernel", self.filter_kernel, &expected));
         }
-        if ![3, 5].contains(&self.upsample_kernel) {
-            return Err(invalid("upsample_kernel", self.upsample_kernel, "3 or 5"));
+        if !UPSAMPLE_KERNELS.contains(&self.upsample_kernel) {
+            return Err(invalid("upsample_kernel", self.upsample_kernel, &one_of(&UPSAMPLE_KERNELS)));
         }
         if !(self.depth_sigma.is_finite() && self.depth_sigma > 0.0) {
             return Err(invalid("depth_sigma", self.depth_sigma, "a finite value > 0"));

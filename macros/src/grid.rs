@@ -2,6 +2,7 @@
 //! ranges each parameter allows.
 
 use proc_macro2::Span;
+use ssgi_templates::constants::{FILTER_KERNELS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
 use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
 use syn::{bracketed, Ident, LitBool, LitInt, LitStr, Token};
@@ -142,19 +143,19 @@ impl Parse for Grid {
                     grid.samples = ints(
                         &key,
                         value,
-                        &[10, 20, 30, 40, 50],
+                        &SAMPLE_COUNTS,
                         "sample counts are multiples of the Halton period 10, from 10 to 50",
                     )?
                 }
                 "filter_kernel" => {
                     grid.filter_kernels =
-                        ints(&key, value, &[3, 5, 7, 9], "filter kernels are odd, from 3 to 9 (1, no filter, needs no variant)")?
+                        ints(&key, value, &FILTER_KERNELS, "filter kernels are odd, from 3 to 9 (1, no filter, needs no variant)")?
                 }
                 "upsample_kernel" => {
-                    grid.upsample_kernels = ints(&key, value, &[3, 5], "upsampling kernels are odd: 3 or 5")?
+                    grid.upsample_kernels = ints(&key, value, &UPSAMPLE_KERNELS, "upsampling kernels are odd: 3 or 5")?
                 }
-                "scale" => grid.scales = ints(&key, value, &[1, 2, 4], "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
-                "tile_size" => grid.tile_sizes = ints(&key, value, &[8, 16], "tile sizes are 8 or 16 pixels")?,
+                "scale" => grid.scales = ints(&key, value, &SCALES, "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
+                "tile_size" => grid.tile_sizes = ints(&key, value, &TILE_SIZES, "tile sizes are 8 or 16 pixels")?,
                 "adaptive" => grid.adaptive = flag(&key, value)?,
                 "gbuffer" => grid.gbuffer = flag(&key, value)?,
                 "filter_2d" => grid.filter_2d = flag(&key, value)?,

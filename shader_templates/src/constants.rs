@@ -27,6 +27,17 @@ pub const MAX_LEVELS: u32 = 8;
 /// Fetches per invocation of the fetch rate microbenchmark.
 pub const FETCH_RATE_FETCHES: u32 = 32;
 
+/// `values` in words: "10, 20, 30, 40 or 50", "8 or 16".
+pub fn one_of(values: &[u32]) -> String {
+    match values {
+        [] => String::new(),
+        [only] => only.to_string(),
+        [rest @ .., last] => {
+            format!("{} or {last}", rest.iter().map(u32::to_string).collect::<Vec<_>>().join(", "))
+        }
+    }
+}
+
 /// The constants a template may declare with `//#param`, as WGSL literals.
 pub const WGSL: [(&str, u32); 4] = [
     ("HISTOGRAM_BINS", HISTOGRAM_BINS),

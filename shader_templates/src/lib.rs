@@ -12,6 +12,8 @@
 //!
 //! The directives the templates use are described in this crate's README.
 
+#![warn(missing_docs)]
+
 pub mod constants;
 pub mod halton;
 pub mod uniforms;
