@@ -36,7 +36,11 @@ use crate::registry::{Registry, Variant};
 use crate::{Config, Error, Samples};
 use plan::TargetSpec;
 
-/// The app's G-buffer, at the pipeline's full resolution.
+/// The app's G-buffer, at the pipeline's full resolution: every texture the
+/// same size (the depth's size is the frame's), each created with
+/// `TextureUsages::TEXTURE_BINDING` (the passes only sample them). Which of
+/// the optional ones a configuration reads is [`Plan::inputs`];
+/// [`Pipeline::new`] and [`Pipeline::encode`] check them.
 pub struct Inputs<'a> {
     /// Hardware depth (Depth32Float or R32Float), cleared to the far plane.
     pub depth: &'a wgpu::TextureView,

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Renders five configurations (SSDO, SSAO at full resolution, adaptive, the
+# lighting alone, the generic shader) with the `ssgi` of BASELINE and of
+# HEAD, and compares their EXR and PNG outputs byte for byte: a refactor that
+# should change nothing must print no DIFFERS.
+#
+#   ./scripts/same-renders.sh BASELINE
+cd "$(dirname "$0")/.."
+source scripts/setup.sh
+baseline=${1:?usage: same-renders.sh BASELINE}
+work=$(mktemp -d)
+git worktree add --quiet --detach "$work/baseline" "$baseline"
+git worktree add --quiet --detach "$work/current" HEAD
+trap 'git worktree remove --force "$work/baseline"; git worktree remove --force "$work/current"; rm -rf "$work"' EXIT
+for side in baseline current; do
+    (cd "$work/$side" && cargo build --release --quiet --bin ssgi --target-dir "$work/target-$side")
+done
+run() {
+    local name=$1
+    shift
+    for side in baseline current; do
+        (cd "$work/$side" && "$work/target-$side/release/ssgi" render "$@" --out "$work/out-$side-$name" >/dev/null)
+    done
+    for f in occlusion.exr final.png occlusion.png bounce.png; do
+        [[ -f $work/out-baseline-$name/$f ]] || continue
+        if cmp -s "$work/out-baseline-$name/$f" "$work/out-current-$name/$f"; then
+            echo "$name $f identical"
+        else
+            echo "$name $f DIFFERS"
+        fi
+    done
+}
+run dragon-ssdo --scene dragon --size 512x384
+run cornell-ssao --scene cornell --method ssao --samples 20 --scale 1 --size 320x240
+run boxes-adaptive --scene boxes --samples adaptive --counts 20,30,40,50 --budget 30 --size 320x240
+run buddha-final --scene buddha --outputs final --size 320x240
+run cornell-generic --scene cornell --shader generic --size 256x192
