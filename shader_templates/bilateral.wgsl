@@ -15,11 +15,7 @@ const KERNEL: i32 = 7; //#param
 const AXIS: u32 = 2u; //#param
 const TILE_SIZE: u32 = 8u; //#param
 
-@group(0) @binding(0) var<uniform> frame: FrameUniforms;
-@group(0) @binding(1) var depth_tex: texture_2d<f32>;
-@group(0) @binding(2) var normal_tex: texture_2d<f32>;
-@group(0) @binding(3) var point_sampler: sampler;
-@group(0) @binding(4) var signal_in: texture_2d<f32>;
+//#include neighbourhood.wgsl
 // SSAO: r32float visibility; SSDO: rgba16float environment (and its bounce,
 // or with `ambient` the two summed in one signal).
 //#if ssao
@@ -28,7 +24,6 @@ const TILE_SIZE: u32 = 8u; //#param
 @group(0) @binding(5) var signal_out: texture_storage_2d<rgba16float, write>;
 //#endif
 //#if ssdo
-@group(0) @binding(6) var bounce_in: texture_2d<f32>;
 @group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
 //#endif
 

@@ -27,15 +27,7 @@ const SCALE: u32 = 2u; //#param
 //#endif
 const TILE_SIZE: u32 = 8u; //#param
 
-@group(0) @binding(0) var<uniform> frame: FrameUniforms;
-// The compute-resolution geometry and signals.
-@group(0) @binding(1) var depth_tex: texture_2d<f32>;
-@group(0) @binding(2) var normal_tex: texture_2d<f32>;
-@group(0) @binding(3) var point_sampler: sampler;
-@group(0) @binding(4) var signal_in: texture_2d<f32>;
-//#if ssdo
-@group(0) @binding(6) var bounce_in: texture_2d<f32>;
-//#endif
+//#include neighbourhood.wgsl
 @group(0) @binding(8) var full_depth_tex: texture_2d<f32>;
 @group(0) @binding(9) var full_normal_tex: texture_2d<f32>;
 

@@ -9,21 +9,7 @@
 // read where the two-signal layout has two.
 //#include common.wgsl
 
-//#if generic
-//#include generic.wgsl
-var<private> SAMPLE_COUNT: u32;
-//#else
-const SAMPLE_COUNT: u32 = 10u; //#param
-//#endif
-const TILE_SIZE: u32 = 8u; //#param
-// One sample of the unrolled loop (see ssao.wgsl).
-const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
-
-@group(0) @binding(0) var<uniform> frame: FrameUniforms;
-@group(0) @binding(1) var depth_tex: texture_2d<f32>;
-@group(0) @binding(2) var normal_tex: texture_2d<f32>;
-@group(0) @binding(3) var point_sampler: sampler;
-@group(0) @binding(4) var<storage, read> tile_list: TileList;
+//#include occlusion_inputs.wgsl
 // rgb: environment irradiance through open directions, a: open fraction.
 @group(0) @binding(5) var visibility_out: texture_storage_2d<rgba16float, write>;
 @group(0) @binding(6) var direct_tex: texture_2d<f32>;
@@ -67,20 +53,8 @@ fn main(
     @builtin(num_workgroups) groups: vec3<u32>,
     @builtin(local_invocation_id) local: vec3<u32>,
 ) {
-    //#if generic
-    SAMPLE_COUNT = generic.sample_count;
-    //#endif
-    let slot = wg.y * groups.x + wg.x;
-    if (slot >= tile_list.count) {
-        return;
-    }
-    let pixel = tile_origin(tile_list.tiles[slot], TILE_SIZE) + local.xy;
-    let size = vec2<u32>(frame.compute_size);
-    if (pixel.x >= size.x || pixel.y >= size.y) {
-        return;
-    }
-    let uv = (vec2<f32>(pixel) + 0.5) / frame.compute_size;
-    let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
+    // pixel, uv and depth of this invocation's tile-list entry
+    //#include tile_pixel.wgsl
     if (is_background(frame, depth)) {
         textureStore(visibility_out, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
         //#if !ambient

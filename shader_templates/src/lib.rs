@@ -37,10 +37,13 @@ pub const TEMPLATES: &[(&str, &str)] = templates!(
     "generic.wgsl",
     "importance.wgsl",
     "jbu.wgsl",
+    "neighbourhood.wgsl",
+    "occlusion_inputs.wgsl",
     "resolve.wgsl",
     "shade.wgsl",
     "ssao.wgsl",
     "ssdo.wgsl",
+    "tile_pixel.wgsl",
     "upsample.wgsl",
 );
 
