@@ -6,7 +6,7 @@ use crate::timing::{median, time_submission};
 use crate::Error;
 use ssgi::constants::FETCH_RATE_FETCHES;
 use ssgi::passes::{bind_group, compute_pipeline, Resource};
-use ssgi::variant_key::Key;
+use ssgi::variant_key::{Axis, Key};
 use ssgi::{Config, Gpu, Method, Registry};
 
 /// Where a pass's reads land.
@@ -171,7 +171,7 @@ pub fn bounds(
     full: (u32, u32),
     compute: (u32, u32),
     covered: f64,
-    passes: &[(String, f64)],
+    passes: &[(Key, String, f64)],
     rates: &[FetchRate],
 ) -> Vec<PassBound> {
     // SSDO's signal is two textures, or one when summed for the lighting alone.
@@ -193,38 +193,36 @@ pub fn bounds(
         ssgi::Samples::Adaptive(_) => f64::NAN,
     };
     let k = f64::from(config.filter_kernel);
-    let model = |name: &str| -> Option<(Fetches, (u32, u32))> {
-        Some(match name {
-            "downsample" => {
+    // Albedo (rgba8: 32 bits) and direct light, read by the lighting.
+    let albedo_and_light = Fetches { coherent32: 1.0, coherent64: 1.0, ..Default::default() };
+    let model = |key: Key| -> Option<(Fetches, (u32, u32))> {
+        Some(match key {
+            Key::Downsample { .. } => {
                 let s = f64::from(config.scale);
                 (depth * (s * s) + normal, compute)
             }
-            "ssao" | "ssdo" if samples.is_finite() => {
+            Key::Occlusion { .. } if samples.is_finite() => {
                 (pass(normal + Fetches { scattered32: samples, ..Default::default() }), compute)
             }
-            "filter_x" | "filter_y" => (signal(1.0) + pass(normal + neighbour * k), compute),
-            "filter" => (signal(1.0) + pass(normal + neighbour * (k * k)), compute),
+            Key::Filter { axis: Axis::Both, .. } => (signal(1.0) + pass(normal + neighbour * (k * k)), compute),
+            Key::Filter { .. } => (signal(1.0) + pass(normal + neighbour * k), compute),
             // Per pixel (jbu.wgsl): its depth, then on covered pixels its
             // normal and KERNEL² neighbours; the resolve also reads the
             // pixel's albedo and direct light.
-            "upsample" | "resolve" => {
+            Key::Upsample { .. } | Key::Resolve { .. } => {
                 let u = f64::from(config.upsample_kernel);
-                let albedo_and_light = Fetches { coherent32: 1.0, coherent64: 1.0, ..Default::default() };
-                let own = if name == "resolve" { normal + albedo_and_light } else { normal };
+                let own = if matches!(key, Key::Resolve { .. }) { normal + albedo_and_light } else { normal };
                 (pass(own + neighbour * (u * u)), full)
             }
-            // Normal, albedo (rgba8: 32 bits), direct light, the method's outputs.
-            "composite" => {
-                let albedo_and_light = Fetches { coherent32: 1.0, coherent64: 1.0, ..Default::default() };
-                (pass(normal + albedo_and_light + signal(1.0)), full)
-            }
+            // Normal, albedo, direct light, the method's outputs.
+            Key::Composite { .. } => (pass(normal + albedo_and_light + signal(1.0)), full),
             _ => return None,
         })
     };
     passes
         .iter()
-        .filter_map(|(name, ms)| {
-            let (f, extent) = model(name)?;
+        .filter_map(|(key, name, ms)| {
+            let (f, extent) = model(*key)?;
             let n = pixels(extent);
             let bound_ms = n
                 * (f.coherent32 / rate(rates, Pattern::Coherent, Texel::Bits32)

@@ -583,8 +583,11 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
                 }
                 None => None,
             };
+            // The GI passes (after the raster pass) with the keys of their variants.
+            let gi = passes.iter().skip(times.passes.len() - p.variants().len());
+            let keyed: Vec<_> = p.variants().iter().zip(gi).map(|(v, (n, ms))| (v.key, n.clone(), *ms)).collect();
             let fetch_bounds =
-                fetch::bounds(&config, p.size(), p.compute_size(), covered_fraction, &passes, &fetch_rates);
+                fetch::bounds(&config, p.size(), p.compute_size(), covered_fraction, &keyed, &fetch_rates);
             let record = Record {
                 scene: name.clone(),
                 faces: scene.object_faces,
