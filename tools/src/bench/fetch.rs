@@ -32,7 +32,10 @@ pub enum Texel {
 pub struct FetchRate {
     pub pattern: Pattern,
     pub texel: Texel,
-    /// Point-sampled fetches per millisecond (`textureSampleLevel`).
+    /// Point-sampled fetches per millisecond (`textureSampleLevel`); NaN
+    /// (null in JSON) when the fetch kernel was not measurably slower than
+    /// its twin without fetches.
+    #[serde(with = "nan_as_null")]
     pub per_ms: f64,
     /// Median ms of the kernel with its fetches, and of its twin without them.
     pub fetch_ms: f64,
@@ -155,8 +158,28 @@ pub struct PassBound {
     pub ms: f64,
     /// Fetches of the whole pass, in millions.
     pub mfetches: f64,
-    /// The time those fetches take at the measured rates.
+    /// The time those fetches take at the measured rates; NaN (null in
+    /// JSON) when a rate it needs is unknown.
+    #[serde(with = "nan_as_null")]
     pub bound_ms: f64,
+}
+
+/// An `f64` that may be NaN (unknown): JSON has no NaN, so it travels as
+/// null, and null reads back as NaN.
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_nan() {
+            s.serialize_none()
+        } else {
+            s.serialize_some(v)
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
 }
 
 /// Each pass of a uniform-sampling configuration against its fetch bound,
@@ -232,4 +255,26 @@ pub fn bounds(
             Some(PassBound { pass: name.clone(), ms: *ms, mfetches, bound_ms })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unknown_rate_survives_a_round_trip_through_json() {
+        let rate = FetchRate {
+            pattern: Pattern::Coherent,
+            texel: Texel::Bits32,
+            per_ms: f64::NAN,
+            fetch_ms: 0.9,
+            alu_ms: 1.1,
+        };
+        let json = serde_json::to_string(&rate).unwrap_or_else(|e| panic!("{e}"));
+        assert!(json.contains("\"per_ms\":null"), "{json}");
+        let back: FetchRate = serde_json::from_str(&json).unwrap_or_else(|e| panic!("{e}"));
+        assert!(back.per_ms.is_nan() && back.fetch_ms == 0.9);
+        let known: FetchRate = serde_json::from_str(&json.replace("null", "2.5")).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(known.per_ms, 2.5);
+    }
 }

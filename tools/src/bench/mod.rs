@@ -1146,9 +1146,10 @@ fn fetch_limit(results: &Results) -> String {
         }) {
             for b in &r.fetch_bounds {
                 let ratio = b.ms / b.bound_ms;
-                within.1 += 1;
-                if ratio <= 2.0 {
-                    within.0 += 1;
+                // An unknown bound (a rate within the noise) counts neither way.
+                if !ratio.is_nan() {
+                    within.1 += 1;
+                    within.0 += usize::from(ratio <= 2.0);
                 }
                 md.push_str(&format!(
                     "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.1} |\n",
