@@ -44,6 +44,7 @@ pub const TEMPLATES: &[(&str, &str)] = templates!(
     "ssao.wgsl",
     "ssdo.wgsl",
     "tile_pixel.wgsl",
+    "uniforms.wgsl",
     "upsample.wgsl",
 );
 

@@ -294,21 +294,16 @@ impl Pipeline {
         config: Config,
         inputs: &Inputs,
     ) -> Result<Self, Error> {
-        let plan = Plan::new(registry, &config)?;
+        Self::with_plan(device, queue, Plan::new(registry, &config)?, inputs)
+    }
+
+    /// [`new`](Self::new) with a plan the app already made (to count its
+    /// memory, or list its variants, first): checks the inputs and the
+    /// memory, then builds the plan's pipelines, uniforms, textures and buffers.
+    pub fn with_plan(device: &wgpu::Device, queue: &wgpu::Queue, plan: Plan, inputs: &Inputs) -> Result<Self, Error> {
         let (width, height) = (inputs.depth.texture().width(), inputs.depth.texture().height());
         check_size(device, width, height)?;
         check_inputs(inputs, plan.inputs(), (width, height))?;
-        Self::build(device, queue, plan, (width, height))
-    }
-
-    /// The GPU side of `plan`: its compute pipelines, uniforms and (through
-    /// [`resize`](Self::resize)) its textures and buffers.
-    fn build(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        plan: Plan,
-        (width, height): (u32, u32),
-    ) -> Result<Self, Error> {
         // The memory check before the first pipeline is compiled.
         let sizes = FrameSizes::new(&plan.config, width, height, &device.limits());
         let needed = sizes.bytes(&plan.config, &plan.targets);
@@ -374,7 +369,7 @@ impl Pipeline {
             textures: Vec::new(),
             buffers: Buffers { all_tiles: placeholder("ssgi tile list"), adaptive: Vec::new() },
         };
-        pipeline.resize(width, height)?;
+        pipeline.allocate_at(sizes, needed)?;
         Ok(pipeline)
     }
 
@@ -385,6 +380,11 @@ impl Pipeline {
         let sizes = FrameSizes::new(&self.config, width, height, &self.device.limits());
         let needed = sizes.bytes(&self.config, &self.targets);
         crate::memory::check(&self.device, "the GI pipeline", sizes.full, needed, self.config.memory_budget, 0)?;
+        self.allocate_at(sizes, needed)
+    }
+
+    /// Allocates the textures and buffers of `sizes` (`needed` bytes, checked).
+    fn allocate_at(&mut self, sizes: FrameSizes, needed: u64) -> Result<(), Error> {
         let (textures, buffers) =
             crate::memory::allocate(&self.device, "the GI pipeline", sizes.full, needed, || self.allocate(&sizes))?;
         self.sizes = sizes;

@@ -13,10 +13,6 @@ pub struct SceneFrame {
     pub camera: Camera,
     pub renderer: Renderer,
     pub pipeline: Pipeline,
-    depth: wgpu::TextureView,
-    normals: wgpu::TextureView,
-    albedo: wgpu::TextureView,
-    direct: wgpu::TextureView,
 }
 
 impl SceneFrame {
@@ -44,40 +40,34 @@ impl SceneFrame {
         ssgi::memory::check(&gpu.device, "the scene's G-buffer", size, gbuffer, None, pipeline_bytes)?;
         let renderer = Renderer::new(&gpu.device, &gpu.queue, registry, &scene, width, height)?;
         let camera = scene.camera(width, height);
-        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
-        let g = &renderer.gbuffer;
-        let (depth, normals, albedo, direct) = (view(&g.depth), view(&g.normals), view(&g.albedo), view(&g.direct));
-        let inputs =
-            Inputs { depth: &depth, normals: &normals, albedo: Some(&albedo), direct_light: Some(&direct), camera };
-        let pipeline = Pipeline::new(&gpu.device, &gpu.queue, registry, config, &inputs)?;
-        Ok(SceneFrame { depth, normals, albedo, direct, scene, camera, renderer, pipeline })
+        let pipeline = Pipeline::with_plan(&gpu.device, &gpu.queue, plan, &renderer.gbuffer.inputs(camera))?;
+        Ok(SceneFrame { scene, camera, renderer, pipeline })
     }
 
     pub fn inputs(&self) -> Inputs<'_> {
-        Inputs {
-            depth: &self.depth,
-            normals: &self.normals,
-            albedo: Some(&self.albedo),
-            direct_light: Some(&self.direct),
-            camera: self.camera,
-        }
+        self.renderer.gbuffer.inputs(self.camera)
     }
 
     /// Renders one frame in which every pipeline runs (see
     /// [`Pipeline::encode_warm_up`]): pipeline compiles happen here, at start-up.
     pub fn warm_up(&self, gpu: &Gpu) -> Result<(), Error> {
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        self.renderer.encode(&mut encoder, &self.camera);
-        self.pipeline.encode_warm_up(&mut encoder, &self.inputs())?;
-        gpu.queue.submit([encoder.finish()]);
-        Ok(gpu.finish()?)
+        self.submit(gpu, Pipeline::encode_warm_up)
     }
 
     /// Renders the G-buffer, then GI, and waits.
     pub fn render(&self, gpu: &Gpu) -> Result<(), Error> {
+        self.submit(gpu, Pipeline::encode)
+    }
+
+    /// The G-buffer, then `gi` of the pipeline, in one submission; waits.
+    fn submit(
+        &self,
+        gpu: &Gpu,
+        gi: fn(&Pipeline, &mut wgpu::CommandEncoder, &Inputs) -> Result<(), ssgi::Error>,
+    ) -> Result<(), Error> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         self.renderer.encode(&mut encoder, &self.camera);
-        self.pipeline.encode(&mut encoder, &self.inputs())?;
+        gi(&self.pipeline, &mut encoder, &self.inputs())?;
         gpu.queue.submit([encoder.finish()]);
         Ok(gpu.finish()?)
     }

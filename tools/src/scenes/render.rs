@@ -36,6 +36,8 @@ pub struct GBuffer {
     pub normals: wgpu::Texture,
     pub albedo: wgpu::Texture,
     pub direct: wgpu::Texture,
+    /// Views of the four, made once: the raster pass writes and ssgi reads them every frame.
+    views: [wgpu::TextureView; 4],
 }
 
 impl GBuffer {
@@ -57,12 +59,20 @@ impl GBuffer {
             | wgpu::TextureUsages::COPY_SRC;
         let make = |label, format| texture_2d(device, label, (width, height), format, usage);
         let [depth, normals, albedo, direct] = Self::FORMATS;
-        GBuffer {
-            depth: make("gbuffer depth", depth),
-            normals: make("gbuffer normals", normals),
-            albedo: make("gbuffer albedo", albedo),
-            direct: make("gbuffer direct light", direct),
-        }
+        let (depth, normals, albedo, direct) = (
+            make("gbuffer depth", depth),
+            make("gbuffer normals", normals),
+            make("gbuffer albedo", albedo),
+            make("gbuffer direct light", direct),
+        );
+        let views = [&depth, &normals, &albedo, &direct].map(|t| t.create_view(&Default::default()));
+        GBuffer { depth, normals, albedo, direct, views }
+    }
+
+    /// The G-buffer as ssgi's inputs, seen by `camera`.
+    pub fn inputs(&self, camera: Camera) -> ssgi::Inputs<'_> {
+        let [depth, normals, albedo, direct] = &self.views;
+        ssgi::Inputs { depth, normals, albedo: Some(albedo), direct_light: Some(direct), camera }
     }
 }
 
@@ -74,7 +84,7 @@ pub struct Renderer {
     indices: wgpu::Buffer,
     index_count: u32,
     uniforms: wgpu::Buffer,
-    shadow_map: wgpu::Texture,
+    shadow_view: wgpu::TextureView,
     shadow_pipeline: wgpu::RenderPipeline,
     shadow_group: wgpu::BindGroup,
     gbuffer_pipeline: wgpu::RenderPipeline,
@@ -216,7 +226,7 @@ impl Renderer {
             indices,
             index_count: mesh.indices.len() as u32,
             uniforms,
-            shadow_map,
+            shadow_view,
             shadow_pipeline,
             shadow_group,
             gbuffer_pipeline,
@@ -244,7 +254,6 @@ impl Renderer {
             light_color: [self.light_color.x, self.light_color.y, self.light_color.z, 0.0],
         };
         self.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
-        let shadow_view = self.shadow_map.create_view(&Default::default());
         // The light and the mesh are static: the shadow map (32 ms of the
         // dragon on lavapipe) is rendered once, with the first frame.
         if !self.shadow_rendered.swap(true, std::sync::atomic::Ordering::Relaxed) {
@@ -252,25 +261,15 @@ impl Renderer {
                 label: Some("shadow"),
                 color_attachments: &[],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &shadow_view,
+                    view: &self.shadow_view,
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                     stencil_ops: None,
                 }),
                 ..Default::default()
             });
-            pass.set_pipeline(&self.shadow_pipeline);
-            pass.set_bind_group(0, &self.shadow_group, &[]);
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..self.index_count, 0, 0..1);
+            self.draw(&mut pass, &self.shadow_pipeline, &self.shadow_group);
         }
-        let g = &self.gbuffer;
-        let views = [
-            g.normals.create_view(&Default::default()),
-            g.albedo.create_view(&Default::default()),
-            g.direct.create_view(&Default::default()),
-        ];
-        let depth_view = g.depth.create_view(&Default::default());
+        let [depth_view, normals, albedo, direct] = &self.gbuffer.views;
         let color = |view| {
             Some(wgpu::RenderPassColorAttachment {
                 view,
@@ -284,9 +283,9 @@ impl Renderer {
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("gbuffer"),
-            color_attachments: &[color(&views[0]), color(&views[1]), color(&views[2])],
+            color_attachments: &[color(normals), color(albedo), color(direct)],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &depth_view,
+                view: depth_view,
                 depth_ops: Some(wgpu::Operations {
                     load: wgpu::LoadOp::Clear(camera.far_depth()),
                     store: wgpu::StoreOp::Store,
@@ -295,8 +294,13 @@ impl Renderer {
             }),
             ..Default::default()
         });
-        pass.set_pipeline(&self.gbuffer_pipeline);
-        pass.set_bind_group(0, &self.gbuffer_group, &[]);
+        self.draw(&mut pass, &self.gbuffer_pipeline, &self.gbuffer_group);
+    }
+
+    /// Draws the mesh in `pass` with `pipeline` and its bind group.
+    fn draw(&self, pass: &mut wgpu::RenderPass, pipeline: &wgpu::RenderPipeline, group: &wgpu::BindGroup) {
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, group, &[]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..self.index_count, 0, 0..1);
