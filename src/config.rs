@@ -1,6 +1,6 @@
 //! The one settings struct of an ssgi [`Pipeline`](crate::Pipeline).
 
-use crate::constants::{one_of, FILTER_KERNELS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
+use crate::constants::{one_of, FILTER_KERNELS, MAX_HISTORY, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
 use crate::registry::Registry;
 use crate::Error;
 
@@ -245,6 +245,36 @@ impl Default for Adaptive {
     }
 }
 
+/// Temporal accumulation: frame `f` takes subset `f mod 5` of a set five times
+/// the per-frame sample count, and a pass at the compute resolution averages
+/// the frames (reprojected, with disocclusions rejected) before the filter.
+/// A static view gets the 5×-sample estimate after five frames. Needs a grid
+/// with `temporal: true`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Temporal {
+    /// Longest history in frames, 1 (no accumulation) to 255: the running
+    /// average is the exact mean up to it, an exponential average with weight
+    /// 1/`max_history` after. Multiples of 5 keep the subsets evenly weighted.
+    /// Default 10.
+    pub max_history: u32,
+    /// A history texel belongs to the same surface when its view distance is
+    /// within this fraction of the reprojected point's (finite, > 0). Default 0.1.
+    pub depth_tolerance: f32,
+    /// ... and the cosine between its normal and the pixel's is above this,
+    /// in [-1, 1). Default 0.8.
+    pub normal_threshold: f32,
+    /// Reproject with the app's motion vectors ([`Inputs::motion`](crate::Inputs::motion),
+    /// for moving objects) instead of the two cameras (static geometry). Default false.
+    pub motion_vectors: bool,
+}
+
+impl Default for Temporal {
+    fn default() -> Self {
+        Self { max_history: 10, depth_tolerance: 0.1, normal_threshold: 0.8, motion_vectors: false }
+    }
+}
+
 /// How many samples each pixel takes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -322,6 +352,10 @@ pub struct Config {
     /// needs a grid with `generic: true`). Default specialised.
     #[cfg_attr(feature = "serde", serde(default))]
     pub shader: Shader,
+    /// Temporal accumulation of the occlusion pass's signal (see
+    /// [`Temporal`]); `None`: every frame on its own. Default `None`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub temporal: Option<Temporal>,
 }
 
 impl Default for Config {
@@ -343,6 +377,7 @@ impl Default for Config {
             outputs: Outputs::ALL,
             memory_budget: None,
             shader: Shader::Specialised,
+            temporal: None,
         }
     }
 }
@@ -439,8 +474,26 @@ impl Config {
         if !(up2.is_finite() && up2 > 0.0) {
             return Err(invalid("environment.up", format!("{:?}", env.up), "a finite, non-zero direction"));
         }
+        if let Some(t) = self.temporal {
+            if !(1..=MAX_HISTORY).contains(&t.max_history) {
+                return Err(invalid("temporal.max_history", t.max_history, &format!("1 to {MAX_HISTORY} frames")));
+            }
+            if !(t.depth_tolerance.is_finite() && t.depth_tolerance > 0.0) {
+                return Err(invalid("temporal.depth_tolerance", t.depth_tolerance, "a finite fraction > 0"));
+            }
+            if !(t.normal_threshold >= -1.0 && t.normal_threshold < 1.0) {
+                return Err(invalid("temporal.normal_threshold", t.normal_threshold, "a cosine in [-1, 1)"));
+            }
+        }
 
         let grid = &registry.grid;
+        if self.temporal.is_some() && self.method != Method::None && !grid.temporal {
+            return Err(Error::NotInGrid {
+                field: "temporal",
+                value: "on".into(),
+                generated: "no temporal accumulation (`temporal: true`)".into(),
+            });
+        }
         if self.shader == Shader::Generic {
             if matches!(self.samples, Samples::Adaptive(_)) {
                 return Err(invalid("shader", "generic", "uniform samples (the generic shader has no adaptive path)"));

@@ -101,7 +101,7 @@ impl Gpu {
     }
 
     /// Reads a 2D texture back as f32 channels (`channels` per texel):
-    /// R32Float, Rgba16Float, Rgba8Unorm and Depth32Float are supported.
+    /// R32Float, Rgba16Float, Rgba32Float, Rgba8Unorm and Depth32Float are supported.
     pub fn read_texture(&self, texture: &wgpu::Texture) -> Result<Vec<f32>, Error> {
         let format = texture.format();
         let (bytes_per_texel, channels, aspect) = match format {
@@ -109,6 +109,7 @@ impl Gpu {
             wgpu::TextureFormat::Rgba8Unorm => (4, 4, wgpu::TextureAspect::All),
             wgpu::TextureFormat::Depth32Float => (4, 1, wgpu::TextureAspect::DepthOnly),
             wgpu::TextureFormat::Rgba16Float => (8, 4, wgpu::TextureAspect::All),
+            wgpu::TextureFormat::Rgba32Float => (16, 4, wgpu::TextureAspect::All),
             other => return Err(Error::Gpu(format!("read-back of {other:?} is not supported"))),
         };
         let (w, h) = (texture.width(), texture.height());

@@ -37,7 +37,7 @@
 //!     // (the lighting would need albedo and direct light too).
 //!     let config = ssgi::Config { outputs: ssgi::Outputs::OCCLUSION, radius: 0.5, ..VARIANTS.config() };
 //!     // The inputs a configuration reads are checked here; the frame size is theirs.
-//!     let inputs = ssgi::Inputs { depth, normals, albedo: None, direct_light: None, camera };
+//!     let inputs = ssgi::Inputs { depth, normals, albedo: None, direct_light: None, motion: None, camera, frame: 0 };
 //!     let pipeline = ssgi::Pipeline::new(device, queue, &VARIANTS, config, &inputs)?;
 //!     let mut encoder = device.create_command_encoder(&Default::default());
 //!     pipeline.encode(&mut encoder, &inputs)?;
@@ -76,7 +76,7 @@ pub mod registry;
 
 pub use ssgi_templates::{constants, halton, variant_key};
 
-pub use config::{Adaptive, Config, EnvironmentLight, Method, Outputs, SampleSet, Samples, Shader};
+pub use config::{Adaptive, Config, EnvironmentLight, Method, Outputs, SampleSet, Samples, Shader, Temporal};
 pub use error::{Error, Result};
 /// The glam that [`Camera`] takes its matrices from.
 pub use glam;
@@ -104,6 +104,7 @@ pub use registry::Registry;
 /// | `generic` | `true`, `false`: the generic variants (values read from a uniform), to measure specialisation | `false` |
 /// | `gbuffer` | `true`, `false`: the scene renderer's raster passes (ssgi-tools) | `false` |
 /// | `fetch_rate` | `true`, `false`: the bench's fetch rate microbenchmark | `false` |
+/// | `temporal` | `true`, `false`: temporal accumulation (the temporal pass, and occlusion variants that bake five per-frame subsets of each count) | `false` |
 /// | `template_dir` | a directory, relative to the invoking file, whose `.wgsl` files replace the bundled templates of the same name | the bundled templates |
 ///
 /// Lists are in brackets (`samples: [10, 20]`), flags are `true`/`false`,

@@ -9,7 +9,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::halton;
-use crate::passes::FrameUniforms;
+use crate::passes::{FrameUniforms, TemporalUniforms};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 /// A float image, `channels` values per texel, rows top to bottom.
@@ -220,7 +220,12 @@ fn sample_direction(px: &Pixel, s: &halton::HemisphereSample) -> Vec3 {
 
 /// SSAO visibility at the compute resolution (one channel).
 pub fn ssao(f: &Frame, depth: &Image, normals: &Image, samples: u32) -> Image {
-    let set = halton::hemisphere_samples(samples);
+    ssao_with(f, depth, normals, &halton::hemisphere_samples(samples))
+}
+
+/// [`ssao`] with the sample set `set` (a temporal frame's subset, say).
+pub fn ssao_with(f: &Frame, depth: &Image, normals: &Image, set: &[halton::HemisphereSample]) -> Image {
+    let samples = set.len();
     let mut out = Image::new(depth.width, depth.height, 1);
     for y in 0..depth.height {
         for x in 0..depth.width {
@@ -241,8 +246,18 @@ pub fn ssao(f: &Frame, depth: &Image, normals: &Image, samples: u32) -> Image {
 /// SSDO at the compute resolution: (visibility: rgb environment irradiance,
 /// a open fraction; bounce: rgb irradiance).
 pub fn ssdo(f: &Frame, depth: &Image, normals: &Image, direct: &Image, samples: u32) -> (Image, Image) {
-    let set = halton::hemisphere_samples(samples);
-    let n_f = samples as f32;
+    ssdo_with(f, depth, normals, direct, &halton::hemisphere_samples(samples))
+}
+
+/// [`ssdo`] with the sample set `set`.
+pub fn ssdo_with(
+    f: &Frame,
+    depth: &Image,
+    normals: &Image,
+    direct: &Image,
+    set: &[halton::HemisphereSample],
+) -> (Image, Image) {
+    let n_f = set.len() as f32;
     let area = std::f32::consts::PI * f.radius * f.radius / n_f;
     let mut vis = Image::new(depth.width, depth.height, 4);
     let mut bounce_out = Image::new(depth.width, depth.height, 4);
@@ -254,7 +269,7 @@ pub fn ssdo(f: &Frame, depth: &Image, normals: &Image, direct: &Image, samples: 
                 continue;
             };
             let (mut env, mut bounce, mut open) = (Vec3::ZERO, Vec3::ZERO, 0.0);
-            for s in &set {
+            for s in set {
                 let w = sample_direction(&px, s);
                 let (uv, occ, d) = sample_occluder(f, depth, px.p + w * (s.radius * f.radius), (x, y));
                 env += f.environment_radiance(w) * (1.0 - occ);
@@ -538,4 +553,124 @@ pub fn level_table(histogram: &[u32; HISTOGRAM_BINS], counts: &[u32], budget: f3
 /// geometry go to level 0.
 pub fn classify(importance: &[f32], table: &[u32; HISTOGRAM_BINS]) -> Vec<u32> {
     importance.iter().map(|&v| if v < 0.0 { 0 } else { table[importance_bin(v)] }).collect()
+}
+
+/// The history the temporal accumulation reads: last frame's accumulated
+/// signals (one or two images) and its geometry (length, view distance,
+/// octahedral normal).
+pub struct History<'a> {
+    /// Accumulated signal (and SSDO's bounce), as written last frame.
+    pub signals: Vec<&'a Image>,
+    /// Its geometry.
+    pub geometry: &'a Image,
+}
+
+fn encode_octahedral(n: Vec3) -> Vec2 {
+    let p = Vec2::new(n.x, n.y) / (n.x.abs() + n.y.abs() + n.z.abs());
+    if n.z >= 0.0 {
+        return p;
+    }
+    let sign = Vec2::select(p.cmpge(Vec2::ZERO), Vec2::ONE, Vec2::NEG_ONE);
+    (Vec2::ONE - Vec2::new(p.y.abs(), p.x.abs())) * sign
+}
+
+fn decode_octahedral(e: Vec2) -> Vec3 {
+    let z = 1.0 - e.x.abs() - e.y.abs();
+    let t = (-z).max(0.0);
+    let xy = e + Vec2::select(e.cmpge(Vec2::ZERO), Vec2::splat(-t), Vec2::splat(t));
+    decode_normal(xy.extend(z))
+}
+
+fn finite(v: Vec4) -> bool {
+    v.abs().cmplt(Vec4::splat(3.0e38)).all()
+}
+
+/// The temporal accumulation (temporal.wgsl) at the compute resolution:
+/// `current` (this frame's signal, and SSDO's bounce) averaged into
+/// `history` reprojected by the cameras, or by `motion` (full resolution,
+/// uv this frame minus uv last frame). Returns the accumulated signals and
+/// the geometry the next frame reads as its history.
+pub fn temporal(
+    f: &Frame,
+    t: &TemporalUniforms,
+    depth: &Image,
+    normals: &Image,
+    current: &[&Image],
+    history: &History,
+    motion: Option<&Image>,
+) -> (Vec<Image>, Image) {
+    let previous_view_proj = Mat4::from_cols_array_2d(&t.previous_view_proj);
+    let (w, h) = (depth.width, depth.height);
+    let size = f.compute;
+    let mut out: Vec<Image> = current.iter().map(|c| Image::new(w, h, c.channels)).collect();
+    let mut geometry = Image::new(w, h, 4);
+    for y in 0..h {
+        for x in 0..w {
+            let uv = uv_of(x, y, size);
+            let now: Vec<Vec4> = current.iter().map(|c| c.sample(uv)).collect();
+            let d = depth.sample(uv).x;
+            if f.is_background(d) {
+                for (o, v) in out.iter_mut().zip(&now) {
+                    o.store(x, y, *v);
+                }
+                geometry.store(x, y, Vec4::ZERO);
+                continue;
+            }
+            let distance = f.view_distance(d);
+            let n = decode_normal(normals.sample(uv).truncate());
+            let p = f.world_position(uv, d);
+            let clip = previous_view_proj * p.extend(1.0);
+            let previous_uv = match motion {
+                Some(m) => uv - m.sample(uv).truncate().truncate(),
+                None => Vec2::new(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w),
+            };
+            let expected = clip.w;
+            let mut sums = vec![Vec4::ZERO; now.len()];
+            let (mut length, mut weight) = (0.0f32, 0.0f32);
+            if t.history_valid != 0 && clip.w > 0.0 {
+                let q = (previous_uv * size - 0.5) * 256.0;
+                let tt = Vec2::new(q.x.round_ties_even(), q.y.round_ties_even()) / 256.0;
+                let base = tt.floor();
+                let fr = tt - base;
+                for k in 0..4u32 {
+                    let corner = Vec2::new((k & 1) as f32, (k >> 1) as f32);
+                    let texel = base + corner;
+                    let w2 = Vec2::select(corner.cmpgt(Vec2::splat(0.5)), fr, Vec2::ONE - fr);
+                    let wt = w2.x * w2.y;
+                    if !(wt > 0.0) || texel.cmplt(Vec2::ZERO).any() || !texel.cmplt(size).all() {
+                        continue;
+                    }
+                    let tuv = (texel + 0.5) / size;
+                    let g = history.geometry.sample(tuv);
+                    let same_depth = (g.y - expected).abs() < t.depth_tolerance * expected;
+                    let same_normal = decode_octahedral(Vec2::new(g.z, g.w)).dot(n) > t.normal_threshold;
+                    if !(g.x >= 1.0) || !same_depth || !same_normal {
+                        continue;
+                    }
+                    for (sum, image) in sums.iter_mut().zip(&history.signals) {
+                        *sum += wt * image.sample(tuv);
+                    }
+                    length += wt * g.x;
+                    weight += wt;
+                }
+            }
+            let accepted = weight > 0.25 && sums.iter().all(|&v| finite(v)) && length < 3.0e38;
+            let mut out_length = 1.0;
+            let mut blended = now.clone();
+            if accepted {
+                let inv = 1.0 / weight;
+                out_length = (length * inv).min(t.max_history - 1.0) + 1.0;
+                let a = 1.0 / out_length;
+                for (b, (sum, v)) in blended.iter_mut().zip(sums.iter().zip(&now)) {
+                    *b = (*sum * inv).lerp(*v, a);
+                }
+            }
+            for (o, v) in out.iter_mut().zip(&blended) {
+                o.store(x, y, *v);
+            }
+            let e = encode_octahedral(n);
+            geometry.store(x, y, Vec4::new(out_length, distance, e.x, e.y));
+        }
+    }
+    (out, geometry)
 }

@@ -99,6 +99,8 @@ pub struct Grid {
     pub filter_2d: bool,
     /// `generic:` the generic variants.
     pub generic: bool,
+    /// `temporal:` the temporal accumulation and its occlusion variants.
+    pub temporal: bool,
 }
 
 /// The variants one `ssgi::variants!` invocation generated.

@@ -61,7 +61,15 @@ fn ssdo_without_direct_light_is_a_missing_input_error_at_new() {
     };
     let (depth, normals) = (tex(wgpu::TextureFormat::R32Float), tex(wgpu::TextureFormat::Rgba16Float));
     let camera = common::synthetic::standard_camera(8, 8);
-    let inputs = ssgi::Inputs { depth: &depth, normals: &normals, albedo: None, direct_light: None, camera };
+    let inputs = ssgi::Inputs {
+        depth: &depth,
+        normals: &normals,
+        albedo: None,
+        direct_light: None,
+        motion: None,
+        camera,
+        frame: 0,
+    };
     let err = ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, &inputs).map(|_| ());
     assert_eq!(err.map_err(|e| e.to_string()), Err("input `direct_light` is required by SSDO's bounce".into()));
     // SSAO's occlusion alone reads neither.

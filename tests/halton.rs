@@ -73,3 +73,28 @@ fn a_rotation_about_the_normal_keeps_the_property() {
         }
     }
 }
+
+#[test]
+fn every_temporal_frames_subset_covers_the_cells_and_the_subsets_make_the_whole_set() {
+    use ssgi::constants::{SAMPLE_COUNTS, TEMPORAL_PHASES};
+    use ssgi::halton::phase_samples;
+    for n in SAMPLE_COUNTS {
+        let mut union = Vec::new();
+        for frame in [0, 1, 2, 3, 4, 5, 9, u32::MAX - 1, u32::MAX] {
+            let subset = phase_samples(n, frame, TEMPORAL_PHASES);
+            for rotation in [0.0f32, 1.7, 6.0] {
+                let mut counts = [0u32; 10];
+                for s in &subset {
+                    let (c, sn) = (rotation.cos(), rotation.sin());
+                    let d = [c * s.dir[0] - sn * s.dir[1], sn * s.dir[0] + c * s.dir[1], s.dir[2]];
+                    counts[cell(d, rotation)] += 1;
+                }
+                assert_eq!(counts, [n / PERIOD; 10], "{n} samples, frame {frame}, rotation {rotation}");
+            }
+            if frame < TEMPORAL_PHASES {
+                union.extend(subset);
+            }
+        }
+        assert_eq!(union, hemisphere_samples(n * TEMPORAL_PHASES), "{n} samples: the phases' union");
+    }
+}

@@ -25,6 +25,9 @@ pub struct Grid {
     pub generic: bool,
     /// Also generate the texture fetch rate microbenchmark (for `ssgi bench`).
     pub fetch_rate: bool,
+    /// Also generate temporal accumulation: the temporal pass, and the
+    /// occlusion variants that take one subset of a larger set per frame.
+    pub temporal: bool,
     /// Directory (relative to the invoking source file) whose templates replace
     /// the bundled ones of the same name.
     pub template_dir: Option<(String, Span)>,
@@ -114,6 +117,7 @@ impl Parse for Grid {
             filter_2d: false,
             generic: false,
             fetch_rate: false,
+            temporal: false,
             template_dir: None,
         };
         let mut seen: Vec<String> = Vec::new();
@@ -161,6 +165,7 @@ impl Parse for Grid {
                 "filter_2d" => grid.filter_2d = flag(&key, value)?,
                 "generic" => grid.generic = flag(&key, value)?,
                 "fetch_rate" => grid.fetch_rate = flag(&key, value)?,
+                "temporal" => grid.temporal = flag(&key, value)?,
                 "template_dir" => match value {
                     Value::Str(s) => grid.template_dir = Some((s.value(), s.span())),
                     _ => return Err(syn::Error::new(key.span(), "`template_dir` takes a string")),
@@ -169,7 +174,7 @@ impl Parse for Grid {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate or template_dir"
+                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate, temporal or template_dir"
                         ),
                     ))
                 }

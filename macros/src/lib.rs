@@ -83,7 +83,12 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
     let mut variants = Vec::new();
     for spec in passes::specs(grid) {
         let name = spec.key.to_string();
-        let subs = template::Substitutions { flags: &spec.flags, params: &spec.params, samples: &spec.samples };
+        let subs = template::Substitutions {
+            flags: &spec.flags,
+            params: &spec.params,
+            samples: &spec.samples,
+            phases: spec.phases,
+        };
         let fail = |msg: String| syn::Error::new(Span::call_site(), msg);
         let expanded =
             template::expand(&templates, spec.template, &subs).map_err(|e| fail(format!("{e} (variant `{name}`)")))?;
@@ -130,6 +135,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
     let gbuffer = grid.gbuffer;
     let filter_2d = grid.filter_2d;
     let generic = grid.generic;
+    let temporal = grid.temporal;
     let tracked = tracked.iter().map(|p| p.to_string_lossy().into_owned());
     Ok(quote! {
         {
@@ -147,6 +153,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
                     gbuffer: #gbuffer,
                     filter_2d: #filter_2d,
                     generic: #generic,
+                    temporal: #temporal,
                 },
                 variants: &[#(#variants),*],
             }
@@ -183,9 +190,13 @@ fn key_tokens(key: Key) -> TokenStream {
             quote! { #k::Key::Downsample { scale: #scale } }
         }
         Key::Importance { tile } => quote! { #k::Key::Importance { tile: #tile } },
-        Key::Occlusion { signal: s, samples, tile } => {
+        Key::Occlusion { signal: s, samples, tile, temporal } => {
             let (s, samples) = (signal(s), opt(samples));
-            quote! { #k::Key::Occlusion { signal: #s, samples: #samples, tile: #tile } }
+            quote! { #k::Key::Occlusion { signal: #s, samples: #samples, tile: #tile, temporal: #temporal } }
+        }
+        Key::Temporal { signal: s, motion } => {
+            let s = signal(s);
+            quote! { #k::Key::Temporal { signal: #s, motion: #motion } }
         }
         Key::Filter { signal: s, kernel, axis } => {
             let (s, kernel) = (signal(s), opt(kernel));

@@ -4,7 +4,7 @@
 
 use crate::grid::Grid;
 use crate::halton;
-use ssgi_templates::constants::TILE_SIZE;
+use ssgi_templates::constants::{TEMPORAL_PHASES, TILE_SIZE};
 use ssgi_templates::variant_key::{Axis, Key, Signal, Upsampling};
 use std::collections::BTreeMap;
 
@@ -15,8 +15,10 @@ pub struct Spec {
     pub stage: naga::ShaderStage,
     pub flags: Vec<&'static str>,
     pub params: BTreeMap<&'static str, String>,
-    /// Sample literals for `//#unroll`.
+    /// Sample literals for `//#unroll`: `phases` subsets of equal length.
     pub samples: Vec<String>,
+    /// How many per-frame subsets `samples` holds (temporal variants), else 1.
+    pub phases: u32,
 }
 
 /// A compute variant of `key` with its specialisation constants and flags.
@@ -29,6 +31,7 @@ fn spec(key: Key) -> Spec {
         flags: Vec::new(),
         params: BTreeMap::new(),
         samples: Vec::new(),
+        phases: 1,
     };
     let mut param = |name, value: String| s.params.insert(name, value);
     match key {
@@ -51,13 +54,25 @@ fn spec(key: Key) -> Spec {
         Key::Importance { tile } => {
             param("TILE_SIZE", format!("{tile}u"));
         }
-        Key::Occlusion { signal, samples, tile } => {
+        Key::Occlusion { signal, samples, tile, temporal } => {
             param("TILE_SIZE", format!("{tile}u"));
             if let Some(n) = samples {
                 param("SAMPLE_COUNT", format!("{n}u"));
-                s.samples = sample_literals(n);
+                // A temporal variant bakes in the larger set, one subset per phase.
+                s.phases = if temporal { TEMPORAL_PHASES } else { 1 };
+                s.samples = sample_literals(n * s.phases);
             }
             s.flags.extend(signal.occlusion_flags());
+            if temporal {
+                s.flags.push("temporal");
+            }
+        }
+        Key::Temporal { signal, motion } => {
+            param("TILE_SIZE", format!("{TILE_SIZE}u"));
+            s.flags.extend(signal.stage_flags());
+            if motion {
+                s.flags.push("motion");
+            }
         }
         Key::Filter { signal, kernel, axis } => {
             param("TILE_SIZE", format!("{TILE_SIZE}u"));
@@ -103,6 +118,7 @@ fn template(key: Key) -> &'static str {
         Key::ClassifyLevels | Key::Classify | Key::ClassifyArgs => "classify.wgsl",
         Key::Occlusion { signal: Signal::Ssao, .. } => "ssao.wgsl",
         Key::Occlusion { .. } => "ssdo.wgsl",
+        Key::Temporal { .. } => "temporal.wgsl",
         Key::Filter { .. } => "bilateral.wgsl",
         Key::Upsample { .. } => "upsample.wgsl",
         Key::Resolve { .. } => "resolve.wgsl",
@@ -152,8 +168,13 @@ fn keys(grid: &Grid) -> Vec<Key> {
     }
     for signal in signals(grid) {
         for &tile in &grid.tile_sizes {
-            out.extend(grid.samples.iter().map(|&n| Key::Occlusion { signal, samples: Some(n), tile }));
-            generic(&mut out, Key::Occlusion { signal, samples: None, tile });
+            for temporal in [false, true].into_iter().filter(|&t| !t || grid.temporal) {
+                out.extend(grid.samples.iter().map(|&n| Key::Occlusion { signal, samples: Some(n), tile, temporal }));
+            }
+            generic(&mut out, Key::Occlusion { signal, samples: None, tile, temporal: false });
+        }
+        if grid.temporal {
+            out.extend([false, true].map(|motion| Key::Temporal { signal, motion }));
         }
         for &axis in &axes {
             out.extend(grid.filter_kernels.iter().map(|&k| Key::Filter { signal, kernel: Some(k), axis }));

@@ -95,6 +95,7 @@ fn binding_type(module: &naga::Module, var: &naga::GlobalVariable) -> Result<Tok
                     let format = match format {
                         naga::StorageFormat::R32Float => quote! { R32Float },
                         naga::StorageFormat::Rgba16Float => quote! { Rgba16Float },
+                        naga::StorageFormat::Rgba32Float => quote! { Rgba32Float },
                         naga::StorageFormat::Rgba8Unorm => quote! { Rgba8Unorm },
                         other => return Err(format!("storage format {other:?} is not one ssgi allocates")),
                     };

@@ -24,6 +24,12 @@ pub const TILE_SIZES: [u32; 2] = [8, 16];
 pub const HISTOGRAM_BINS: u32 = 64;
 /// Sample-count levels the adaptive classification can hold (two `vec4<u32>`).
 pub const MAX_LEVELS: u32 = 8;
+/// Temporal accumulation: frame `f` takes subset `f mod TEMPORAL_PHASES` of a
+/// set `TEMPORAL_PHASES` times the per-frame count (10 per frame: the 50-sample
+/// set over 5 frames). 5 is the Halton period's azimuth base.
+pub const TEMPORAL_PHASES: u32 = 5;
+/// The longest temporal history, in frames, a configuration may ask for.
+pub const MAX_HISTORY: u32 = 255;
 /// Fetches per invocation of the fetch rate microbenchmark.
 pub const FETCH_RATE_FETCHES: u32 = 32;
 

@@ -82,3 +82,13 @@ pub fn hemisphere_sample(k: u32) -> HemisphereSample {
 pub fn hemisphere_samples(count: u32) -> Vec<HemisphereSample> {
     (0..count).map(hemisphere_sample).collect()
 }
+
+/// Subset `phase` of the `count`-sample-per-frame temporal set: samples
+/// `phase·count` to `(phase + 1)·count − 1` of the sequence, `phase` taken
+/// modulo `phases`. With `count` a multiple of [`PERIOD`] each subset covers
+/// the 2 × 5 cells `count / 10` times, and the `phases` subsets together are
+/// the first `phases·count` samples: the set a variant of that count bakes in.
+pub fn phase_samples(count: u32, phase: u32, phases: u32) -> Vec<HemisphereSample> {
+    let first = (phase % phases.max(1)) * count;
+    (first..first + count).map(hemisphere_sample).collect()
+}

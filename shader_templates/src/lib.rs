@@ -43,6 +43,7 @@ pub const TEMPLATES: &[(&str, &str)] = templates!(
     "shade.wgsl",
     "ssao.wgsl",
     "ssdo.wgsl",
+    "temporal.wgsl",
     "tile_pixel.wgsl",
     "uniforms.wgsl",
     "upsample.wgsl",

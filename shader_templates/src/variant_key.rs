@@ -25,6 +25,8 @@ pub enum PassKind {
     Ssao,
     /// Screen-space directional occlusion with one bounce.
     Ssdo,
+    /// Temporal accumulation of the occlusion pass's signal.
+    Temporal,
     /// Geometry-aware bilateral filter.
     Filter,
     /// Joint bilateral upsampling.
@@ -48,6 +50,7 @@ impl PassKind {
             PassKind::Classify => "classify",
             PassKind::Ssao => "ssao",
             PassKind::Ssdo => "ssdo",
+            PassKind::Temporal => "temporal",
             PassKind::Filter => "filter",
             PassKind::Upsample => "upsample",
             PassKind::Composite => "composite",
@@ -169,6 +172,19 @@ pub enum Key {
         samples: Option<u32>,
         /// Tile edge in pixels (the workgroup edge).
         tile: u32,
+        /// With temporal accumulation: the variant bakes in
+        /// [`TEMPORAL_PHASES`](crate::constants::TEMPORAL_PHASES) subsets of
+        /// `samples` each and takes the frame's (`TemporalUniforms::sample_phase`).
+        /// The generic variant reads its frame's subset from its uniform, so it is never temporal.
+        temporal: bool,
+    },
+    /// Temporal accumulation: the history reprojected into this frame and
+    /// blended with its signal, before the filter.
+    Temporal {
+        /// The signal it accumulates.
+        signal: Signal,
+        /// Reprojection by the app's motion vectors (else by the cameras).
+        motion: bool,
     },
     /// One pass of the geometry-aware bilateral filter.
     Filter {
@@ -218,6 +234,7 @@ impl Key {
             Key::ClassifyLevels | Key::Classify | Key::ClassifyArgs => PassKind::Classify,
             Key::Occlusion { signal: Signal::Ssao, .. } => PassKind::Ssao,
             Key::Occlusion { .. } => PassKind::Ssdo,
+            Key::Temporal { .. } => PassKind::Temporal,
             Key::Filter { .. } => PassKind::Filter,
             Key::Upsample { .. } => PassKind::Upsample,
             Key::Resolve { .. } => PassKind::Resolve,
@@ -264,11 +281,14 @@ impl fmt::Display for Key {
             Key::ClassifyLevels => f.write_str("classify_levels"),
             Key::Classify => f.write_str("classify"),
             Key::ClassifyArgs => f.write_str("classify_args"),
-            Key::Occlusion { signal, samples: Some(n), tile } => {
-                write!(f, "{}_s{n}{}", signal.name(), tile_suffix(tile))
+            Key::Occlusion { signal, samples: Some(n), tile, temporal } => {
+                write!(f, "{}_s{n}{}{}", signal.name(), tile_suffix(tile), if temporal { "_temporal" } else { "" })
             }
-            Key::Occlusion { signal, samples: None, tile } => {
+            Key::Occlusion { signal, samples: None, tile, .. } => {
                 write!(f, "{}_generic{}", signal.name(), tile_suffix(tile))
+            }
+            Key::Temporal { signal, motion } => {
+                write!(f, "temporal_{}{}", signal.name(), if motion { "_motion" } else { "" })
             }
             Key::Filter { signal, kernel: Some(k), axis } => {
                 write!(f, "filter_{}_k{k}{}", signal.name(), axis.suffix())

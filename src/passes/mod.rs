@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! app G-buffer ─► downsample (scale > 1) ─► [importance ─► classify] ─► ssao | ssdo per tile list
-//!              ─► filter (kernel > 1) ─┬─► resolve (scale > 1, the lighting alone: upsampling fused into the composite)
+//!              ─► [temporal] ─► filter (kernel > 1) ─┬─► resolve (scale > 1, the lighting alone: upsampling fused into the composite)
 //!                                      └─► upsample (scale > 1, full-resolution occlusion or bounce asked for) ─► composite
 //! ```
 //! The occlusion pass always runs over tile lists, one workgroup per tile:
@@ -22,12 +22,14 @@ mod downsample;
 mod filter;
 mod occlusion;
 mod plan;
+mod temporal;
 mod uniforms;
 mod upsample;
 
 pub use bind::{bind_group, compute_pipeline, group_layout, shader_module, Resource};
 pub use uniforms::{
-    adaptive_uniforms, frame_uniforms, generic_uniforms, AdaptiveUniforms, Camera, FrameUniforms, GenericUniforms,
+    adaptive_uniforms, frame_uniforms, generic_uniforms, temporal_uniforms, AdaptiveUniforms, Camera, FrameUniforms,
+    GenericUniforms, TemporalUniforms,
 };
 
 pub use plan::{InputNeeds, Plan, PlannedPass};
@@ -35,6 +37,8 @@ pub use plan::{InputNeeds, Plan, PlannedPass};
 use crate::registry::{Registry, Variant};
 use crate::{Config, Error, Samples};
 use plan::TargetSpec;
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::Mutex;
 
 /// The app's G-buffer, at the pipeline's full resolution: every texture the
 /// same size (the depth's size is the frame's), each created with
@@ -51,9 +55,16 @@ pub struct Inputs<'a> {
     /// Outgoing radiance of the direct (shadowed) light in rgb; needed by
     /// SSDO's bounce and by the composite.
     pub direct_light: Option<&'a wgpu::TextureView>,
+    /// Per-pixel motion in uv units (this frame's uv minus the previous
+    /// frame's, y down) in rg, for moving objects; read by the temporal
+    /// accumulation with [`Temporal::motion_vectors`](crate::Temporal::motion_vectors).
+    pub motion: Option<&'a wgpu::TextureView>,
     /// The camera the G-buffer was rendered with (its matrices reconstruct
     /// positions from depth).
     pub camera: Camera,
+    /// The frame's index: with temporal accumulation, frame `f` takes
+    /// subset `f mod 5` of the sample set. Count up by one a frame (it may wrap).
+    pub frame: u32,
 }
 
 /// The textures the pipeline allocates.
@@ -73,6 +84,13 @@ pub enum Target {
     FilteredX,
     /// The bounce between the two passes of the separable filter.
     FilteredXBounce,
+    /// The temporal accumulation's signal (alternating: last frame's is the history).
+    Accumulated,
+    /// The accumulated bounce (alternating).
+    AccumulatedBounce,
+    /// The history's geometry: length in frames, view distance, octahedral
+    /// normal (Rgba32Float, alternating; 0 where a pixel has no history).
+    HistoryGeometry,
     /// After the bilateral filter.
     Filtered,
     /// The bounce after the bilateral filter.
@@ -96,6 +114,9 @@ impl Target {
             Target::RawBounce => "raw_bounce",
             Target::FilteredX => "filtered_x",
             Target::FilteredXBounce => "filtered_x_bounce",
+            Target::Accumulated => "accumulated",
+            Target::AccumulatedBounce => "accumulated_bounce",
+            Target::HistoryGeometry => "history_geometry",
             Target::Filtered => "filtered",
             Target::FilteredBounce => "filtered_bounce",
             Target::Occlusion => "occlusion",
@@ -137,7 +158,14 @@ pub(crate) enum Slot {
     Normals,
     Albedo,
     DirectLight,
+    /// The app's motion vectors.
+    Motion,
+    /// `TemporalUniforms`.
+    Temporal,
+    /// A target; of an alternating one, this frame's texture.
     Target(Target),
+    /// Last frame's texture of an alternating target (the history).
+    Previous(Target),
     Buffer(AdaptiveBuffer),
 }
 
@@ -172,8 +200,22 @@ struct Pass {
 
 struct Texture {
     target: Target,
+    /// 0, or for an alternating target which of its two textures.
+    side: u32,
     texture: wgpu::Texture,
     view: wgpu::TextureView,
+}
+
+/// What the temporal accumulation carries from frame to frame.
+struct History {
+    /// `TemporalUniforms`.
+    uniforms: wgpu::Buffer,
+    /// Frames prepared: its parity is this frame's side of each alternating target.
+    frames: AtomicU32,
+    /// Whether last frame's side holds a whole frame at this size.
+    written: AtomicBool,
+    /// The camera of that frame.
+    camera: Mutex<Option<Camera>>,
 }
 
 struct Buffers {
@@ -191,6 +233,8 @@ pub struct Pipeline {
     frame: wgpu::Buffer,
     /// `GenericUniforms`, with the generic shader.
     generic: Option<wgpu::Buffer>,
+    /// With temporal accumulation.
+    history: Option<History>,
     sampler: wgpu::Sampler,
     passes: Vec<Pass>,
     /// The last compute-resolution stage's signal and bounce targets.
@@ -255,7 +299,7 @@ impl FrameSizes {
             .iter()
             .map(|t| {
                 let (w, h) = self.extent(t.extent);
-                crate::memory::texture_bytes(t.format, w, h)
+                crate::memory::texture_bytes(t.format, w, h) * if t.alternating { 2 } else { 1 }
             })
             .sum();
         let adaptive = match config.samples {
@@ -278,7 +322,8 @@ fn uniform_bytes(config: &Config) -> u64 {
         Samples::Uniform(_) if config.shader == crate::Shader::Generic => std::mem::size_of::<GenericUniforms>(),
         _ => 0,
     };
-    (std::mem::size_of::<FrameUniforms>() + generic) as u64
+    let temporal = if config.temporal.is_some() { std::mem::size_of::<TemporalUniforms>() } else { 0 };
+    (std::mem::size_of::<FrameUniforms>() + generic + temporal) as u64
 }
 
 impl Pipeline {
@@ -326,7 +371,7 @@ impl Pipeline {
         });
         let generic = match config.samples {
             Samples::Uniform(n) if config.shader == crate::Shader::Generic => {
-                let values = generic_uniforms(&config, n);
+                let values = generic_uniforms(&config, n, 0);
                 let buffer = device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("ssgi generic uniforms"),
                     size: std::mem::size_of::<GenericUniforms>() as u64,
@@ -338,6 +383,17 @@ impl Pipeline {
             }
             _ => None,
         };
+        let history = config.temporal.map(|_| History {
+            uniforms: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("ssgi temporal uniforms"),
+                size: std::mem::size_of::<TemporalUniforms>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            frames: AtomicU32::new(0),
+            written: AtomicBool::new(false),
+            camera: Mutex::new(None),
+        });
         // Nearest, clamped: textureSampleLevel through it is exact and faster
         // than textureLoad on llvmpipe, and off-frame reads clamp to the edge.
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -361,6 +417,7 @@ impl Pipeline {
             sizes: FrameSizes::default(),
             frame,
             generic,
+            history,
             sampler,
             passes,
             signal: plan.signal,
@@ -390,21 +447,33 @@ impl Pipeline {
         self.sizes = sizes;
         self.textures = textures;
         self.buffers = buffers;
+        // New textures hold no history.
+        self.reset_history();
         Ok(())
+    }
+
+    /// Starts the temporal history afresh: the next frame reads none (after
+    /// a camera cut; a resize does it itself). Nothing without temporal accumulation.
+    pub fn reset_history(&self) {
+        if let Some(h) = &self.history {
+            h.written.store(false, Ordering::Relaxed);
+        }
     }
 
     fn allocate(&self, sizes: &FrameSizes) -> (Vec<Texture>, Buffers) {
         let textures = self
             .targets
             .iter()
-            .map(|&TargetSpec { target, format, extent }| {
+            .flat_map(|&TargetSpec { target, format, extent, alternating }| {
                 let (w, h) = sizes.extent(extent);
                 let usage = wgpu::TextureUsages::STORAGE_BINDING
                     | wgpu::TextureUsages::TEXTURE_BINDING
                     | wgpu::TextureUsages::COPY_SRC;
-                let texture = crate::gpu::texture_2d(&self.device, target.name(), (w, h), format, usage);
-                let view = texture.create_view(&Default::default());
-                Texture { target, texture, view }
+                (0..if alternating { 2 } else { 1 }).map(move |side| {
+                    let texture = crate::gpu::texture_2d(&self.device, target.name(), (w, h), format, usage);
+                    let view = texture.create_view(&Default::default());
+                    Texture { target, side, texture, view }
+                })
             })
             .collect();
 
@@ -487,9 +556,29 @@ impl Pipeline {
         self.passes.iter().map(|p| p.plan.variant).collect()
     }
 
-    /// A texture the pipeline allocated, if this configuration has it.
+    /// A texture the pipeline allocated, if this configuration has it (of
+    /// an alternating one, the side the last prepared frame writes).
     pub fn target(&self, target: Target) -> Option<&wgpu::Texture> {
-        self.textures.iter().find(|t| t.target == target).map(|t| &t.texture)
+        self.texture(target, false).map(|t| &t.texture)
+    }
+
+    /// Last frame's side of an alternating target (the history the last
+    /// prepared frame reads); `None` for any other.
+    pub fn previous_target(&self, target: Target) -> Option<&wgpu::Texture> {
+        self.texture(target, true).map(|t| &t.texture)
+    }
+
+    /// This frame's (or, `previous`, last frame's) texture of `target`.
+    fn texture(&self, target: Target, previous: bool) -> Option<&Texture> {
+        let alternating = self.targets.iter().any(|t| t.target == target && t.alternating);
+        if previous && !alternating {
+            return None;
+        }
+        let side = match &self.history {
+            Some(h) if alternating => (h.frames.load(Ordering::Relaxed) & 1) ^ u32::from(previous),
+            _ => 0,
+        };
+        self.textures.iter().find(|t| t.target == target && t.side == side)
     }
 
     /// A buffer of the adaptive path, if this configuration has it.
@@ -560,6 +649,7 @@ impl Pipeline {
             + self.buffers.all_tiles.size()
             + self.frame.size()
             + self.generic.as_ref().map_or(0, |b| b.size())
+            + self.history.as_ref().map_or(0, |h| h.uniforms.size())
     }
 
     /// The uniforms every pass reads for a frame seen by `camera`.
@@ -586,15 +676,34 @@ impl Pipeline {
         for i in 0..self.passes.len() {
             self.encode_one(encoder, inputs, i, true)?;
         }
+        // Part of a frame: no history for the next.
+        self.reset_history();
         Ok(())
     }
 
     /// Checks the inputs and writes the frame's uniforms (done by
     /// [`encode`](Self::encode); call it once before [`encode_pass`](Self::encode_pass)).
+    ///
+    /// With temporal accumulation it also starts a new frame: the
+    /// alternating targets swap sides, and this frame's history is the last
+    /// prepared frame's (so prepare once a frame).
     pub fn prepare(&self, inputs: &Inputs) -> Result<(), Error> {
         check_inputs(inputs, self.needs, self.sizes.full)?;
         let uniforms = self.frame_uniforms(&inputs.camera);
         self.queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
+        if let (Some(h), Some(t)) = (&self.history, &self.config.temporal) {
+            h.frames.fetch_add(1, Ordering::Relaxed);
+            let mut camera = h.camera.lock().unwrap_or_else(|e| e.into_inner());
+            let previous = if h.written.swap(true, Ordering::Relaxed) { camera.as_ref() } else { None };
+            let values = temporal_uniforms(t, inputs.frame, previous);
+            self.queue.write_buffer(&h.uniforms, 0, bytemuck::bytes_of(&values));
+            *camera = Some(inputs.camera);
+            // The generic shader reads its frame's subset from its uniform.
+            if let (Some(buffer), Samples::Uniform(n)) = (&self.generic, self.config.samples) {
+                let values = generic_uniforms(&self.config, n, inputs.frame);
+                self.queue.write_buffer(buffer, 0, bytemuck::bytes_of(&values));
+            }
+        }
         Ok(())
     }
 
@@ -633,7 +742,10 @@ impl Pipeline {
                 Slot::Normals => Resource::View(inputs.normals),
                 Slot::Albedo => Resource::View(inputs.albedo?),
                 Slot::DirectLight => Resource::View(inputs.direct_light?),
-                Slot::Target(t) => Resource::View(&self.textures.iter().find(|x| x.target == t)?.view),
+                Slot::Motion => Resource::View(inputs.motion?),
+                Slot::Temporal => Resource::Buffer(&self.history.as_ref()?.uniforms),
+                Slot::Target(t) => Resource::View(&self.texture(t, false)?.view),
+                Slot::Previous(t) => Resource::View(&self.texture(t, true)?.view),
                 Slot::Buffer(b) => Resource::Buffer(adaptive(b)?),
             })
         };
@@ -694,9 +806,11 @@ fn check_inputs(inputs: &Inputs, needs: InputNeeds, size: (u32, u32)) -> Result<
     };
     check("depth", inputs.depth)?;
     check("normals", inputs.normals)?;
-    for (input, view, needed_by) in
-        [("albedo", inputs.albedo, needs.albedo), ("direct_light", inputs.direct_light, needs.direct_light)]
-    {
+    for (input, view, needed_by) in [
+        ("albedo", inputs.albedo, needs.albedo),
+        ("direct_light", inputs.direct_light, needs.direct_light),
+        ("motion", inputs.motion, needs.motion),
+    ] {
         match (view, needed_by) {
             (Some(v), _) => check(input, v)?,
             (None, Some(needed_by)) => return Err(Error::MissingInput { input, needed_by }),

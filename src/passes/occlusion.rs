@@ -20,10 +20,17 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], out: S
     } else {
         wiring.push(("occlusion_out", Slot::Target(out.0)));
     }
+    // A specialised variant takes its frame's subset of the temporal set by
+    // the uniform's phase; the generic one reads the subset from its uniform.
+    let temporal = p.config.temporal.is_some() && p.config.shader == crate::Shader::Specialised;
+    if temporal {
+        wiring.push(("temporal", Slot::Temporal));
+    }
     let key = |p: &Planner, samples| Key::Occlusion {
         signal: p.signal(),
         samples: p.specialised(samples),
         tile: p.config.tile_size,
+        temporal,
     };
     match p.config.samples {
         Samples::Uniform(n) => {

@@ -7,7 +7,7 @@
 //! [`Plan::new`] reads top to bottom like the frame; each pass's part (its
 //! key and its wiring) lives in the pass's own module.
 
-use super::{composite, downsample, filter, occlusion, upsample};
+use super::{composite, downsample, filter, occlusion, temporal, upsample};
 use super::{AdaptiveBuffer, Dispatch, Extent, FrameSizes, Slot, Target};
 use crate::registry::{Key, Registry, Variant};
 use crate::variant_key::{Signal, Upsampling};
@@ -33,6 +33,9 @@ pub(super) struct TargetSpec {
     pub target: Target,
     pub format: wgpu::TextureFormat,
     pub extent: Extent,
+    /// Two textures that swap roles every frame (the temporal history):
+    /// [`Slot::Target`] binds this frame's, [`Slot::Previous`] last frame's.
+    pub alternating: bool,
 }
 
 /// Which of the app's optional inputs a plan reads, each with what reads it
@@ -44,6 +47,9 @@ pub struct InputNeeds {
     /// [`Inputs::direct_light`](super::Inputs::direct_light): read by SSDO's
     /// bounce and by the lighting.
     pub direct_light: Option<&'static str>,
+    /// [`Inputs::motion`](super::Inputs::motion): read by the temporal
+    /// accumulation with [`Temporal::motion_vectors`](crate::Temporal::motion_vectors).
+    pub motion: Option<&'static str>,
 }
 
 /// The passes and textures of one configuration.
@@ -73,9 +79,18 @@ impl Plan {
             // writes the full-resolution outputs.
             let filter = config.filter_kernel > 1;
             let reduced = config.scale > 1;
-            let raw = if filter || reduced { (Target::Raw, Target::RawBounce, Extent::Compute) } else { OUTPUT };
-            let raw = occlusion::plan(&mut p, &geometry, raw)?;
-            let filtered = if filter { filter::plan(&mut p, &geometry, raw)? } else { raw };
+            let later = filter || reduced;
+            let raw = (Target::Raw, Target::RawBounce, Extent::Compute);
+            let raw =
+                occlusion::plan(&mut p, &geometry, if later || config.temporal.is_some() { raw } else { OUTPUT })?;
+            let accumulated = match config.temporal {
+                Some(t) => {
+                    let to = (Target::Accumulated, Target::AccumulatedBounce, Extent::Compute);
+                    temporal::plan(&mut p, &geometry, raw, if later { to } else { OUTPUT }, t.motion_vectors)?
+                }
+                None => raw,
+            };
+            let filtered = if filter { filter::plan(&mut p, &geometry, accumulated)? } else { accumulated };
             if reduced {
                 upsample::plan(&mut p, &geometry, filtered)?;
             }
@@ -104,10 +119,15 @@ impl Plan {
             let pass = self.passes.iter().find(|p| p.wiring.iter().any(|&(_, s)| s == slot))?;
             Some(match pass.variant.key.pass() {
                 crate::registry::PassKind::Ssdo => "SSDO's bounce",
+                crate::registry::PassKind::Temporal => "the temporal accumulation (Temporal::motion_vectors)",
                 _ => "the lighting (Config::outputs.lighting)",
             })
         };
-        InputNeeds { albedo: reader(Slot::Albedo), direct_light: reader(Slot::DirectLight) }
+        InputNeeds {
+            albedo: reader(Slot::Albedo),
+            direct_light: reader(Slot::DirectLight),
+            motion: reader(Slot::Motion),
+        }
     }
 
     /// Bytes of GPU memory the plan's textures, buffers and uniforms take at
@@ -149,7 +169,12 @@ impl Planner<'_> {
 
     /// Allocates `target` in `format` at `extent`.
     pub fn texture(&mut self, target: Target, format: wgpu::TextureFormat, extent: Extent) {
-        self.plan.targets.push(TargetSpec { target, format, extent });
+        self.plan.targets.push(TargetSpec { target, format, extent, alternating: false });
+    }
+
+    /// Allocates `target` as two textures that swap roles every frame.
+    pub fn alternating(&mut self, target: Target, format: wgpu::TextureFormat, extent: Extent) {
+        self.plan.targets.push(TargetSpec { target, format, extent, alternating: true });
     }
 
     /// Allocates a stage's signal (and SSDO's separate bounce).
@@ -267,7 +292,7 @@ mod tests {
             Config { method: Method::Ssao, scale: 1, filter_kernel: 1, outputs: Outputs::OCCLUSION, ..GRID.config() };
         let p = Plan::new(&GRID, &config).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(p.to_string(), "ssao: ssao_s10");
-        assert_eq!(p.inputs(), InputNeeds { albedo: None, direct_light: None });
+        assert_eq!(p.inputs(), InputNeeds { albedo: None, direct_light: None, motion: None });
         assert_eq!(p.targets.iter().map(|t| t.target).collect::<Vec<_>>(), [Target::Occlusion]);
     }
 
@@ -299,12 +324,13 @@ mod tests {
                 .unwrap_or_else(|e| panic!("{e}"))
         };
         let lighting = Some("the lighting (Config::outputs.lighting)");
-        assert_eq!(needs(Method::Ssao, Outputs::OCCLUSION), InputNeeds { albedo: None, direct_light: None });
+        let none = InputNeeds { albedo: None, direct_light: None, motion: None };
+        assert_eq!(needs(Method::Ssao, Outputs::OCCLUSION), none);
+        assert_eq!(needs(Method::Ssdo, Outputs::OCCLUSION), InputNeeds { direct_light: Some("SSDO's bounce"), ..none });
         assert_eq!(
-            needs(Method::Ssdo, Outputs::OCCLUSION),
-            InputNeeds { albedo: None, direct_light: Some("SSDO's bounce") }
+            needs(Method::Ssao, Outputs::LIGHTING),
+            InputNeeds { albedo: lighting, direct_light: lighting, ..none }
         );
-        assert_eq!(needs(Method::Ssao, Outputs::LIGHTING), InputNeeds { albedo: lighting, direct_light: lighting });
     }
 
     #[test]

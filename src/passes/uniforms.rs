@@ -3,9 +3,10 @@
 //! filled from a [`Config`] and a [`Camera`].
 
 pub use crate::constants::MAX_SAMPLES;
-pub use ssgi_templates::uniforms::{AdaptiveUniforms, FrameUniforms, GenericUniforms};
+pub use ssgi_templates::uniforms::{AdaptiveUniforms, FrameUniforms, GenericUniforms, TemporalUniforms};
 
-use crate::Config;
+use crate::constants::TEMPORAL_PHASES;
+use crate::{Config, Temporal};
 use glam::{Mat4, Vec3};
 /// The camera of the G-buffer the app hands in. `proj` must be a perspective
 /// projection with depth in [0, 1] (wgpu's convention); reversed Z is
@@ -84,8 +85,8 @@ pub fn adaptive_uniforms(adaptive: &crate::Adaptive, tiles: (u32, u32), list_str
 
 /// The generic variants' uniforms for `config` with uniform sampling of
 /// `samples` per pixel: the values and the Halton set a specialised variant
-/// bakes in.
-pub fn generic_uniforms(config: &Config, samples: u32) -> GenericUniforms {
+/// bakes in (with temporal accumulation, the subset of frame `phase`).
+pub fn generic_uniforms(config: &Config, samples: u32, phase: u32) -> GenericUniforms {
     let mut u = GenericUniforms {
         sample_count: samples,
         filter_kernel: config.filter_kernel,
@@ -93,8 +94,29 @@ pub fn generic_uniforms(config: &Config, samples: u32) -> GenericUniforms {
         scale: config.scale,
         samples: [[0.0; 4]; MAX_SAMPLES as usize],
     };
-    for (slot, s) in u.samples.iter_mut().zip(crate::halton::hemisphere_samples(samples)) {
+    let set = match config.temporal {
+        Some(_) => crate::halton::phase_samples(samples, phase, TEMPORAL_PHASES),
+        None => crate::halton::hemisphere_samples(samples),
+    };
+    for (slot, s) in u.samples.iter_mut().zip(set) {
         *slot = [s.dir[0], s.dir[1], s.dir[2], s.radius];
     }
     u
+}
+
+/// The temporal accumulation's uniforms for frame `frame`, whose history
+/// was rendered with `previous` (`None`: no history to read).
+pub fn temporal_uniforms(temporal: &Temporal, frame: u32, previous: Option<&Camera>) -> TemporalUniforms {
+    let previous_view_proj = previous.map(|c| c.proj * c.view).filter(|m| m.is_finite());
+    TemporalUniforms {
+        previous_view_proj: previous_view_proj.unwrap_or(Mat4::ZERO).to_cols_array_2d(),
+        sample_phase: frame % TEMPORAL_PHASES,
+        history_valid: u32::from(previous_view_proj.is_some()),
+        max_history: temporal.max_history as f32,
+        depth_tolerance: temporal.depth_tolerance,
+        normal_threshold: temporal.normal_threshold,
+        pad0: 0.0,
+        pad1: 0.0,
+        pad2: 0.0,
+    }
 }

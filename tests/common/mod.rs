@@ -28,7 +28,9 @@ pub fn pipeline(
         normals: &normals,
         albedo: Some(&albedo),
         direct_light: Some(&direct),
+        motion: Some(&albedo),
         camera: synthetic::standard_camera(w, h),
+        frame: 0,
     };
     ssgi::Pipeline::new(&gpu.device, &gpu.queue, registry, config, &inputs)
 }

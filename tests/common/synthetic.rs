@@ -31,7 +31,7 @@ pub fn standard_camera(width: u32, height: u32) -> Camera {
 }
 
 /// Nearest hit of the ray with the scene: (t, normal, albedo).
-fn hit(eye: Vec3, dir: Vec3) -> Option<(f32, Vec3, Vec3)> {
+pub fn hit(eye: Vec3, dir: Vec3) -> Option<(f32, Vec3, Vec3)> {
     let mut best: Option<(f32, Vec3, Vec3)> = None;
     let mut take = |t: f32, n: Vec3, a: Vec3| {
         if t > 0.0 && t.is_finite() && best.is_none_or(|b| t < b.0) {
@@ -151,7 +151,9 @@ impl Uploaded {
             normals: &self.normals,
             albedo: Some(&self.albedo),
             direct_light: Some(&self.direct),
+            motion: None,
             camera,
+            frame: 0,
         }
     }
 }

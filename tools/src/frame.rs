@@ -11,6 +11,8 @@ use ssgi::{AdaptiveBuffer, Camera, Config, Gpu, Inputs, Pipeline, Registry, Targ
 pub struct SceneFrame {
     pub scene: Scene,
     pub camera: Camera,
+    /// The frame index the pipeline's inputs carry (temporal accumulation's subset).
+    pub frame: u32,
     pub renderer: Renderer,
     pub pipeline: Pipeline,
 }
@@ -41,11 +43,11 @@ impl SceneFrame {
         let renderer = Renderer::new(&gpu.device, &gpu.queue, registry, &scene, width, height)?;
         let camera = scene.camera(width, height);
         let pipeline = Pipeline::with_plan(&gpu.device, &gpu.queue, plan, &renderer.gbuffer.inputs(camera))?;
-        Ok(SceneFrame { scene, camera, renderer, pipeline })
+        Ok(SceneFrame { scene, camera, frame: 0, renderer, pipeline })
     }
 
     pub fn inputs(&self) -> Inputs<'_> {
-        self.renderer.gbuffer.inputs(self.camera)
+        Inputs { frame: self.frame, ..self.renderer.gbuffer.inputs(self.camera) }
     }
 
     /// Renders one frame in which every pipeline runs (see

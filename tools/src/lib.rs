@@ -33,4 +33,5 @@ pub static DEFAULT_VARIANTS: ssgi::Registry = ssgi::variants! {
     filter_2d: true,
     generic: true,
     fetch_rate: true,
+    temporal: true,
 };

@@ -69,10 +69,18 @@ impl GBuffer {
         GBuffer { depth, normals, albedo, direct, views }
     }
 
-    /// The G-buffer as ssgi's inputs, seen by `camera`.
+    /// The G-buffer as ssgi's inputs, seen by `camera` (frame 0, no motion vectors).
     pub fn inputs(&self, camera: Camera) -> ssgi::Inputs<'_> {
         let [depth, normals, albedo, direct] = &self.views;
-        ssgi::Inputs { depth, normals, albedo: Some(albedo), direct_light: Some(direct), camera }
+        ssgi::Inputs {
+            depth,
+            normals,
+            albedo: Some(albedo),
+            direct_light: Some(direct),
+            motion: None,
+            camera,
+            frame: 0,
+        }
     }
 }
 

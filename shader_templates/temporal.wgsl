@@ -1,0 +1,165 @@
+// Temporal accumulation over the Halton period. The occlusion pass takes
+// subset `f mod 5` of a set five times its per-frame count (temporal
+// variants, see `//#unroll`); this pass reprojects the history (the running
+// average of earlier frames) onto this frame's pixels and averages this
+// frame's signal into it. A static view reaches the whole set's estimate
+// after 5 frames, at the cost of one subset a frame.
+//
+// The reprojection: this pixel's world position through the previous camera
+// (static geometry), or the app's motion vectors (flag `motion`). The history
+// is read with bilinear weights over its 2 × 2 texels, each kept only where
+// its stored view distance and normal agree with this pixel's; a texel that
+// disagrees shows another surface (disocclusion). Where less than a quarter
+// of the footprint survives, or the point was off screen or behind the
+// previous camera, the average starts afresh. Every test is written so that
+// NaN rejects.
+//
+// History texels: signal (and SSDO's bounce) in 32-bit float, so that a long
+// running average does not lose its small updates; geometry as (history
+// length in frames, view distance, octahedral normal).
+//#include common.wgsl
+
+const TILE_SIZE: u32 = 8u; //#param
+
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
+@group(0) @binding(1) var depth_tex: texture_2d<f32>;
+@group(0) @binding(2) var normal_tex: texture_2d<f32>;
+@group(0) @binding(3) var point_sampler: sampler;
+@group(0) @binding(4) var signal_in: texture_2d<f32>;
+@group(0) @binding(5) var<uniform> temporal: TemporalUniforms;
+@group(0) @binding(6) var history_in: texture_2d<f32>;
+@group(0) @binding(7) var geometry_in: texture_2d<f32>;
+//#if ssao
+@group(0) @binding(8) var signal_out: texture_storage_2d<r32float, write>;
+//#else
+@group(0) @binding(8) var signal_out: texture_storage_2d<rgba32float, write>;
+//#endif
+@group(0) @binding(9) var geometry_out: texture_storage_2d<rgba32float, write>;
+//#if ssdo
+@group(0) @binding(10) var bounce_in: texture_2d<f32>;
+@group(0) @binding(11) var bounce_history_in: texture_2d<f32>;
+@group(0) @binding(12) var bounce_out: texture_storage_2d<rgba32float, write>;
+//#endif
+//#if motion
+// Full resolution, rg: this frame's uv minus the previous frame's (y down).
+@group(0) @binding(13) var motion_tex: texture_2d<f32>;
+//#endif
+
+// Octahedral encoding of a unit normal, two values in [-1, 1].
+fn encode_octahedral(n: vec3<f32>) -> vec2<f32> {
+    let p = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
+    if (n.z >= 0.0) {
+        return p;
+    }
+    return (1.0 - abs(p.yx)) * select(vec2<f32>(-1.0), vec2<f32>(1.0), p >= vec2<f32>(0.0));
+}
+
+fn decode_octahedral(e: vec2<f32>) -> vec3<f32> {
+    let z = 1.0 - abs(e.x) - abs(e.y);
+    let t = max(-z, 0.0);
+    let xy = e + select(vec2<f32>(t), vec2<f32>(-t), e >= vec2<f32>(0.0));
+    return decode_normal(vec3<f32>(xy, z));
+}
+
+fn finite(v: vec4<f32>) -> bool {
+    return all(abs(v) < vec4<f32>(3.0e38));
+}
+
+@compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<u32>(frame.compute_size);
+    let pixel = id.xy;
+    if (pixel.x >= size.x || pixel.y >= size.y) {
+        return;
+    }
+    let uv = (vec2<f32>(pixel) + 0.5) / frame.compute_size;
+    let current = textureSampleLevel(signal_in, point_sampler, uv, 0.0);
+    //#if ssdo
+    let current_bounce = textureSampleLevel(bounce_in, point_sampler, uv, 0.0);
+    //#endif
+    let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
+    if (is_background(frame, depth)) {
+        // No surface, no history: the signal passes through.
+        textureStore(signal_out, pixel, current);
+        //#if ssdo
+        textureStore(bounce_out, pixel, current_bounce);
+        //#endif
+        textureStore(geometry_out, pixel, vec4<f32>(0.0));
+        return;
+    }
+    let distance = view_distance(frame, depth);
+    let n = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
+    let p = world_position(frame, uv, depth);
+
+    // Where the surface was in the previous frame, and its view distance then.
+    let clip = temporal.previous_view_proj * vec4<f32>(p, 1.0);
+    //#if motion
+    let previous_uv = uv - textureSampleLevel(motion_tex, point_sampler, uv, 0.0).xy;
+    //#else
+    let previous_uv = vec2<f32>(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w);
+    //#endif
+    let expected = clip.w;
+
+    var history = vec4<f32>(0.0);
+    //#if ssdo
+    var history_bounce = vec4<f32>(0.0);
+    //#endif
+    var length = 0.0;
+    var weight = 0.0;
+    if (temporal.history_valid != 0u && clip.w > 0.0) {
+        // The 2 × 2 texels around the previous position, at 1/256 texel (the
+        // sub-texel precision of hardware bilinear filtering), so that an
+        // unchanged camera reads its own texel with weight exactly 1.
+        let t = round((previous_uv * frame.compute_size - 0.5) * 256.0) / 256.0;
+        let base = floor(t);
+        let f = t - base;
+        for (var k = 0u; k < 4u; k++) {
+            let corner = vec2<f32>(f32(k & 1u), f32(k >> 1u));
+            let texel = base + corner;
+            let w2 = select(1.0 - f, f, corner > vec2<f32>(0.5));
+            let w = w2.x * w2.y;
+            if (!(w > 0.0) || any(texel < vec2<f32>(0.0)) || !all(texel < frame.compute_size)) {
+                continue;
+            }
+            let tuv = (texel + 0.5) / frame.compute_size;
+            let g = textureSampleLevel(geometry_in, point_sampler, tuv, 0.0);
+            let same_depth = abs(g.y - expected) < temporal.depth_tolerance * expected;
+            let same_normal = dot(decode_octahedral(g.zw), n) > temporal.normal_threshold;
+            if (!(g.x >= 1.0) || !same_depth || !same_normal) {
+                continue;
+            }
+            history += w * textureSampleLevel(history_in, point_sampler, tuv, 0.0);
+            //#if ssdo
+            history_bounce += w * textureSampleLevel(bounce_history_in, point_sampler, tuv, 0.0);
+            //#endif
+            length += w * g.x;
+            weight += w;
+        }
+    }
+    var accepted = weight > 0.25 && finite(history) && length < 3.0e38;
+    //#if ssdo
+    accepted = accepted && finite(history_bounce);
+    //#endif
+
+    // A running average whose history is capped at `max_history` frames: the
+    // exact mean until then, an exponential average after.
+    var out_length = 1.0;
+    var blended = current;
+    //#if ssdo
+    var blended_bounce = current_bounce;
+    //#endif
+    if (accepted) {
+        let inv = 1.0 / weight;
+        out_length = min(length * inv, temporal.max_history - 1.0) + 1.0;
+        let a = 1.0 / out_length;
+        blended = mix(history * inv, current, a);
+        //#if ssdo
+        blended_bounce = mix(history_bounce * inv, current_bounce, a);
+        //#endif
+    }
+    textureStore(signal_out, pixel, blended);
+    //#if ssdo
+    textureStore(bounce_out, pixel, blended_bounce);
+    //#endif
+    textureStore(geometry_out, pixel, vec4<f32>(out_length, distance, encode_octahedral(n)));
+}
