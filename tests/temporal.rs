@@ -308,15 +308,22 @@ fn the_gpu_pass_matches_the_cpu_reference_on_an_orbit() {
         for (reference, target) in signals.iter().zip(targets) {
             let got = seq.current(&gpu, target);
             let channels = got.channels;
-            let mut worst = 0.0f32;
+            // The reprojected position is quantised to 1/256 texel; where f32
+            // rounding differs across a step, a tap's weight moves by 1/256,
+            // so a value moves by at most 1/256 of its footprint's spread.
+            let (mut worst, mut loose) = (0.0f32, 0usize);
             for i in (0..a.len()).filter(|i| !differing.contains(i)) {
+                let mut pixel = 0.0f32;
                 for c in 0..channels {
                     let (x, y) = (reference.data[i * channels + c], got.data[i * channels + c]);
                     assert!(y.is_finite(), "{method:?} {target:?}: pixel {i} is {y}");
-                    worst = worst.max((x - y).abs() / x.abs().max(1.0));
+                    pixel = pixel.max((x - y).abs() / x.abs().max(1.0));
                 }
+                worst = worst.max(pixel);
+                loose += usize::from(pixel > 1e-4);
             }
-            assert!(worst < 1e-4, "{method:?} {target:?}: GPU vs CPU {worst}");
+            assert!(worst < 1.0 / 256.0, "{method:?} {target:?}: GPU vs CPU {worst}");
+            assert!(loose * 200 < a.len(), "{method:?} {target:?}: {loose} pixels differ by more than 1e-4");
         }
     }
 }
@@ -368,7 +375,9 @@ fn motion_vectors_of_the_camera_motion_reproject_as_the_cameras_do() {
         gpu.finish().unwrap_or_else(|e| panic!("{e}"));
     }
     let d = diff(&by_cameras.current(&gpu, Target::Accumulated), &by_motion.current(&gpu, Target::Accumulated), 1e-4);
-    assert!(d.above < 0.002, "motion vs cameras: {} of pixels differ (max {})", d.above, d.max);
+    // Within one 1/256-texel step of the quantised reprojection (see the
+    // reference test), and closer than 1e-4 almost everywhere.
+    assert!(d.max < 1.0 / 256.0 && d.above < 0.01, "motion vs cameras: {} of pixels differ (max {})", d.above, d.max);
     let (a, b) = (by_cameras.lengths(&gpu), by_motion.lengths(&gpu));
     assert!(a.iter().zip(&b).filter(|(x, y)| x != y).count() * 500 < a.len(), "history lengths differ");
 }

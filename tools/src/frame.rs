@@ -4,9 +4,85 @@
 
 use crate::scenes::{Renderer, Scene};
 use crate::Error;
+use ssgi::glam::{Mat4, Quat, Vec3};
 use ssgi::passes::Plan;
 use ssgi::variant_key::Key;
 use ssgi::{AdaptiveBuffer, Camera, Config, Gpu, Inputs, Pipeline, Registry, Target};
+
+/// How the camera moves from frame to frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CameraPath {
+    /// The scene's camera every frame.
+    Static,
+    /// About the vertical axis through the scene's centre (its camera's
+    /// target), `degrees` a frame.
+    Orbit { degrees: f32 },
+}
+
+impl std::str::FromStr for CameraPath {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "static" => Ok(CameraPath::Static),
+            "orbit" => Ok(CameraPath::Orbit { degrees: 1.0 }),
+            _ => Err(format!("unknown camera path `{s}`: expected static or orbit")),
+        }
+    }
+}
+
+impl std::fmt::Display for CameraPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CameraPath::Static => f.write_str("static"),
+            CameraPath::Orbit { degrees } => write!(f, "orbit {degrees} deg/frame"),
+        }
+    }
+}
+
+impl CameraPath {
+    /// The orbit at `degrees` a frame (a static path stays static).
+    pub fn with_degrees(self, degrees: f32) -> Self {
+        match self {
+            CameraPath::Static => CameraPath::Static,
+            CameraPath::Orbit { .. } => CameraPath::Orbit { degrees },
+        }
+    }
+
+    /// The camera of frame `index` for `scene` at `width` × `height`.
+    pub fn camera(self, scene: &Scene, width: u32, height: u32, index: u32) -> Camera {
+        let base = scene.camera(width, height);
+        match self {
+            CameraPath::Static => base,
+            CameraPath::Orbit { degrees } => {
+                let turn = Quat::from_rotation_y((degrees * index as f32).to_radians());
+                let eye = scene.target + turn * (scene.eye - scene.target);
+                Camera { view: Mat4::look_at_rh(eye, scene.target, Vec3::Y), ..base }
+            }
+        }
+    }
+}
+
+/// One frame of a camera path, as `ssgi render --frames` reports it.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct FrameFigures {
+    pub frame: u32,
+    /// Wall time of the frame's submission (G-buffer and GI), ms.
+    pub ms: f64,
+    /// Temporal accumulation: of the pixels that show geometry, the fraction
+    /// whose history was rejected (disoccluded or off screen) this frame.
+    pub rejected_fraction: Option<f64>,
+    /// Temporal accumulation: mean history length over those pixels, frames.
+    pub mean_history_frames: Option<f64>,
+    /// Whether the contact sheet shows it.
+    pub in_contact_sheet: bool,
+}
+
+/// A frame's picture for the contact sheet: display-encoded RGB.
+pub struct Thumbnail {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<[f32; 3]>,
+}
 
 pub struct SceneFrame {
     pub scene: Scene,
@@ -59,6 +135,79 @@ impl SceneFrame {
     /// Renders the G-buffer, then GI, and waits.
     pub fn render(&self, gpu: &Gpu) -> Result<(), Error> {
         self.submit(gpu, Pipeline::encode)
+    }
+
+    /// Renders `frames` frames along `path` (frame indices 0, 1, …); returns
+    /// each frame's figures and the thumbnails of up to six of them, evenly
+    /// spaced from the first to the last. The pipeline holds the last frame.
+    pub fn run_path(
+        &mut self,
+        gpu: &Gpu,
+        path: CameraPath,
+        frames: u32,
+        (width, height): (u32, u32),
+    ) -> Result<(Vec<FrameFigures>, Vec<Thumbnail>), Error> {
+        let shown: Vec<u32> =
+            if frames <= 6 { (0..frames).collect() } else { (0..6).map(|k| (k * (frames - 1) + 2) / 5).collect() };
+        let (mut figures, mut sheet) = (Vec::new(), Vec::new());
+        for index in 0..frames {
+            self.camera = path.camera(&self.scene, width, height, index);
+            self.frame = index;
+            let start = std::time::Instant::now();
+            self.render(gpu)?;
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            let history = match self.pipeline.target(Target::HistoryGeometry) {
+                Some(t) => Some(history_figures(&gpu.read_texture(t)?)),
+                None => None,
+            };
+            let in_sheet = shown.contains(&index);
+            if in_sheet {
+                sheet.push(self.thumbnail(gpu, width, height)?);
+            }
+            figures.push(FrameFigures {
+                frame: index,
+                ms,
+                rejected_fraction: history.map(|h| h.0),
+                mean_history_frames: history.map(|h| h.1),
+                in_contact_sheet: in_sheet,
+            });
+        }
+        Ok((figures, sheet))
+    }
+
+    /// The frame's lighting (or, without it, its occlusion), a quarter of
+    /// the frame's size at most 256 wide.
+    fn thumbnail(&self, gpu: &Gpu, width: u32, height: u32) -> Result<Thumbnail, Error> {
+        let p = &self.pipeline;
+        let (texture, lit) = match (p.lighting(), p.occlusion()) {
+            (Some(t), _) => (t, true),
+            (None, Some(t)) => (t, false),
+            (None, None) => return Err(Error::invalid("outputs", "none", "final or occlusion for a contact sheet")),
+        };
+        let data = gpu.read_texture(texture)?;
+        let channels = data.len() / (width * height) as usize;
+        let step = width.div_ceil(256).max(1);
+        let (tw, th) = (width / step, height / step);
+        let mut rgb = Vec::with_capacity((tw * th) as usize);
+        for y in 0..th {
+            for x in 0..tw {
+                let mut sum = [0.0f32; 3];
+                for dy in 0..step {
+                    for dx in 0..step {
+                        let i = ((y * step + dy) * width + x * step + dx) as usize * channels;
+                        for (c, s) in sum.iter_mut().enumerate() {
+                            *s += match (lit, channels) {
+                                (true, _) => crate::output::tonemap(data[i + c], crate::output::PREVIEW_EXPOSURE),
+                                (false, 1) => data[i],
+                                (false, _) => data[i + 3],
+                            };
+                        }
+                    }
+                }
+                rgb.push(sum.map(|s| s / (step * step) as f32));
+            }
+        }
+        Ok(Thumbnail { width: tw, height: th, rgb })
     }
 
     /// The G-buffer, then `gi` of the pipeline, in one submission; waits.
@@ -152,4 +301,13 @@ pub fn read_adaptive(gpu: &Gpu, pipeline: &Pipeline) -> Result<AdaptiveFrame, Er
         importance,
         level_of,
     })
+}
+
+/// (Rejected fraction, mean history length) over the pixels of a history
+/// geometry read-back (length, distance, normal) that show geometry.
+fn history_figures(geometry: &[f32]) -> (f64, f64) {
+    let lengths: Vec<f32> = geometry.chunks_exact(4).map(|g| g[0]).filter(|&l| l > 0.0).collect();
+    let n = lengths.len().max(1) as f64;
+    let rejected = lengths.iter().filter(|&&l| l <= 1.0).count() as f64 / n;
+    (rejected, lengths.iter().map(|&l| f64::from(l)).sum::<f64>() / n)
 }

@@ -4,7 +4,7 @@
 use clap::{Args, Parser, Subcommand};
 use ssgi::{Adaptive, Config, Gpu, Method, SampleSet, Samples};
 use ssgi_tools::emit::Format;
-use ssgi_tools::frame::{AdaptiveFrame, SceneFrame};
+use ssgi_tools::frame::{AdaptiveFrame, CameraPath, FrameFigures, SceneFrame};
 use ssgi_tools::output::{self, Stats, PREVIEW_EXPOSURE as EXPOSURE};
 use ssgi_tools::scenes::Scene;
 use ssgi_tools::{Error, DEFAULT_VARIANTS};
@@ -154,6 +154,39 @@ struct RenderArgs {
     /// first, compiling dispatch separately).
     #[arg(long)]
     timings: bool,
+    /// Frames to render along --camera-path; the files are the last frame's,
+    /// summary.json has every frame's figures, contact_sheet.png a few frames.
+    #[arg(long, default_value_t = 1)]
+    frames: u32,
+    /// `static`, or `orbit` (about the scene's centre, --orbit-degrees a frame).
+    #[arg(long, default_value = "static", value_parser = str::parse::<CameraPath>)]
+    camera_path: CameraPath,
+    /// Degrees the orbit turns each frame.
+    #[arg(long, default_value_t = 1.0)]
+    orbit_degrees: f32,
+    /// Temporal accumulation: `on` or `off` (default: on with more than one frame).
+    #[arg(long)]
+    temporal: Option<OnOff>,
+    /// Temporal accumulation: longest history in frames, 1 to 255.
+    #[arg(long, default_value_t = ssgi::Temporal::default().max_history)]
+    max_history: u32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum OnOff {
+    On,
+    Off,
+}
+
+impl std::str::FromStr for OnOff {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "on" => Ok(OnOff::On),
+            "off" => Ok(OnOff::Off),
+            _ => Err(format!("`{s}`: expected on or off")),
+        }
+    }
 }
 
 fn main() {
@@ -338,6 +371,9 @@ struct Summary<'a> {
     gpu_bytes_allocated: u64,
     buffers: Vec<(&'static str, Stats)>,
     timings: Option<ssgi_tools::timing::PassTimes>,
+    camera_path: String,
+    /// Every frame's figures, in order (the files are the last frame's).
+    frames: Vec<FrameFigures>,
 }
 
 fn render(args: &RenderArgs) -> Result<(), Error> {
@@ -362,11 +398,18 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         memory_budget: args.memory_budget_mib.map(|m| m << 20),
         shader: args.shader,
         outputs: args.outputs,
+        temporal: match args.temporal.unwrap_or(if args.frames > 1 { OnOff::On } else { OnOff::Off }) {
+            OnOff::On => Some(ssgi::Temporal { max_history: args.max_history, ..ssgi::Temporal::default() }),
+            OnOff::Off => None,
+        },
         ..Config::default()
     };
+    if args.frames == 0 {
+        return Err(Error::invalid("frames", 0, "at least 1"));
+    }
     let gpu = Gpu::new()?;
     let scene = Scene::load(&args.scene)?;
-    let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.radius.is_none(), width, height)?;
+    let mut frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.radius.is_none(), width, height)?;
     // The read-back below holds up to 24 f32s a pixel at once (the G-buffer's
     // depth, distance, normals and direct light, then an output and its EXR
     // copy); on a CPU adapter the device's textures share the host's memory.
@@ -382,12 +425,15 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
         let t = ssgi_tools::timing::time_passes(&gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), 3, 20)?;
         print_timings(&t);
+        // The sequence below starts its own history.
+        frame.pipeline.reset_history();
         Some(t)
     } else {
         frame.warm_up(&gpu)?;
-        frame.render(&gpu)?;
         None
     };
+    let path = args.camera_path.with_degrees(args.orbit_degrees);
+    let (figures, sheet) = frame.run_path(&gpu, path, args.frames, (width, height))?;
 
     let out = &args.out;
     std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.clone(), source })?;
@@ -469,7 +515,12 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         gpu_bytes_allocated: pipeline.allocated_bytes(),
         buffers,
         timings,
+        camera_path: path.to_string(),
+        frames: figures,
     };
+    if args.frames > 1 {
+        output::write_contact_sheet(&out.join("contact_sheet.png"), &sheet)?;
+    }
     let json = serde_json::to_string_pretty(&summary)
         .map_err(|e| Error::Output { path: out.join("summary.json"), message: e.to_string() })?;
     output::write_atomic(&out.join("summary.json"), |tmp| std::fs::write(tmp, json).map_err(|e| e.to_string()))?;

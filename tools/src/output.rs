@@ -110,3 +110,26 @@ pub fn write_exr(path: &Path, width: u32, height: u32, rgba: Vec<f32>) -> Result
             .map_err(|e| e.to_string())
     })
 }
+
+/// The contact sheet of a camera path: `frames` side by side, in rows of
+/// three, with a 4-pixel white gutter.
+pub fn write_contact_sheet(path: &Path, frames: &[crate::frame::Thumbnail]) -> Result<(), Error> {
+    let Some(first) = frames.first() else {
+        return Ok(());
+    };
+    let (tw, th, gutter) = (first.width, first.height, 4);
+    let columns = frames.len().min(3) as u32;
+    let rows = (frames.len() as u32).div_ceil(3);
+    let (w, h) = (columns * tw + (columns + 1) * gutter, rows * th + (rows + 1) * gutter);
+    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    for (k, f) in frames.iter().enumerate() {
+        let (ox, oy) = (gutter + (k as u32 % 3) * (tw + gutter), gutter + (k as u32 / 3) * (th + gutter));
+        for y in 0..f.height.min(th) {
+            for x in 0..f.width.min(tw) {
+                let c = f.rgb[(y * f.width + x) as usize];
+                img.put_pixel(ox + x, oy + y, image::Rgb(c.map(to_u8)));
+            }
+        }
+    }
+    write_atomic(path, |tmp| img.save_with_format(tmp, image::ImageFormat::Png).map_err(|e| e.to_string()))
+}
