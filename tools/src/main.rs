@@ -63,6 +63,17 @@ struct BenchArgs {
     /// Run nothing: rewrite results.md and the charts in --out from its results.json.
     #[arg(long)]
     report: bool,
+    /// Only temporal accumulation: 10 samples a frame against uniform 10, 20
+    /// and 50, frame by frame on a static and an orbiting camera (default
+    /// --out bench/lavapipe-temporal is not implied: pass it).
+    #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "quick"])]
+    temporal: bool,
+    /// --temporal: frames of the orbit.
+    #[arg(long, default_value_t = 40)]
+    orbit_frames: u32,
+    /// --temporal: degrees the orbit turns a frame.
+    #[arg(long, default_value_t = 1.0)]
+    orbit_degrees: f32,
 }
 
 #[derive(Args)]
@@ -252,6 +263,9 @@ fn write_text(path: &Path, text: &str) -> Result<(), Error> {
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {
+    if args.temporal {
+        return run_temporal_bench(args);
+    }
     if args.report {
         let path = args.out.join("results.json");
         let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
@@ -290,6 +304,42 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     write_text(&args.out.join("results.json"), &json)?;
     println!("wrote {}", args.out.join("results.json").display());
     write_report(&results, &args.out)
+}
+
+fn run_temporal_bench(args: &BenchArgs) -> Result<(), Error> {
+    use ssgi_tools::bench::temporal;
+    let path = args.out.join("results.json");
+    let results = if args.report {
+        let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
+        serde_json::from_str(&text)
+            .map_err(|e| Error::Output { path: path.clone(), message: format!("not a temporal results file: {e}") })?
+    } else {
+        let mut options = temporal::Options::full();
+        if let Some(s) = &args.scenes {
+            options.scenes = s.clone();
+        }
+        if let Some((w, h)) = args.size {
+            (options.width, options.height) = (w, h);
+        }
+        (options.orbit_frames, options.orbit_degrees) = (args.orbit_frames, args.orbit_degrees);
+        let mut results = temporal::run(&Gpu::new()?, &options)?;
+        let command: Vec<String> = std::env::args().skip(1).collect();
+        results.command = format!("ssgi {}", command.join(" "));
+        std::fs::create_dir_all(&args.out).map_err(|source| Error::Io { path: args.out.clone(), source })?;
+        let json = serde_json::to_string_pretty(&results)
+            .map_err(|e| Error::Output { path: path.clone(), message: e.to_string() })?;
+        write_text(&path, &json)?;
+        results
+    };
+    write_text(&args.out.join("results.md"), &temporal::markdown(&results))?;
+    let charts = temporal::charts(&results, &args.out)?;
+    println!(
+        "{} records; wrote results.md and {} charts to {}",
+        results.records.len(),
+        charts.len(),
+        args.out.display()
+    );
+    Ok(())
 }
 
 /// results.md and the Pareto charts of `results`, into `out`.

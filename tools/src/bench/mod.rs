@@ -5,6 +5,7 @@
 
 pub mod fetch;
 pub mod ratio;
+pub mod temporal;
 
 pub use ratio::Ratio;
 
@@ -1259,9 +1260,6 @@ fn shader_comparison(results: &Results) -> String {
 
 /// A Pareto chart per scene (x = GI ms, log; y = RMSE), as PNG and SVG.
 pub fn charts(results: &Results, out: &Path) -> Result<Vec<PathBuf>, Error> {
-    use plotters::prelude::*;
-    static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
-    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     let mut written = Vec::new();
     let scenes: std::collections::BTreeSet<String> = results.records.iter().map(|r| r.scene.clone()).collect();
     for scene in scenes {
@@ -1302,16 +1300,53 @@ struct Axis {
     what: &'static str,
 }
 
+/// A chart that can draw itself on any plotters backend.
+trait Figure {
+    fn draw<DB: plotters::prelude::DrawingBackend>(
+        &self,
+        root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<(), String>
+    where
+        DB::ErrorType: 'static;
+}
+
+struct Pareto<'a> {
+    scene: &'a str,
+    records: &'a [&'a Record],
+    front: &'a [usize],
+    axis: &'a Axis,
+}
+
+impl Figure for Pareto<'_> {
+    fn draw<DB: plotters::prelude::DrawingBackend>(
+        &self,
+        root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_pareto(root, self.scene, self.records, self.front, self.axis)
+    }
+}
+
 /// One chart as SVG and PNG.
 fn chart(out: &Path, scene: &str, records: &[&Record], front: &[usize], axis: &Axis) -> Result<Vec<PathBuf>, Error> {
+    plot(out, &format!("{}-{scene}", axis.file), (1000, 640), &Pareto { scene, records, front, axis })
+}
+
+/// `figure` as `<file>.svg` and `<file>.png` in `out`, `w` × `h`.
+fn plot(out: &Path, file: &str, (w, h): (u32, u32), figure: &impl Figure) -> Result<Vec<PathBuf>, Error> {
     use plotters::prelude::*;
-    let (w, h) = (1000u32, 640u32);
-    let svg = out.join(format!("{}-{scene}.svg", axis.file));
-    draw_pareto(SVGBackend::new(&svg, (w, h)).into_drawing_area(), scene, records, front, axis)
+    static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    let svg = out.join(format!("{file}.svg"));
+    figure
+        .draw(SVGBackend::new(&svg, (w, h)).into_drawing_area())
         .map_err(|message| Error::Output { path: svg.clone(), message })?;
     let mut buffer = vec![0u8; (w * h * 3) as usize];
-    let png = out.join(format!("{}-{scene}.png", axis.file));
-    draw_pareto(BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area(), scene, records, front, axis)
+    let png = out.join(format!("{file}.png"));
+    figure
+        .draw(BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area())
         .map_err(|message| Error::Output { path: png.clone(), message })?;
     let img = image::RgbImage::from_raw(w, h, buffer)
         .ok_or_else(|| Error::Output { path: png.clone(), message: "chart buffer size".into() })?;
