@@ -19,10 +19,13 @@ fn every_default_variant_translates_to_all_five_formats() {
 #[test]
 fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     let count = |pass| DEFAULT_VARIANTS.variants.iter().filter(|v| v.key.pass() == pass).count();
-    // 5 counts × tile sizes 8 and 16, and one generic variant per tile size.
-    // SSDO twice: its environment and bounce separate, and summed (`ssdo_ambient`).
-    assert_eq!(count(PassKind::Ssao), 10 + 2);
-    assert_eq!(count(PassKind::Ssdo), 2 * (10 + 2));
+    // 5 counts × tile sizes 8 and 16, each also temporal (`temporal: true`),
+    // and one generic variant per tile size. SSDO twice: its environment and
+    // bounce separate, and summed (`ssdo_ambient`).
+    assert_eq!(count(PassKind::Ssao), 2 * 10 + 2);
+    assert_eq!(count(PassKind::Ssdo), 2 * (2 * 10 + 2));
+    // The temporal pass: three signal layouts, by cameras or motion vectors.
+    assert_eq!(count(PassKind::Temporal), 3 * 2);
     // Three signal layouts × the separable x and y passes, and the 2D kernel
     // (`filter_2d: true`); generic: one of each.
     assert_eq!(count(PassKind::Filter), 3 * 4 * 3 + 3 * 3);
@@ -33,12 +36,13 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     assert_eq!(count(PassKind::Downsample), 2 + 1);
     assert_eq!(count(PassKind::FetchRate), 4);
     // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 36 filter + 8 upsample
-    // + 12 resolve + 4 composite = 100 for the GI, 21 generic, 4 fetch rate kernels.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 100 + 21 + 4);
+    // + 12 resolve + 4 composite = 100 for the GI, 21 generic, 4 fetch rate
+    // kernels, 30 temporal occlusion variants and 6 temporal passes.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 100 + 21 + 4 + 30 + 6);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();
-    assert_eq!(keys.len(), 125, "keys are unique");
+    assert_eq!(keys.len(), DEFAULT_VARIANTS.variants.len(), "keys are unique");
 }
 
 #[test]
