@@ -16,8 +16,3 @@ const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
 @group(0) @binding(2) var normal_tex: texture_2d<f32>;
 @group(0) @binding(3) var point_sampler: sampler;
 @group(0) @binding(4) var<storage, read> tile_list: TileList;
-//#if temporal
-// The frame's subset of the baked set (`sample_phase`), read by the switch
-// that `//#unroll` becomes in a temporal variant.
-@group(0) @binding(8) var<uniform> temporal: TemporalUniforms;
-//#endif

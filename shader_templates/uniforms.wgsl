@@ -30,13 +30,10 @@ struct FrameUniforms {
     bounce_strength: f32,
 }
 
-// The temporal accumulation's settings (temporal.wgsl), and the sample
-// phase the occlusion passes that feed it read.
+// The temporal accumulation's settings (temporal.wgsl).
 struct TemporalUniforms {
     // The previous frame's projection × view.
     previous_view_proj: mat4x4<f32>,
-    // Subset of the sample set this frame takes (frame index mod phases).
-    sample_phase: u32,
     // 1 when the history may be read, 0 after a reset or a resize.
     history_valid: u32,
     // Longest history (frames): the running average's cap.
@@ -45,9 +42,6 @@ struct TemporalUniforms {
     depth_tolerance: f32,
     // Smallest cosine between a history texel's normal and the pixel's.
     normal_threshold: f32,
-    pad0: f32,
-    pad1: f32,
-    pad2: f32,
 }
 
 // The adaptive path's settings, shared by importance.wgsl and classify.wgsl.

@@ -256,7 +256,7 @@ fn reference_of(
     let p = &seq.pipeline;
     let camera = &seq.frames[(frame as usize).min(seq.frames.len() - 1)].0.camera;
     let f = Frame::new(&p.frame_uniforms(camera));
-    let t = temporal_uniforms(&p.config().temporal.unwrap_or_default(), frame, Some(previous_camera));
+    let t = temporal_uniforms(&p.config().temporal.unwrap_or_default(), Some(previous_camera));
     let reduced = p.config().scale > 1;
     let (depth, normals) = if reduced {
         (seq.current(gpu, Target::LowDepth), seq.current(gpu, Target::LowNormals))
@@ -421,7 +421,7 @@ fn extreme_frame_indices_and_non_finite_cameras_start_afresh_and_stay_finite() {
     let signal = Image { width: W, height: H, channels: 1, data: vec![0.5; (W * H) as usize] };
     let geometry = Image { width: W, height: H, channels: 4, data: [3.0, 5.0, 0.0, 1.0].repeat((W * H) as usize) };
     let f = Frame::new(&ssgi::passes::frame_uniforms(&Config::default(), &camera, (W, H), (W, H)));
-    let mut t = temporal_uniforms(&Temporal::default(), 0, Some(&camera));
+    let mut t = temporal_uniforms(&Temporal::default(), Some(&camera));
     t.previous_view_proj = [[f32::NAN; 4]; 4];
     let history = History { signals: vec![&signal], geometry: &geometry };
     let (out, geometry_out) = reference::temporal(&f, &t, &depth, &normals, &[&signal], &history, None);

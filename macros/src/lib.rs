@@ -83,12 +83,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
     let mut variants = Vec::new();
     for spec in passes::specs(grid) {
         let name = spec.key.to_string();
-        let subs = template::Substitutions {
-            flags: &spec.flags,
-            params: &spec.params,
-            samples: &spec.samples,
-            phases: spec.phases,
-        };
+        let subs = template::Substitutions { flags: &spec.flags, params: &spec.params, samples: &spec.samples };
         let fail = |msg: String| syn::Error::new(Span::call_site(), msg);
         let expanded =
             template::expand(&templates, spec.template, &subs).map_err(|e| fail(format!("{e} (variant `{name}`)")))?;
@@ -190,9 +185,9 @@ fn key_tokens(key: Key) -> TokenStream {
             quote! { #k::Key::Downsample { scale: #scale } }
         }
         Key::Importance { tile } => quote! { #k::Key::Importance { tile: #tile } },
-        Key::Occlusion { signal: s, samples, tile, temporal } => {
+        Key::Occlusion { signal: s, samples, tile, phase } => {
             let (s, samples) = (signal(s), opt(samples));
-            quote! { #k::Key::Occlusion { signal: #s, samples: #samples, tile: #tile, temporal: #temporal } }
+            quote! { #k::Key::Occlusion { signal: #s, samples: #samples, tile: #tile, phase: #phase } }
         }
         Key::Temporal { signal: s, motion } => {
             let s = signal(s);

@@ -15,10 +15,8 @@ pub struct Spec {
     pub stage: naga::ShaderStage,
     pub flags: Vec<&'static str>,
     pub params: BTreeMap<&'static str, String>,
-    /// Sample literals for `//#unroll`: `phases` subsets of equal length.
+    /// Sample literals for `//#unroll`.
     pub samples: Vec<String>,
-    /// How many per-frame subsets `samples` holds (temporal variants), else 1.
-    pub phases: u32,
 }
 
 /// A compute variant of `key` with its specialisation constants and flags.
@@ -31,7 +29,6 @@ fn spec(key: Key) -> Spec {
         flags: Vec::new(),
         params: BTreeMap::new(),
         samples: Vec::new(),
-        phases: 1,
     };
     let mut param = |name, value: String| s.params.insert(name, value);
     match key {
@@ -54,18 +51,13 @@ fn spec(key: Key) -> Spec {
         Key::Importance { tile } => {
             param("TILE_SIZE", format!("{tile}u"));
         }
-        Key::Occlusion { signal, samples, tile, temporal } => {
+        Key::Occlusion { signal, samples, tile, phase } => {
             param("TILE_SIZE", format!("{tile}u"));
             if let Some(n) = samples {
                 param("SAMPLE_COUNT", format!("{n}u"));
-                // A temporal variant bakes in the larger set, one subset per phase.
-                s.phases = if temporal { TEMPORAL_PHASES } else { 1 };
-                s.samples = sample_literals(n * s.phases);
+                s.samples = sample_literals(&halton::phase_samples(n, phase, TEMPORAL_PHASES));
             }
             s.flags.extend(signal.occlusion_flags());
-            if temporal {
-                s.flags.push("temporal");
-            }
         }
         Key::Temporal { signal, motion } => {
             param("TILE_SIZE", format!("{TILE_SIZE}u"));
@@ -127,12 +119,9 @@ fn template(key: Key) -> &'static str {
     }
 }
 
-/// The Halton sample set of `count` as WGSL literals: direction xyz, radius w.
-fn sample_literals(count: u32) -> Vec<String> {
-    halton::hemisphere_samples(count)
-        .iter()
-        .map(|s| format!("vec4<f32>({:e}, {:e}, {:e}, {:e})", s.dir[0], s.dir[1], s.dir[2], s.radius))
-        .collect()
+/// A Halton sample set as WGSL literals: direction xyz, radius w.
+fn sample_literals(set: &[halton::HemisphereSample]) -> Vec<String> {
+    set.iter().map(|s| format!("vec4<f32>({:e}, {:e}, {:e}, {:e})", s.dir[0], s.dir[1], s.dir[2], s.radius)).collect()
 }
 
 /// Every variant the grid asks for.
@@ -168,10 +157,12 @@ fn keys(grid: &Grid) -> Vec<Key> {
     }
     for signal in signals(grid) {
         for &tile in &grid.tile_sizes {
-            for temporal in [false, true].into_iter().filter(|&t| !t || grid.temporal) {
-                out.extend(grid.samples.iter().map(|&n| Key::Occlusion { signal, samples: Some(n), tile, temporal }));
+            // Phase 0 is uniform sampling's set; temporal accumulation adds the others.
+            let phases = if grid.temporal { TEMPORAL_PHASES } else { 1 };
+            for phase in 0..phases {
+                out.extend(grid.samples.iter().map(|&n| Key::Occlusion { signal, samples: Some(n), tile, phase }));
             }
-            generic(&mut out, Key::Occlusion { signal, samples: None, tile, temporal: false });
+            generic(&mut out, Key::Occlusion { signal, samples: None, tile, phase: 0 });
         }
         if grid.temporal {
             out.extend([false, true].map(|motion| Key::Temporal { signal, motion }));

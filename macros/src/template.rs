@@ -15,9 +15,9 @@ use std::collections::BTreeMap;
 
 /// The flags a variant may set, which `//#if` tests: the method (`none`,
 /// `ssao`, `ssdo`), `ambient` (SSDO's environment and bounce summed into one
-/// signal), `generic`, `temporal` (an occlusion pass feeding the temporal
-/// accumulation) and `motion` (its reprojection by motion vectors).
-pub const FLAGS: [&str; 7] = ["none", "ssao", "ssdo", "ambient", "generic", "temporal", "motion"];
+/// signal), `generic` and `motion` (the temporal accumulation's reprojection
+/// by motion vectors).
+pub const FLAGS: [&str; 6] = ["none", "ssao", "ssdo", "ambient", "generic", "motion"];
 
 /// Where a generated line came from, for error messages.
 #[derive(Clone, Debug)]
@@ -36,11 +36,8 @@ pub struct Expanded {
 pub struct Substitutions<'a> {
     pub flags: &'a [&'a str],
     pub params: &'a BTreeMap<&'static str, String>,
-    /// The literal of each sample, for `//#unroll`: `phases` subsets.
+    /// The literal of each sample, for `//#unroll`.
     pub samples: &'a [String],
-    /// Subsets in `samples`: above 1, `//#unroll` unrolls each subset in
-    /// its own case of a switch on `temporal.sample_phase`.
-    pub phases: u32,
 }
 
 /// Template sources by file name.
@@ -146,31 +143,12 @@ pub fn expand(templates: &dyn Templates, file: &str, subs: &Substitutions) -> Re
             if subs.samples.is_empty() {
                 return Err(error(origin, "`//#unroll` in a pass that has no sample set"));
             }
-            // One subset per phase, each unrolled in its own case: the
-            // frame's subset is a uniform branch, every dispatch stays unrolled.
-            let phases = subs.phases.max(1) as usize;
-            let per_phase = subs.samples.len() / phases;
-            if phases > 1 {
-                push(&mut out, "    switch (temporal.sample_phase) {", origin);
-            }
-            for (phase, subset) in subs.samples.chunks(per_phase).enumerate() {
-                if phases > 1 {
-                    let case = if phase == 0 { "case 0u, default".to_string() } else { format!("case {phase}u") };
-                    push(&mut out, &format!("    {case}: {{"), origin);
+            for (i, sample) in subs.samples.iter().enumerate() {
+                push(&mut out, &format!("    {{ // sample {i}"), origin);
+                push(&mut out, &format!("    let SAMPLE = {sample};"), origin);
+                for (text, o) in &body {
+                    push(&mut out, text, o);
                 }
-                for (i, sample) in subset.iter().enumerate() {
-                    push(&mut out, &format!("    {{ // sample {}", phase * per_phase + i), origin);
-                    push(&mut out, &format!("    let SAMPLE = {sample};"), origin);
-                    for (text, o) in &body {
-                        push(&mut out, text, o);
-                    }
-                    push(&mut out, "    }", origin);
-                }
-                if phases > 1 {
-                    push(&mut out, "    }", origin);
-                }
-            }
-            if phases > 1 {
                 push(&mut out, "    }", origin);
             }
             continue;

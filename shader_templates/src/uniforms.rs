@@ -82,16 +82,13 @@ pub struct GenericUniforms {
     pub samples: [[f32; 4]; MAX_SAMPLES as usize],
 }
 
-/// `TemporalUniforms` in uniforms.wgsl: what the temporal accumulation and
-/// the occlusion passes that feed it read besides the frame.
+/// `TemporalUniforms` in uniforms.wgsl: what the temporal accumulation reads
+/// besides the frame.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct TemporalUniforms {
     /// The previous frame's projection × view, column-major (reprojection).
     pub previous_view_proj: [[f32; 4]; 4],
-    /// The subset of the sample set this frame takes: frame index mod
-    /// [`TEMPORAL_PHASES`](crate::constants::TEMPORAL_PHASES).
-    pub sample_phase: u32,
     /// 1 when the history may be read; 0 starts every pixel afresh.
     pub history_valid: u32,
     /// Longest history, in frames: the running average's cap.
@@ -100,12 +97,6 @@ pub struct TemporalUniforms {
     pub depth_tolerance: f32,
     /// Smallest cosine between a history texel's normal and the pixel's.
     pub normal_threshold: f32,
-    /// Padding to the struct's 16-byte alignment.
-    pub pad0: f32,
-    /// Padding.
-    pub pad1: f32,
-    /// Padding.
-    pub pad2: f32,
 }
 
 /// A uniform struct's layout: its WGSL name, size and (member, offset) pairs.
@@ -148,15 +139,5 @@ pub const LAYOUTS: [Layout; 4] = [
     }),
     layout!(AdaptiveUniforms { normal_weight, depth_weight, budget, pad, tiles, list_stride, levels, counts }),
     layout!(GenericUniforms { sample_count, filter_kernel, upsample_kernel, scale, samples }),
-    layout!(TemporalUniforms {
-        previous_view_proj,
-        sample_phase,
-        history_valid,
-        max_history,
-        depth_tolerance,
-        normal_threshold,
-        pad0,
-        pad1,
-        pad2,
-    }),
+    layout!(TemporalUniforms { previous_view_proj, history_valid, max_history, depth_tolerance, normal_threshold }),
 ];

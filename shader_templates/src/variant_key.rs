@@ -172,11 +172,12 @@ pub enum Key {
         samples: Option<u32>,
         /// Tile edge in pixels (the workgroup edge).
         tile: u32,
-        /// With temporal accumulation: the variant bakes in
-        /// [`TEMPORAL_PHASES`](crate::constants::TEMPORAL_PHASES) subsets of
-        /// `samples` each and takes the frame's (`TemporalUniforms::sample_phase`).
-        /// The generic variant reads its frame's subset from its uniform, so it is never temporal.
-        temporal: bool,
+        /// The subset of the temporal set it bakes in (temporal accumulation,
+        /// frame `f` runs phase `f mod` [`TEMPORAL_PHASES`](crate::constants::TEMPORAL_PHASES)):
+        /// samples `phase·n` to `(phase + 1)·n − 1`. Phase 0 is the first `n`,
+        /// the set of uniform sampling. The generic variant reads its frame's
+        /// subset from its uniform: always 0.
+        phase: u32,
     },
     /// Temporal accumulation: the history reprojected into this frame and
     /// blended with its signal, before the filter.
@@ -281,8 +282,9 @@ impl fmt::Display for Key {
             Key::ClassifyLevels => f.write_str("classify_levels"),
             Key::Classify => f.write_str("classify"),
             Key::ClassifyArgs => f.write_str("classify_args"),
-            Key::Occlusion { signal, samples: Some(n), tile, temporal } => {
-                write!(f, "{}_s{n}{}{}", signal.name(), tile_suffix(tile), if temporal { "_temporal" } else { "" })
+            Key::Occlusion { signal, samples: Some(n), tile, phase } => {
+                let phase = if phase > 0 { format!("_p{phase}") } else { String::new() };
+                write!(f, "{}_s{n}{}{phase}", signal.name(), tile_suffix(tile))
             }
             Key::Occlusion { signal, samples: None, tile, .. } => {
                 write!(f, "{}_generic{}", signal.name(), tile_suffix(tile))

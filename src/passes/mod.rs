@@ -45,6 +45,7 @@ use std::sync::Mutex;
 /// `TextureUsages::TEXTURE_BINDING` (the passes only sample them). Which of
 /// the optional ones a configuration reads is [`Plan::inputs`];
 /// [`Pipeline::new`] and [`Pipeline::encode`] check them.
+#[derive(Clone, Copy)]
 pub struct Inputs<'a> {
     /// Hardware depth (Depth32Float or R32Float), cleared to the far plane.
     pub depth: &'a wgpu::TextureView,
@@ -191,11 +192,11 @@ pub(crate) enum Dispatch {
     Once,
 }
 
-/// A planned pass with its compute pipeline.
+/// A planned pass with its compute pipeline (one per phase of a temporal
+/// occlusion pass, in phase order).
 struct Pass {
     plan: PlannedPass,
-    pipeline: wgpu::ComputePipeline,
-    group_layout: wgpu::BindGroupLayout,
+    pipelines: Vec<(wgpu::ComputePipeline, wgpu::BindGroupLayout)>,
 }
 
 struct Texture {
@@ -359,8 +360,9 @@ impl Pipeline {
             .passes
             .into_iter()
             .map(|planned| {
-                let (pipeline, group_layout) = compute_pipeline(device, planned.variant);
-                Pass { plan: planned, pipeline, group_layout }
+                let variants = if planned.phases.is_empty() { vec![planned.variant] } else { planned.phases.clone() };
+                let pipelines = variants.into_iter().map(|v| compute_pipeline(device, v)).collect();
+                Pass { plan: planned, pipelines }
             })
             .collect();
         let frame = device.create_buffer(&wgpu::BufferDescriptor {
@@ -551,7 +553,8 @@ impl Pipeline {
         self.passes.iter().map(|p| p.plan.name).collect()
     }
 
-    /// The variants this configuration can run, in pass order.
+    /// The variants this configuration can run, in pass order (a temporal
+    /// occlusion pass by its phase 0; [`PlannedPass::phases`] has every phase).
     pub fn variants(&self) -> Vec<&'static Variant> {
         self.passes.iter().map(|p| p.plan.variant).collect()
     }
@@ -674,7 +677,10 @@ impl Pipeline {
     pub fn encode_warm_up(&self, encoder: &mut wgpu::CommandEncoder, inputs: &Inputs) -> Result<(), Error> {
         self.prepare(inputs)?;
         for i in 0..self.passes.len() {
-            self.encode_one(encoder, inputs, i, true)?;
+            // Every phase's pipeline, so that each compiles now.
+            for phase in 0..self.passes[i].pipelines.len() as u32 {
+                self.encode_one(encoder, &Inputs { frame: phase, ..*inputs }, i, true)?;
+            }
         }
         // Part of a frame: no history for the next.
         self.reset_history();
@@ -695,7 +701,7 @@ impl Pipeline {
             h.frames.fetch_add(1, Ordering::Relaxed);
             let mut camera = h.camera.lock().unwrap_or_else(|e| e.into_inner());
             let previous = if h.written.swap(true, Ordering::Relaxed) { camera.as_ref() } else { None };
-            let values = temporal_uniforms(t, inputs.frame, previous);
+            let values = temporal_uniforms(t, previous);
             self.queue.write_buffer(&h.uniforms, 0, bytemuck::bytes_of(&values));
             *camera = Some(inputs.camera);
             // The generic shader reads its frame's subset from its uniform.
@@ -720,9 +726,12 @@ impl Pipeline {
         index: usize,
         warm_up: bool,
     ) -> Result<(), Error> {
-        let Some(Pass { plan: pass, pipeline, group_layout }) = self.passes.get(index) else {
+        let Some(Pass { plan: pass, pipelines }) = self.passes.get(index) else {
             return Err(Error::Gpu(format!("pass index {index} out of range ({} passes)", self.passes.len())));
         };
+        // A temporal occlusion pass runs its frame's phase.
+        let (pipeline, group_layout) = &pipelines[inputs.frame as usize % pipelines.len()];
+        let variant = pass.phases.get(inputs.frame as usize % pipelines.len()).copied().unwrap_or(pass.variant);
         // The warm-up runs each level's variant directly on the first tile.
         let warm_level = warm_up && matches!(pass.dispatch, Dispatch::Indirect(_));
         let adaptive = |b| self.adaptive_buffer(b);
@@ -749,7 +758,7 @@ impl Pipeline {
                 Slot::Buffer(b) => Resource::Buffer(adaptive(b)?),
             })
         };
-        let group = bind_group(&self.device, group_layout, &[pass.variant], lookup)?;
+        let group = bind_group(&self.device, group_layout, &[variant], lookup)?;
         for &b in &pass.clears {
             if let Some(buffer) = adaptive(b) {
                 encoder.clear_buffer(buffer, 0, None);

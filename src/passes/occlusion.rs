@@ -5,6 +5,7 @@
 
 use super::plan::{Planner, Stage, COMMON};
 use super::{adaptive, Dispatch, Slot};
+use crate::constants::TEMPORAL_PHASES;
 use crate::registry::Key;
 use crate::{Error, Method, Samples};
 
@@ -20,29 +21,34 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], out: S
     } else {
         wiring.push(("occlusion_out", Slot::Target(out.0)));
     }
-    // A specialised variant takes its frame's subset of the temporal set by
-    // the uniform's phase; the generic one reads the subset from its uniform.
-    let temporal = p.config.temporal.is_some() && p.config.shader == crate::Shader::Specialised;
-    if temporal {
-        wiring.push(("temporal", Slot::Temporal));
-    }
-    let key = |p: &Planner, samples| Key::Occlusion {
-        signal: p.signal(),
-        samples: p.specialised(samples),
-        tile: p.config.tile_size,
-        temporal,
+    // With temporal accumulation a specialised pass has one variant per
+    // phase, each with its subset baked in, and runs its frame's; the generic
+    // variant reads its frame's subset from its uniform.
+    let phases = match p.config.temporal {
+        Some(_) if p.config.shader == crate::Shader::Specialised => TEMPORAL_PHASES,
+        _ => 1,
+    };
+    let keys = |p: &Planner, samples| -> Vec<Key> {
+        (0..phases)
+            .map(|phase| Key::Occlusion {
+                signal: p.signal(),
+                samples: p.specialised(samples),
+                tile: p.config.tile_size,
+                phase,
+            })
+            .collect()
     };
     match p.config.samples {
         Samples::Uniform(n) => {
             wiring.push(("tile_list", Slot::AllTiles));
-            p.pass(Some(p.config.method.name()), key(p, n), wiring, Dispatch::AllTiles)?;
+            p.phased_pass(Some(p.config.method.name()), &keys(p, n), wiring, Dispatch::AllTiles)?;
         }
         Samples::Adaptive(a) => {
             adaptive::plan(p, geometry)?;
             for (level, n) in a.counts.counts().into_iter().enumerate() {
                 let mut wiring = wiring.clone();
                 wiring.push(("tile_list", Slot::LevelTiles(level as u32)));
-                p.pass(None, key(p, n), wiring, Dispatch::Indirect(level as u32))?;
+                p.phased_pass(None, &keys(p, n), wiring, Dispatch::Indirect(level as u32))?;
             }
         }
     }

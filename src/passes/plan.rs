@@ -18,8 +18,12 @@ use crate::{Config, Error, Method, Shader};
 pub struct PlannedPass {
     /// The pass's name, as [`Pipeline::pass_names`](super::Pipeline::pass_names) reports it.
     pub name: &'static str,
-    /// The variant it runs.
+    /// The variant it runs (with temporal accumulation, the occlusion pass's
+    /// variant of phase 0; see [`phases`](Self::phases)).
     pub variant: &'static Variant,
+    /// With temporal accumulation, the occlusion pass's variant of each
+    /// phase: frame `f` runs `phases[f mod 5]`. Empty for every other pass.
+    pub phases: Vec<&'static Variant>,
     /// WGSL binding name → what it binds.
     pub(super) wiring: Vec<(&'static str, Slot)>,
     pub(super) dispatch: Dispatch,
@@ -163,8 +167,27 @@ impl Planner<'_> {
         let variant = self.registry.get(key)?;
         let name = name.unwrap_or(variant.name);
         let index = self.plan.passes.len();
-        self.plan.passes.push(PlannedPass { name, variant, wiring, dispatch, clears: Vec::new() });
+        self.plan.passes.push(PlannedPass { name, variant, phases: Vec::new(), wiring, dispatch, clears: Vec::new() });
         Ok(&mut self.plan.passes[index])
+    }
+
+    /// Appends a pass that runs the variant of `keys[f mod keys.len()]` in
+    /// frame `f` (one key: [`pass`](Self::pass)).
+    pub fn phased_pass(
+        &mut self,
+        name: Option<&'static str>,
+        keys: &[Key],
+        wiring: Vec<(&'static str, Slot)>,
+        dispatch: Dispatch,
+    ) -> Result<&mut PlannedPass, Error> {
+        let phases = if keys.len() > 1 {
+            keys.iter().map(|&k| self.registry.get(k)).collect::<Result<Vec<_>, _>>()?
+        } else {
+            Vec::new()
+        };
+        let pass = self.pass(name, keys[0], wiring, dispatch)?;
+        pass.phases = phases;
+        Ok(pass)
     }
 
     /// Allocates `target` in `format` at `extent`.

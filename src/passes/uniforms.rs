@@ -104,19 +104,15 @@ pub fn generic_uniforms(config: &Config, samples: u32, phase: u32) -> GenericUni
     u
 }
 
-/// The temporal accumulation's uniforms for frame `frame`, whose history
-/// was rendered with `previous` (`None`: no history to read).
-pub fn temporal_uniforms(temporal: &Temporal, frame: u32, previous: Option<&Camera>) -> TemporalUniforms {
+/// The temporal accumulation's uniforms for a frame whose history was
+/// rendered with `previous` (`None`: no history to read).
+pub fn temporal_uniforms(temporal: &Temporal, previous: Option<&Camera>) -> TemporalUniforms {
     let previous_view_proj = previous.map(|c| c.proj * c.view).filter(|m| m.is_finite());
     TemporalUniforms {
         previous_view_proj: previous_view_proj.unwrap_or(Mat4::ZERO).to_cols_array_2d(),
-        sample_phase: frame % TEMPORAL_PHASES,
         history_valid: u32::from(previous_view_proj.is_some()),
         max_history: temporal.max_history as f32,
         depth_tolerance: temporal.depth_tolerance,
         normal_threshold: temporal.normal_threshold,
-        pad0: 0.0,
-        pad1: 0.0,
-        pad2: 0.0,
     }
 }

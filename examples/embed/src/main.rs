@@ -61,16 +61,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // ssgi: the lit composite out, alone (the fused resolve: the fewest passes and bytes).
     // The grid's one configuration (SSDO, 10 samples, 5x5, 3x3 from 1/2).
     let config = ssgi::Config { radius: 0.6, outputs: ssgi::Outputs::LIGHTING, ..VARIANTS.config() };
-    let inputs =
-        ssgi::Inputs {
-            depth: &depth,
-            normals: &normals,
-            albedo: Some(&albedo),
-            direct_light: Some(&direct),
-            motion: None,
-            camera,
-            frame: 0,
-        };
+    let inputs = ssgi::Inputs {
+        depth: &depth,
+        normals: &normals,
+        albedo: Some(&albedo),
+        direct_light: Some(&direct),
+        motion: None,
+        camera,
+        frame: 0,
+    };
     let pipeline = ssgi::Pipeline::new(&device, &queue, &VARIANTS, config, &inputs)?;
     let mut encoder = device.create_command_encoder(&Default::default());
     pipeline.encode(&mut encoder, &inputs)?;
