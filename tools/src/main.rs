@@ -74,6 +74,12 @@ struct BenchArgs {
     /// --temporal: degrees the orbit turns a frame.
     #[arg(long, default_value_t = 1.0)]
     orbit_degrees: f32,
+    /// --temporal: the accumulation's longest history, frames.
+    #[arg(long, default_value_t = ssgi::Temporal::default().max_history)]
+    max_history: u32,
+    /// --temporal: the errors alone, no timing.
+    #[arg(long)]
+    errors_only: bool,
 }
 
 #[derive(Args)]
@@ -322,6 +328,10 @@ fn run_temporal_bench(args: &BenchArgs) -> Result<(), Error> {
             (options.width, options.height) = (w, h);
         }
         (options.orbit_frames, options.orbit_degrees) = (args.orbit_frames, args.orbit_degrees);
+        options.temporal.max_history = args.max_history;
+        if args.errors_only {
+            options.rounds = 0;
+        }
         let mut results = temporal::run(&Gpu::new()?, &options)?;
         let command: Vec<String> = std::env::args().skip(1).collect();
         results.command = format!("ssgi {}", command.join(" "));

@@ -12,6 +12,7 @@ use crate::frame::{CameraPath, SceneFrame};
 use crate::scenes::Scene;
 use crate::timing::time_passes;
 use crate::{Error, DEFAULT_VARIANTS};
+use ssgi::constants::TEMPORAL_PHASES;
 use ssgi::{Config, Gpu, Inputs, Method, Pipeline, Samples, Target, Temporal};
 use std::path::{Path, PathBuf};
 
@@ -26,8 +27,10 @@ pub struct Options {
     pub orbit_frames: u32,
     /// Degrees the orbit turns a frame.
     pub orbit_degrees: f32,
-    /// Interleaved rounds of the cost ratios.
+    /// Interleaved rounds of the cost ratios; 0 measures the errors alone.
     pub rounds: usize,
+    /// The accumulation's settings.
+    pub temporal: Temporal,
 }
 
 impl Options {
@@ -41,6 +44,7 @@ impl Options {
             orbit_frames: 40,
             orbit_degrees: 1.0,
             rounds: 15,
+            temporal: Temporal::default(),
         }
     }
 }
@@ -89,9 +93,9 @@ pub fn warm_up(results: &TemporalResults) -> u32 {
     results.max_history
 }
 
-fn case(method: Method, temporal: bool, samples: u32) -> Config {
+fn case(options: &Options, method: Method, temporal: bool, samples: u32) -> Config {
     let paper = Case { samples: Samples::Uniform(samples), ..super::paper(method) };
-    Config { temporal: temporal.then(Temporal::default), ..paper.config(JUDGED) }
+    Config { temporal: temporal.then_some(options.temporal), ..paper.config(JUDGED) }
 }
 
 /// RMSE of `a` against `b` over the pixels where `mask` holds and `b` is a number.
@@ -122,14 +126,15 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<TemporalResults, Error> {
             // The GI time of each configuration (lighting alone, as the main
             // sweep times it), then the temporal frame against uniform 10 interleaved.
             let mut ms = Vec::new();
-            for &(temporal, samples) in &CONFIGS {
-                let config = Config { outputs: TIMED, ..case(method, temporal, samples) };
+            for &(temporal, samples) in CONFIGS.iter().filter(|_| options.rounds > 0) {
+                let config = Config { outputs: TIMED, ..case(options, method, temporal, samples) };
                 let frame = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), config, true, w, h)?;
                 let times = time_passes(gpu, &frame.pipeline, &frame.inputs(), None, 3, 10)?;
                 ms.push(times.total_ms(&[]));
             }
+            ms.resize(CONFIGS.len(), f64::NAN);
             let timed = |temporal| {
-                let config = Config { outputs: TIMED, ..case(method, temporal, 10) };
+                let config = Config { outputs: TIMED, ..case(options, method, temporal, 10) };
                 SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), config, true, w, h)
             };
             let (uniform, temporal) = (timed(false)?, timed(true)?);
@@ -145,10 +150,13 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<TemporalResults, Error> {
                 a: (&temporal, "temporal 10".into()),
                 b: (&temporal, "temporal 10".into()),
             };
-            let measured = [
-                ratio::measure(gpu, name, &pair, &["GI", method.name()], options.rounds)?,
-                ratio::measure(gpu, name, &control, &["GI", "temporal"], options.rounds)?,
-            ];
+            let measured = match options.rounds {
+                0 => [Vec::new(), Vec::new()],
+                rounds => [
+                    ratio::measure(gpu, name, &pair, &["GI", method.name()], rounds)?,
+                    ratio::measure(gpu, name, &control, &["GI", "temporal"], rounds)?,
+                ],
+            };
             for r in measured.into_iter().flatten() {
                 eprintln!(
                     "[ratio] {name} {} {} {}: {} ({:.1} ms against {:.1})",
@@ -168,7 +176,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<TemporalResults, Error> {
                 (CameraPath::Orbit { degrees: options.orbit_degrees }, options.orbit_frames),
             ] {
                 let path_name = if path == CameraPath::Static { "static" } else { "orbit" };
-                let out = sequence(gpu, &scene, method, path, frames, (w, h))?;
+                let out = sequence(gpu, options, &scene, method, path, frames)?;
                 for (frame, errors) in out.iter().enumerate() {
                     for (k, &(temporal, samples)) in CONFIGS.iter().enumerate() {
                         records.push(TemporalRecord {
@@ -204,7 +212,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<TemporalResults, Error> {
         width: w,
         height: h,
         orbit_degrees: options.orbit_degrees,
-        max_history: Temporal::default().max_history,
+        max_history: options.temporal.max_history,
         records,
         ratios,
     })
@@ -221,19 +229,29 @@ struct FrameErrors {
 /// configuration on one G-buffer a frame; the temporal one keeps its history.
 fn sequence(
     gpu: &Gpu,
+    options: &Options,
     scene: &Scene,
     method: Method,
     path: CameraPath,
     frames: u32,
-    (w, h): (u32, u32),
 ) -> Result<Vec<FrameErrors>, Error> {
-    let converged = Config { outputs: JUDGED, ..super::converged(method).config(JUDGED) };
+    let (w, h) = (options.width, options.height);
+    // The reference: 250 samples a pixel (the five 50-sample phases of a still
+    // camera, averaged), full resolution, unfiltered. One 50-sample frame is
+    // not converged per pixel (its own noise is of the order of the errors
+    // judged) and shares its sample pattern with uniform sampling, so it
+    // would favour the configurations that repeat that pattern.
+    let still = Temporal { max_history: TEMPORAL_PHASES, ..Temporal::default() };
+    let converged = Config { temporal: Some(still), ..super::converged(method).config(JUDGED) };
     let mut base = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), converged, true, w, h)?;
     let pipelines: Vec<Pipeline> = CONFIGS
         .iter()
         .map(|&(temporal, samples)| {
-            let config =
-                Config { radius: scene.radius, environment: scene.environment, ..case(method, temporal, samples) };
+            let config = Config {
+                radius: scene.radius,
+                environment: scene.environment,
+                ..case(options, method, temporal, samples)
+            };
             Ok(Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, config, &base.inputs())?)
         })
         .collect::<Result<_, Error>>()?;
@@ -252,8 +270,16 @@ fn sequence(
     let mut out = Vec::new();
     for index in 0..frames {
         base.camera = path.camera(scene, w, h, index);
-        base.frame = index;
+        base.pipeline.reset_history();
+        base.frame = 0;
         base.render(gpu)?;
+        for phase in 1..TEMPORAL_PHASES {
+            let still = Inputs { frame: phase, ..base.renderer.gbuffer.inputs(base.camera) };
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            base.pipeline.encode(&mut encoder, &still)?;
+            gpu.queue.submit([encoder.finish()]);
+            gpu.finish()?;
+        }
         let depth = gpu.read_texture(&base.renderer.gbuffer.depth)?;
         let normals = gpu.read_texture(&base.renderer.gbuffer.normals)?;
         let far = base.camera.far_depth();
@@ -328,7 +354,7 @@ fn met(ok: bool) -> &'static str {
 pub fn markdown(r: &TemporalResults) -> String {
     let warm = warm_up(r);
     let mut md = format!(
-        "# Temporal accumulation on {}\n\n`{}`, {}×{}; 10 samples a frame (subset f mod 5 of the 50-sample set) against uniform 10, 20, 50, at the paper's settings (1/2 resolution, 7×7 filter, 3×3 upsampling); history up to {} frames; the orbit turns {}° a frame about the scene's centre. Errors are RMSE to the converged screen-space result (50 samples, full resolution, unfiltered) of each frame's camera; after warm-up means frames {}+.\n\n",
+        "# Temporal accumulation on {}\n\n`{}`, {}×{}; 10 samples a frame (subset f mod 5 of the 50-sample set) against uniform 10, 20, 50, at the paper's settings (1/2 resolution, 7×7 filter, 3×3 upsampling); history up to {} frames; the orbit turns {}° a frame about the scene's centre. Errors are RMSE to the converged screen-space result of each frame's camera (250 samples: the five 50-sample phases of a still camera averaged, full resolution, unfiltered); after warm-up means frames {}+.\n\n",
         r.device, r.command, r.width, r.height, r.max_history, r.orbit_degrees, warm
     );
     md.push_str("| scene | method | static: temporal at frame 5 | uniform 50 | target ≤ u50 | orbit after warm-up: temporal (mean) | uniform 20 (mean) | frames ≤ u20 | target ≤ u20 | disoccluded: temporal (mean) | uniform 10 on the same pixels | disoccluded share | target ≤ u10 |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
