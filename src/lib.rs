@@ -104,7 +104,7 @@ pub use registry::Registry;
 /// | `generic` | `true`, `false`: the generic variants (values read from a uniform), to measure specialisation | `false` |
 /// | `gbuffer` | `true`, `false`: the scene renderer's raster passes (ssgi-tools) | `false` |
 /// | `fetch_rate` | `true`, `false`: the bench's fetch rate microbenchmark | `false` |
-/// | `temporal` | `true`, `false`: temporal accumulation (the temporal pass, and occlusion variants that bake five per-frame subsets of each count) | `false` |
+/// | `temporal` | `true`, `false`: temporal accumulation (the temporal pass, and an occlusion variant for each of the other four per-frame subsets of each count) | `false` |
 /// | `template_dir` | a directory, relative to the invoking file, whose `.wgsl` files replace the bundled templates of the same name | the bundled templates |
 ///
 /// Lists are in brackets (`samples: [10, 20]`), flags are `true`/`false`,
