@@ -455,66 +455,55 @@ impl super::Figure for ErrorChart<'_> {
     where
         DB::ErrorType: 'static,
     {
-        draw(root, self.results, self.scene, self.path)
-    }
-}
-
-fn draw<DB: plotters::prelude::DrawingBackend>(
-    root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
-    r: &TemporalResults,
-    scene: &str,
-    path: &str,
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    use plotters::prelude::*;
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let panels = root.split_evenly((1, 2));
-    for (panel, method) in panels.iter().zip(["ssao", "ssdo"]) {
-        let series: Vec<Series> = [
-            ("temporal 10", true, 10, RGBColor(0, 0, 0), false),
-            ("uniform 10", false, 10, RGBColor(214, 39, 40), false),
-            ("uniform 20", false, 20, RGBColor(255, 127, 14), false),
-            ("uniform 50", false, 50, RGBColor(31, 119, 180), false),
-            ("temporal 10, disoccluded pixels", true, 10, RGBColor(140, 140, 140), true),
-            ("uniform 10, same pixels", false, 10, RGBColor(240, 150, 150), true),
-        ]
-        .into_iter()
-        .filter(|s| !s.4 || path == "orbit")
-        .map(|(label, temporal, samples, color, disoccluded)| {
-            let points = find(r, scene, method, path, temporal, samples)
-                .iter()
-                .map(|x| (f64::from(x.frame), if disoccluded { x.rmse_disoccluded } else { x.rmse_vs_converged }))
-                .filter(|p| p.1.is_finite())
-                .collect();
-            (label.to_string(), color, points)
-        })
-        .collect();
-        let frames = series.iter().flat_map(|s| s.2.iter().map(|p| p.0)).fold(1.0f64, f64::max);
-        let ymax = series.iter().flat_map(|s| s.2.iter().map(|p| p.1)).fold(0.0f32, f32::max) * 1.1;
-        let mut chart = ChartBuilder::on(panel)
-            .caption(format!("{scene}, {path} camera: {}", method.to_uppercase()), ("sans-serif", 18))
-            .margin(10)
-            .x_label_area_size(36)
-            .y_label_area_size(56)
-            .build_cartesian_2d(0.0f64..frames, 0.0f32..ymax.max(1e-3))
-            .map_err(|e| e.to_string())?;
-        chart.configure_mesh().x_desc("frame").y_desc("RMSE vs converged").draw().map_err(|e| e.to_string())?;
-        for (label, color, points) in series {
+        let (r, scene, path) = (self.results, self.scene, self.path);
+        use plotters::prelude::*;
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let panels = root.split_evenly((1, 2));
+        for (panel, method) in panels.iter().zip(["ssao", "ssdo"]) {
+            let series: Vec<Series> = [
+                ("temporal 10", true, 10, RGBColor(0, 0, 0), false),
+                ("uniform 10", false, 10, RGBColor(214, 39, 40), false),
+                ("uniform 20", false, 20, RGBColor(255, 127, 14), false),
+                ("uniform 50", false, 50, RGBColor(31, 119, 180), false),
+                ("temporal 10, disoccluded pixels", true, 10, RGBColor(140, 140, 140), true),
+                ("uniform 10, same pixels", false, 10, RGBColor(240, 150, 150), true),
+            ]
+            .into_iter()
+            .filter(|s| !s.4 || path == "orbit")
+            .map(|(label, temporal, samples, color, disoccluded)| {
+                let points = find(r, scene, method, path, temporal, samples)
+                    .iter()
+                    .map(|x| (f64::from(x.frame), if disoccluded { x.rmse_disoccluded } else { x.rmse_vs_converged }))
+                    .filter(|p| p.1.is_finite())
+                    .collect();
+                (label.to_string(), color, points)
+            })
+            .collect();
+            let frames = series.iter().flat_map(|s| s.2.iter().map(|p| p.0)).fold(1.0f64, f64::max);
+            let ymax = series.iter().flat_map(|s| s.2.iter().map(|p| p.1)).fold(0.0f32, f32::max) * 1.1;
+            let mut chart = ChartBuilder::on(panel)
+                .caption(format!("{scene}, {path} camera: {}", method.to_uppercase()), ("sans-serif", 18))
+                .margin(10)
+                .x_label_area_size(36)
+                .y_label_area_size(56)
+                .build_cartesian_2d(0.0f64..frames, 0.0f32..ymax.max(1e-3))
+                .map_err(|e| e.to_string())?;
+            chart.configure_mesh().x_desc("frame").y_desc("RMSE vs converged").draw().map_err(|e| e.to_string())?;
+            for (label, color, points) in series {
+                chart
+                    .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                    .map_err(|e| e.to_string())?
+                    .label(label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
+            }
             chart
-                .draw_series(LineSeries::new(points, color.stroke_width(2)))
-                .map_err(|e| e.to_string())?
-                .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| e.to_string())?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())
     }
-    root.present().map_err(|e| e.to_string())
 }
