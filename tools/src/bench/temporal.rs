@@ -62,14 +62,23 @@ pub struct TemporalRecord {
     pub camera_path: String,
     pub frame: u32,
     /// The configuration's GI time (temporal pass included), median ms per
-    /// pass summed, static camera.
+    /// pass summed, static camera (NaN, null in JSON: not timed).
+    #[serde(deserialize_with = "null_as_nan")]
     pub ms: f64,
     /// RMSE to the converged screen-space result of this frame's camera.
+    #[serde(deserialize_with = "null_as_nan")]
     pub rmse_vs_converged: f32,
-    /// The same over the pixels whose history the temporal run rejected this frame.
+    /// The same over the pixels whose history the temporal run rejected
+    /// this frame (NaN, null in JSON: none were).
+    #[serde(deserialize_with = "null_as_nan")]
     pub rmse_disoccluded: f32,
     /// Those pixels' share of the covered ones.
     pub disoccluded_fraction: f64,
+}
+
+/// JSON has no NaN: serde_json writes it as null, which reads back as NaN.
+fn null_as_nan<'de, D: serde::Deserializer<'de>, T: serde::Deserialize<'de> + From<f32>>(d: D) -> Result<T, D::Error> {
+    Ok(<Option<T> as serde::Deserialize>::deserialize(d)?.unwrap_or_else(|| T::from(f32::NAN)))
 }
 
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
