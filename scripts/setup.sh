@@ -1,11 +1,14 @@
 # Installs what ssgi needs on a fresh Debian machine, if it is missing:
-# software Vulkan (lavapipe) and a Rust toolchain. Safe to run twice.
+# software Vulkan (lavapipe), the X libraries the viewer's window loads at run
+# time, a virtual X server for its tests (xvfb-run), and a Rust toolchain.
+# Safe to run twice.
 # Sourced by render.sh and test.sh.
 
 set -euo pipefail
 
 need=()
-for pkg in mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri g++; do
+for pkg in mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri g++ \
+    libx11-xcb1 libxcursor1 libxi6 libxrandr2 libxkbcommon-x11-0 xvfb xauth; do
     dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
 done
 if ((${#need[@]})); then

@@ -40,18 +40,35 @@ impl Gpu {
     /// Opens the first adapter of the backends in `WGPU_BACKEND` (default:
     /// Vulkan, then GL), with the adapter's full limits.
     pub fn new() -> Result<Self, Error> {
-        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        Self::open(&Self::instance(None), None)
+    }
+
+    /// The instance [`new`](Self::new) searches: the backends in
+    /// `WGPU_BACKEND` (default Vulkan, then GL), with the display of the
+    /// windows it will present to, if any.
+    pub fn instance(display: Option<Box<dyn wgpu::wgt::WgpuHasDisplayHandle>>) -> wgpu::Instance {
+        let mut desc = match display {
+            Some(d) => wgpu::InstanceDescriptor::new_with_display_handle(d),
+            None => wgpu::InstanceDescriptor::new_without_display_handle(),
+        };
         desc.backends = wgpu::Backends::VULKAN | wgpu::Backends::GL;
-        let desc = desc.with_env();
-        let backends = format!("{:?}", desc.backends);
-        let instance = wgpu::Instance::new(desc);
+        wgpu::Instance::new(desc.with_env())
+    }
+
+    /// Opens the first adapter of `instance` (one that can present to
+    /// `surface`, if given), with the adapter's full limits.
+    pub fn open(instance: &wgpu::Instance, surface: Option<&wgpu::Surface>) -> Result<Self, Error> {
+        let backends =
+            std::env::var("WGPU_BACKEND").map_or_else(|_| "Vulkan | GL".to_string(), |b| format!("WGPU_BACKEND={b}"));
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
             force_fallback_adapter: false,
-            compatible_surface: None,
+            compatible_surface: surface,
             ..Default::default()
         }))
-        .map_err(|_| Error::NoAdapter { backends })?;
+        .map_err(|_| Error::NoAdapter {
+            backends: if surface.is_some() { format!("{backends}, presenting to the window") } else { backends },
+        })?;
         let wanted = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("ssgi"),
@@ -64,8 +81,18 @@ impl Gpu {
         let errors = Arc::new(Mutex::new(Vec::new()));
         let sink = errors.clone();
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            // The message with the causes it does not print itself.
+            let mut message = e.to_string();
+            let mut source = std::error::Error::source(&e);
+            while let Some(cause) = source {
+                let text = cause.to_string();
+                if !message.contains(&text) {
+                    message = format!("{message}: {text}");
+                }
+                source = cause.source();
+            }
             if let Ok(mut v) = sink.lock() {
-                v.push(e.to_string());
+                v.push(message);
             }
         }));
         let lost = Arc::new(Mutex::new(None));

@@ -17,6 +17,7 @@
 
 mod adaptive;
 mod bind;
+mod cache;
 mod composite;
 mod downsample;
 mod filter;
@@ -27,6 +28,7 @@ mod uniforms;
 mod upsample;
 
 pub use bind::{bind_group, compute_pipeline, group_layout, shader_module, Resource};
+pub use cache::VariantCache;
 pub use uniforms::{
     adaptive_uniforms, frame_uniforms, generic_uniforms, temporal_uniforms, AdaptiveUniforms, Camera, FrameUniforms,
     GenericUniforms, TemporalUniforms,
@@ -347,6 +349,19 @@ impl Pipeline {
     /// memory, or list its variants, first): checks the inputs and the
     /// memory, then builds the plan's pipelines, uniforms, textures and buffers.
     pub fn with_plan(device: &wgpu::Device, queue: &wgpu::Queue, plan: Plan, inputs: &Inputs) -> Result<Self, Error> {
+        Self::with_cache(device, queue, plan, inputs, &VariantCache::new())
+    }
+
+    /// [`with_plan`](Self::with_plan), taking each variant's compute
+    /// pipeline from `cache` (and compiling into it the ones it lacks), so
+    /// that pipelines of several configurations share what they have in common.
+    pub fn with_cache(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        plan: Plan,
+        inputs: &Inputs,
+        cache: &VariantCache,
+    ) -> Result<Self, Error> {
         let (width, height) = (inputs.depth.texture().width(), inputs.depth.texture().height());
         check_size(device, width, height)?;
         check_inputs(inputs, plan.inputs(), (width, height))?;
@@ -361,7 +376,7 @@ impl Pipeline {
             .into_iter()
             .map(|planned| {
                 let variants = if planned.phases.is_empty() { vec![planned.variant] } else { planned.phases.clone() };
-                let pipelines = variants.into_iter().map(|v| compute_pipeline(device, v)).collect();
+                let pipelines = variants.into_iter().map(|v| cache.get(device, v)).collect();
                 Pass { plan: planned, pipelines }
             })
             .collect();

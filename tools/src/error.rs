@@ -20,6 +20,14 @@ pub enum Error {
     #[error("unknown scene `{0}`: expected dragon, buddha, cornell, boxes, or a path to an .obj or .obj.gz file")]
     UnknownScene(String),
 
+    /// The viewer's window or its surface.
+    #[error("the viewer's window: {0}")]
+    Window(String),
+
+    /// A line of a viewer script.
+    #[error("{path}:{line}: {message}")]
+    Script { path: PathBuf, line: usize, message: String },
+
     #[error("translating variant `{key}` to {format}: {message}")]
     Translate { key: String, format: String, message: String },
 }

@@ -7,7 +7,7 @@ use crate::Error;
 use ssgi::glam::{Mat4, Quat, Vec3};
 use ssgi::passes::Plan;
 use ssgi::variant_key::Key;
-use ssgi::{AdaptiveBuffer, Camera, Config, Gpu, Inputs, Pipeline, Registry, Target};
+use ssgi::{AdaptiveBuffer, Camera, Config, Gpu, Inputs, Pipeline, Registry, Target, VariantCache};
 
 /// How the camera moves from frame to frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -91,6 +91,9 @@ pub struct SceneFrame {
     pub frame: u32,
     pub renderer: Renderer,
     pub pipeline: Pipeline,
+    /// The variants compiled for this frame's pipelines, so that a
+    /// [`reconfigure`](Self::reconfigure) back to them compiles nothing.
+    cache: VariantCache,
 }
 
 impl SceneFrame {
@@ -108,18 +111,55 @@ impl SceneFrame {
             config.radius = scene.radius;
         }
         config.environment = scene.environment;
-        // Both memory checks before anything is allocated: the pipeline's
-        // (as its plan counts it), then the G-buffer's beside it.
-        let plan = Plan::new(registry, &config)?;
-        let pipeline_bytes = plan.bytes(width, height, &gpu.device.limits());
-        let size = (width, height);
-        ssgi::memory::check(&gpu.device, "the GI pipeline", size, pipeline_bytes, config.memory_budget, 0)?;
-        let gbuffer = crate::scenes::GBuffer::bytes(width, height);
-        ssgi::memory::check(&gpu.device, "the scene's G-buffer", size, gbuffer, None, pipeline_bytes)?;
+        let plan = Self::checked_plan(gpu, registry, &config, (width, height))?;
         let renderer = Renderer::new(&gpu.device, &gpu.queue, registry, &scene, width, height)?;
         let camera = scene.camera(width, height);
-        let pipeline = Pipeline::with_plan(&gpu.device, &gpu.queue, plan, &renderer.gbuffer.inputs(camera))?;
-        Ok(SceneFrame { scene, camera, frame: 0, renderer, pipeline })
+        let cache = VariantCache::new();
+        let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &renderer.gbuffer.inputs(camera), &cache)?;
+        Ok(SceneFrame { scene, camera, frame: 0, renderer, pipeline, cache })
+    }
+
+    /// `config`'s plan, once both memory checks pass before anything is
+    /// allocated: the pipeline's (as its plan counts it), then the
+    /// G-buffer's beside it.
+    fn checked_plan(gpu: &Gpu, registry: &Registry, config: &Config, size: (u32, u32)) -> Result<Plan, Error> {
+        let plan = Plan::new(registry, config)?;
+        let pipeline_bytes = plan.bytes(size.0, size.1, &gpu.device.limits());
+        ssgi::memory::check(&gpu.device, "the GI pipeline", size, pipeline_bytes, config.memory_budget, 0)?;
+        let gbuffer = crate::scenes::GBuffer::bytes(size.0, size.1);
+        ssgi::memory::check(&gpu.device, "the scene's G-buffer", size, gbuffer, None, pipeline_bytes)?;
+        Ok(plan)
+    }
+
+    /// Replaces the pipeline with one for `config` (taken as it is: radius
+    /// and environment included) at the same size. Returns the variants it
+    /// compiled, none of them where earlier pipelines of this frame had
+    /// them. On an error the frame keeps its pipeline.
+    pub fn reconfigure(&mut self, gpu: &Gpu, registry: &Registry, config: Config) -> Result<Vec<&'static str>, Error> {
+        let plan = Self::checked_plan(gpu, registry, &config, self.pipeline.size())?;
+        let new: Vec<&'static str> = plan
+            .passes()
+            .iter()
+            .flat_map(|p| if p.phases.is_empty() { vec![p.variant] } else { p.phases.clone() })
+            .filter(|v| !self.cache.contains(v))
+            .map(|v| v.name)
+            .collect();
+        let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &self.inputs(), &self.cache)?;
+        self.pipeline = pipeline;
+        Ok(new)
+    }
+
+    /// Names of the GI variants compiled for this frame's pipelines so far.
+    pub fn compiled(&self) -> Vec<&'static str> {
+        self.cache.names()
+    }
+
+    /// Reallocates the G-buffer and the pipeline at `width` × `height`.
+    pub fn resize(&mut self, gpu: &Gpu, registry: &Registry, width: u32, height: u32) -> Result<(), Error> {
+        Self::checked_plan(gpu, registry, self.pipeline.config(), (width, height))?;
+        self.renderer.resize(width, height)?;
+        self.pipeline.resize(width, height)?;
+        Ok(())
     }
 
     pub fn inputs(&self) -> Inputs<'_> {

@@ -6,6 +6,7 @@
 //! ([`bench`](mod@bench)) and shader emission with naga's back ends ([`emit`]).
 
 pub mod bench;
+pub mod describe;
 pub mod emit;
 pub mod error;
 pub mod frame;
@@ -13,7 +14,9 @@ pub mod ground_truth;
 pub mod metrics;
 pub mod output;
 pub mod scenes;
+pub mod snapshot;
 pub mod timing;
+pub mod viewer;
 
 pub use error::{Error, Result};
 

@@ -4,9 +4,10 @@
 use clap::{Args, Parser, Subcommand};
 use ssgi::{Adaptive, Config, Gpu, Method, SampleSet, Samples};
 use ssgi_tools::emit::Format;
-use ssgi_tools::frame::{AdaptiveFrame, CameraPath, FrameFigures, SceneFrame};
-use ssgi_tools::output::{self, Stats, PREVIEW_EXPOSURE as EXPOSURE};
+use ssgi_tools::frame::{CameraPath, SceneFrame};
+use ssgi_tools::output;
 use ssgi_tools::scenes::Scene;
+use ssgi_tools::snapshot::Run;
 use ssgi_tools::{Error, DEFAULT_VARIANTS};
 use std::path::{Path, PathBuf};
 
@@ -28,6 +29,9 @@ enum Command {
     Bench(BenchArgs),
     /// Pick the most accurate configuration within a time budget, from a sweep.
     Tune(TuneArgs),
+    /// Open a window on a scene: orbit it, switch every option with keys,
+    /// see each pass's time and every buffer.
+    View(ViewArgs),
 }
 
 #[derive(Args)]
@@ -116,6 +120,52 @@ struct RenderArgs {
     /// dragon, buddha, cornell, boxes, or a path to an .obj / .obj.gz file.
     #[arg(long, default_value = "dragon")]
     scene: String,
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Frame size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
+    size: (u32, u32),
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Print per-pass wall times (median of 20 frames after warm-up; the
+    /// first, compiling dispatch separately).
+    #[arg(long)]
+    timings: bool,
+    /// Frames to render along --camera-path; the files are the last frame's,
+    /// summary.json has every frame's figures, contact_sheet.png a few frames.
+    #[arg(long, default_value_t = 1)]
+    frames: u32,
+    /// `static`, or `orbit` (about the scene's centre, --orbit-degrees a frame).
+    #[arg(long, default_value = "static", value_parser = str::parse::<CameraPath>)]
+    camera_path: CameraPath,
+    /// Degrees the orbit turns each frame.
+    #[arg(long, default_value_t = 1.0)]
+    orbit_degrees: f32,
+}
+
+#[derive(Args)]
+struct ViewArgs {
+    /// dragon, buddha, cornell, boxes, or a path to an .obj / .obj.gz file.
+    #[arg(long, default_value = "dragon")]
+    scene: String,
+    /// The configuration the viewer starts with (its keys change it).
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Window size, WIDTHxHEIGHT (physical pixels).
+    #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
+    size: (u32, u32),
+    /// Replay this file's input (keys, orbit steps, waits, resizes,
+    /// screenshots), then exit; see `ssgi_tools::viewer::script`.
+    #[arg(long)]
+    script: Option<PathBuf>,
+    /// Where screenshots go (a folder a screenshot, with the files of `ssgi render`).
+    #[arg(long, default_value = "out/view")]
+    out: PathBuf,
+}
+
+/// The GI configuration, as `ssgi render` and `ssgi view` take it.
+#[derive(Args)]
+struct ConfigArgs {
     /// ssao, ssdo, or none (no GI).
     #[arg(long, default_value = "ssdo", value_parser = str::parse::<Method>)]
     method: Method,
@@ -147,9 +197,6 @@ struct RenderArgs {
     /// Tile edge at the compute resolution: 8 or 16.
     #[arg(long, default_value_t = 8)]
     tile_size: u32,
-    /// Frame size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
-    size: (u32, u32),
     /// `specialised` (the generated variant of each pass) or `generic` (one
     /// variant per pass reading samples, kernels and scale from a uniform,
     /// for comparison; uniform sampling only).
@@ -165,22 +212,6 @@ struct RenderArgs {
     /// the GI images.
     #[arg(long, default_value = "final,occlusion,bounce", value_parser = str::parse::<ssgi::Outputs>)]
     outputs: ssgi::Outputs,
-    #[arg(long, default_value = "out")]
-    out: PathBuf,
-    /// Print per-pass wall times (median of 20 frames after warm-up; the
-    /// first, compiling dispatch separately).
-    #[arg(long)]
-    timings: bool,
-    /// Frames to render along --camera-path; the files are the last frame's,
-    /// summary.json has every frame's figures, contact_sheet.png a few frames.
-    #[arg(long, default_value_t = 1)]
-    frames: u32,
-    /// `static`, or `orbit` (about the scene's centre, --orbit-degrees a frame).
-    #[arg(long, default_value = "static", value_parser = str::parse::<CameraPath>)]
-    camera_path: CameraPath,
-    /// Degrees the orbit turns each frame.
-    #[arg(long, default_value_t = 1.0)]
-    orbit_degrees: f32,
     /// Temporal accumulation: `on` or `off` (default: on with more than one frame).
     #[arg(long)]
     temporal: Option<OnOff>,
@@ -219,6 +250,7 @@ fn main() {
         Some(Command::Variants(VariantsCommand::Emit { out, format })) => emit_variants(&out, &format),
         Some(Command::Bench(args)) => run_bench(&args),
         Some(Command::Tune(args)) => run_tune(&args),
+        Some(Command::View(args)) => view(&args),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");
@@ -401,9 +433,9 @@ fn run_tune(args: &TuneArgs) -> Result<(), Error> {
         best.rmse,
         results.device
     );
-    println!("{}", ssgi_tools::bench::grid_for(best));
+    let config = ssgi_tools::bench::config_for(best)?;
+    println!("{}", ssgi_tools::describe::grid(&config));
     if let Some(dir) = &args.emit {
-        let config = ssgi_tools::bench::config_for(best)?;
         // The plan names the variants; no device needed.
         let plan = ssgi::passes::Plan::new(&DEFAULT_VARIANTS, &config)?;
         let variants: Vec<_> = plan.passes().iter().map(|p| p.variant).collect();
@@ -413,63 +445,50 @@ fn run_tune(args: &TuneArgs) -> Result<(), Error> {
     Ok(())
 }
 
-#[derive(serde::Serialize)]
-struct Summary<'a> {
-    scene: &'a str,
-    faces: usize,
-    object_faces: usize,
-    mesh: &'a ssgi_tools::scenes::LoadReport,
-    size: [u32; 2],
-    compute_size: [u32; 2],
-    device: String,
-    config: &'a Config,
-    /// What `--outputs` asked for.
-    outputs: Vec<&'static str>,
-    passes: Vec<&'static str>,
-    variants: Vec<&'static str>,
-    adaptive: Option<AdaptiveFrame>,
-    gpu_bytes_allocated: u64,
-    buffers: Vec<(&'static str, Stats)>,
-    timings: Option<ssgi_tools::timing::PassTimes>,
-    camera_path: String,
-    /// Every frame's figures, in order (the files are the last frame's).
-    frames: Vec<FrameFigures>,
+impl ConfigArgs {
+    /// The configuration; temporal accumulation is `temporal_default` unless asked.
+    fn config(&self, temporal_default: OnOff) -> Result<Config, Error> {
+        let samples = match self.samples.as_str() {
+            "adaptive" => Samples::Adaptive(Adaptive {
+                counts: SampleSet::new(&self.counts)?,
+                budget: self.budget,
+                ..Adaptive::default()
+            }),
+            n => Samples::Uniform(
+                n.parse().map_err(|_| Error::invalid("samples", n, "10, 20, 30, 40, 50 or `adaptive`"))?,
+            ),
+        };
+        Ok(Config {
+            method: self.method,
+            samples,
+            radius: self.radius.unwrap_or(1.0),
+            scale: self.scale,
+            tile_size: self.tile_size,
+            filter_kernel: self.filter,
+            upsample_kernel: self.upsample,
+            filter_2d: self.filter_2d,
+            memory_budget: self.memory_budget_mib.map(|m| m << 20),
+            shader: self.shader,
+            outputs: self.outputs,
+            temporal: match self.temporal.unwrap_or(temporal_default) {
+                OnOff::On => Some(ssgi::Temporal { max_history: self.max_history, ..ssgi::Temporal::default() }),
+                OnOff::Off => None,
+            },
+            ..Config::default()
+        })
+    }
 }
 
 fn render(args: &RenderArgs) -> Result<(), Error> {
     let (width, height) = args.size;
-    let samples = match args.samples.as_str() {
-        "adaptive" => Samples::Adaptive(Adaptive {
-            counts: SampleSet::new(&args.counts)?,
-            budget: args.budget,
-            ..Adaptive::default()
-        }),
-        n => Samples::Uniform(n.parse().map_err(|_| Error::invalid("samples", n, "10, 20, 30, 40, 50 or `adaptive`"))?),
-    };
-    let config = Config {
-        method: args.method,
-        samples,
-        radius: args.radius.unwrap_or(1.0),
-        scale: args.scale,
-        tile_size: args.tile_size,
-        filter_kernel: args.filter,
-        upsample_kernel: args.upsample,
-        filter_2d: args.filter_2d,
-        memory_budget: args.memory_budget_mib.map(|m| m << 20),
-        shader: args.shader,
-        outputs: args.outputs,
-        temporal: match args.temporal.unwrap_or(if args.frames > 1 { OnOff::On } else { OnOff::Off }) {
-            OnOff::On => Some(ssgi::Temporal { max_history: args.max_history, ..ssgi::Temporal::default() }),
-            OnOff::Off => None,
-        },
-        ..Config::default()
-    };
+    let config = args.config.config(if args.frames > 1 { OnOff::On } else { OnOff::Off })?;
     if args.frames == 0 {
         return Err(Error::invalid("frames", 0, "at least 1"));
     }
     let gpu = Gpu::new()?;
     let scene = Scene::load(&args.scene)?;
-    let mut frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.radius.is_none(), width, height)?;
+    let mut frame =
+        SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.config.radius.is_none(), width, height)?;
     // The read-back below holds up to 24 f32s a pixel at once (the G-buffer's
     // depth, distance, normals and direct light, then an output and its EXR
     // copy); on a CPU adapter the device's textures share the host's memory.
@@ -495,103 +514,22 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     let path = args.camera_path.with_degrees(args.orbit_degrees);
     let (figures, sheet) = frame.run_path(&gpu, path, args.frames, (width, height))?;
 
-    let out = &args.out;
-    std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.clone(), source })?;
-    let g = &frame.renderer.gbuffer;
-    let pipeline = &frame.pipeline;
-    let n = (width * height) as usize;
-    let mut buffers = Vec::new();
-
-    let depth = gpu.read_texture(&g.depth)?;
-    let normals = gpu.read_texture(&g.normals)?;
-    let direct = gpu.read_texture(&g.direct)?;
-    buffers.push(("depth", Stats::of(&depth)));
-    buffers.push(("normals", Stats::of(&normals)));
-    buffers.push(("direct", Stats::of(&direct)));
-
-    let far = frame.camera.far_depth();
-    let (lx, ly) = frame.camera.depth_linearization();
-    let dist: Vec<f32> = depth.iter().map(|&d| if d == far { f32::NAN } else { 1.0 / (lx * d + ly) }).collect();
-    let covered = Stats::of(&dist);
-    let range = (covered.max - covered.min).max(1e-12);
-    output::write_png_gray(&out.join("depth.png"), width, height, |i| {
-        if dist[i].is_nan() {
-            1.0
-        } else {
-            (dist[i] - covered.min) / range
-        }
-    })?;
-    output::write_png_rgb(&out.join("normals.png"), width, height, |i| {
-        std::array::from_fn(|c| normals[4 * i + c] * 0.5 + 0.5)
-    })?;
-    output::write_png_rgb(&out.join("direct.png"), width, height, |i| {
-        std::array::from_fn(|c| output::tonemap(direct[4 * i + c], EXPOSURE))
-    })?;
-
-    if let Some(occlusion) = pipeline.occlusion() {
-        let data = gpu.read_texture(occlusion)?;
-        buffers.push(("occlusion", Stats::of(&data)));
-        let channels = data.len() / n;
-        // SSAO: the visibility; SSDO: the open fraction of directions (alpha).
-        let visibility = |i: usize| if channels == 1 { data[i] } else { data[4 * i + 3] };
-        output::write_png_gray(&out.join("occlusion.png"), width, height, visibility)?;
-        let rgba: Vec<f32> =
-            if channels == 1 { data.iter().flat_map(|&v| [v, v, v, 1.0]).collect() } else { data.clone() };
-        output::write_exr(&out.join("occlusion.exr"), width, height, rgba)?;
-    }
-    if let Some(bounce) = pipeline.bounce() {
-        let data = gpu.read_texture(bounce)?;
-        buffers.push(("bounce", Stats::of(&data)));
-        output::write_png_rgb(&out.join("bounce.png"), width, height, |i| {
-            std::array::from_fn(|c| output::tonemap(data[4 * i + c], 4.0 * EXPOSURE))
-        })?;
-    }
-    if let Some(lighting) = pipeline.lighting() {
-        let data = gpu.read_texture(lighting)?;
-        buffers.push(("lighting", Stats::of(&data)));
-        output::write_png_rgb(&out.join("final.png"), width, height, |i| {
-            std::array::from_fn(|c| output::tonemap(data[4 * i + c], EXPOSURE))
-        })?;
-    }
-
-    let adaptive = match pipeline.config().samples {
-        Samples::Adaptive(_) => Some(write_adaptive_maps(&gpu, pipeline, out, width, height)?),
-        Samples::Uniform(_) => None,
-    };
-
-    let summary = Summary {
-        scene: &frame.scene.name,
-        faces: frame.scene.mesh.triangle_count(),
-        object_faces: frame.scene.object_faces,
-        mesh: &frame.scene.mesh.report,
-        size: [width, height],
-        compute_size: pipeline.compute_size().into(),
-        device: gpu.describe(),
-        config: pipeline.config(),
-        outputs: pipeline.config().outputs.names(),
-        passes: pipeline.pass_names(),
-        variants: pipeline.variants().iter().map(|v| v.name).collect(),
-        adaptive,
-        gpu_bytes_allocated: pipeline.allocated_bytes(),
-        buffers,
-        timings,
-        camera_path: path.to_string(),
-        frames: figures,
-    };
+    let reproduce = (args.camera_path == CameraPath::Static && args.frames == 1).then(|| {
+        ssgi_tools::describe::render_args(&args.scene, frame.pipeline.config(), (width, height), frame.scene.radius)
+    });
+    let run = Run { timings, camera_path: path.to_string(), frames: figures, reproduce };
+    let summary = ssgi_tools::snapshot::write(&gpu, &frame, &args.out, run)?;
     if args.frames > 1 {
-        output::write_contact_sheet(&out.join("contact_sheet.png"), &sheet)?;
+        output::write_contact_sheet(&args.out.join("contact_sheet.png"), &sheet)?;
     }
-    let json = serde_json::to_string_pretty(&summary)
-        .map_err(|e| Error::Output { path: out.join("summary.json"), message: e.to_string() })?;
-    output::write_atomic(&out.join("summary.json"), |tmp| std::fs::write(tmp, json).map_err(|e| e.to_string()))?;
     println!(
         "rendered {} ({} faces) with {} at {}x{} into {}",
-        frame.scene.name,
+        summary.scene,
         summary.faces,
-        pipeline.variants().iter().map(|v| v.name).collect::<Vec<_>>().join(" + "),
+        summary.variants.join(" + "),
         width,
         height,
-        out.display()
+        args.out.display()
     );
     Ok(())
 }
@@ -610,35 +548,15 @@ fn print_timings(t: &ssgi_tools::timing::PassTimes) {
     );
 }
 
-/// Writes importance.png and tiles.png (the tile map, lighter where a tile
-/// took more samples, as in the paper's Figure 2(a)) of an adaptive frame.
-fn write_adaptive_maps(
-    gpu: &Gpu,
-    pipeline: &ssgi::Pipeline,
-    out: &Path,
-    width: u32,
-    height: u32,
-) -> Result<AdaptiveFrame, Error> {
-    let frame = ssgi_tools::frame::read_adaptive(gpu, pipeline)?;
-    let (importance, level_of) = (&frame.importance, &frame.level_of);
-    let counts = pipeline.config().samples.counts();
-    let (tx, ty) = pipeline.tiles();
-    let tile = pipeline.tile_size();
-    // Frame pixel (x, y) → its tile.
-    let scale = pipeline.config().scale;
-    let tile_of = |i: usize| {
-        let (x, y) = (i as u32 % width / scale / tile, i as u32 / width / scale / tile);
-        (y.min(ty - 1) * tx + x.min(tx - 1)) as usize
+fn view(args: &ViewArgs) -> Result<(), Error> {
+    let config = args.config.config(OnOff::Off)?;
+    let options = ssgi_tools::viewer::Options {
+        scene: args.scene.clone(),
+        config,
+        scene_radius: args.config.radius.is_none(),
+        size: args.size,
+        script: args.script.clone(),
+        out: args.out.clone(),
     };
-    output::write_png_gray(&out.join("importance.png"), width, height, |i| importance[tile_of(i)].max(0.0))?;
-    let max = *counts.last().unwrap_or(&50) as f32;
-    output::write_png_gray(&out.join("tiles.png"), width, height, |i| {
-        let t = tile_of(i);
-        if importance[t] < 0.0 {
-            0.0
-        } else {
-            counts[level_of[t]] as f32 / max
-        }
-    })?;
-    Ok(frame)
+    ssgi_tools::viewer::run(options)
 }

@@ -70,24 +70,8 @@ pub fn time_passes(
     let count = names.len() + usize::from(raster.is_some());
     let mut samples: Vec<Vec<f64>> = vec![Vec::new(); count];
     let mut first = vec![0.0; count];
-    let timestamps = use_timestamps(gpu);
     for run in 0..1 + warmup + frames {
-        pipeline.prepare(inputs)?;
-        let times = if timestamps {
-            time_by_timestamps(gpu, pipeline, inputs, &mut raster)?
-        } else {
-            let mut times = Vec::with_capacity(count);
-            if let Some(r) = raster.as_mut() {
-                times.push(time_submission(gpu, |e| {
-                    r(e);
-                    Ok(())
-                })?);
-            }
-            for i in 0..names.len() {
-                times.push(time_submission(gpu, |e| pipeline.encode_pass(e, inputs, i))?);
-            }
-            times
-        };
+        let times = time_frame(gpu, pipeline, inputs, &mut raster)?;
         if run == 0 {
             first = times;
         } else if run > warmup {
@@ -106,8 +90,42 @@ pub fn time_passes(
         first_ms: first,
         median_ms: samples.iter_mut().map(|s| median(s)).collect(),
         frames,
-        clock: if timestamps { "timestamp" } else { "wall" },
+        clock: clock(gpu),
     })
+}
+
+/// Prepares and renders one frame: the raster work (if any), then each of
+/// `pipeline`'s passes; returns their times in ms, in that order.
+pub fn time_frame(
+    gpu: &Gpu,
+    pipeline: &Pipeline,
+    inputs: &Inputs,
+    raster: &mut Option<&mut dyn FnMut(&mut wgpu::CommandEncoder)>,
+) -> Result<Vec<f64>, Error> {
+    pipeline.prepare(inputs)?;
+    if use_timestamps(gpu) {
+        return time_by_timestamps(gpu, pipeline, inputs, raster);
+    }
+    let mut times = Vec::with_capacity(pipeline.pass_names().len() + 1);
+    if let Some(r) = raster.as_mut() {
+        times.push(time_submission(gpu, |e| {
+            r(e);
+            Ok(())
+        })?);
+    }
+    for i in 0..pipeline.pass_names().len() {
+        times.push(time_submission(gpu, |e| pipeline.encode_pass(e, inputs, i))?);
+    }
+    Ok(times)
+}
+
+/// "timestamp" or "wall": how [`time_frame`] times the passes on `gpu`.
+pub fn clock(gpu: &Gpu) -> &'static str {
+    if use_timestamps(gpu) {
+        "timestamp"
+    } else {
+        "wall"
+    }
 }
 
 /// Timestamps are trusted on GPUs that have them inside encoders, never on a CPU adapter.

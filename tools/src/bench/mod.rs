@@ -1423,29 +1423,6 @@ pub fn tune<'a>(results: &'a Results, scene: &str, budget_ms: f64) -> Option<&'a
         .min_by(|a, b| a.rmse.total_cmp(&b.rmse))
 }
 
-/// The `ssgi::variants!` grid that generates exactly the variants of `record`.
-pub fn grid_for(record: &Record) -> String {
-    let samples = match &record.counts {
-        Some(c) => c.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", "),
-        None => record.samples.to_string(),
-    };
-    let mut grid = format!("ssgi::variants! {{\n    method: [{}],\n    samples: [{samples}],\n", record.method);
-    if record.filter_mode == "2d" && record.filter > 1 {
-        grid.push_str("    filter_2d: true,\n");
-    }
-    if record.filter > 1 {
-        grid.push_str(&format!("    filter_kernel: [{}],\n", record.filter));
-    }
-    if record.scale > 1 {
-        grid.push_str(&format!("    upsample_kernel: [{}],\n    scale: [{}],\n", record.upsample, record.scale));
-    }
-    if record.counts.is_some() {
-        grid.push_str("    adaptive: true,\n");
-    }
-    grid.push('}');
-    grid
-}
-
 /// The configuration a record was measured with.
 pub fn config_for(record: &Record) -> Result<Config, Error> {
     let method: Method = record.method.parse().map_err(|e: String| Error::invalid("method", &record.method, e))?;

@@ -83,15 +83,21 @@ impl Scene {
 
     /// The camera for a `width` × `height` frame.
     pub fn camera(&self, width: u32, height: u32) -> Camera {
+        self.camera_at(self.eye, self.target, width, height)
+    }
+
+    /// The scene's lens at `eye`, looking at `target` (y up), its clip planes
+    /// around the mesh's bounds from there.
+    pub fn camera_at(&self, eye: Vec3, target: Vec3, width: u32, height: u32) -> Camera {
         let diag = {
             let (lo, hi) = self.mesh.bounds();
             (hi - lo).length()
         };
-        let dist = (self.eye - self.target).length();
+        let dist = (eye - target).length();
         let near = (dist - diag).max(dist * 0.01).max(1e-4);
         let far = dist + diag;
         Camera {
-            view: Mat4::look_at_rh(self.eye, self.target, Vec3::Y),
+            view: Mat4::look_at_rh(eye, target, Vec3::Y),
             proj: Mat4::perspective_rh(self.fov_y, width as f32 / height as f32, near, far),
         }
     }

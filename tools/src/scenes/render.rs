@@ -253,6 +253,17 @@ impl Renderer {
         })
     }
 
+    /// Reallocates the G-buffer at `width` × `height` (the shadow map and
+    /// the mesh stay). On an error the renderer keeps its previous G-buffer.
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), Error> {
+        let bytes = GBuffer::bytes(width, height);
+        ssgi::memory::check(&self.device, "the scene's G-buffer", (width, height), bytes, None, 0)?;
+        self.gbuffer = ssgi::memory::allocate(&self.device, "the scene's G-buffer", (width, height), bytes, || {
+            GBuffer::new(&self.device, width, height)
+        })?;
+        Ok(())
+    }
+
     /// Encodes the G-buffer for `camera`, and the first time the shadow map.
     pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, camera: &Camera) {
         let u = SceneUniforms {

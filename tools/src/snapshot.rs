@@ -1,0 +1,166 @@
+//! The files of one rendered frame, as `ssgi render` writes them and the
+//! viewer's screenshot key writes them: the G-buffer's and the GI's images
+//! (PNG, the occlusion also EXR), the adaptive maps, and summary.json.
+
+use crate::frame::{read_adaptive, AdaptiveFrame, FrameFigures, SceneFrame};
+use crate::output::{self, Stats, PREVIEW_EXPOSURE as EXPOSURE};
+use crate::timing::PassTimes;
+use crate::Error;
+use ssgi::{Config, Gpu, Pipeline, Samples};
+use std::path::Path;
+
+/// What the run that rendered the frame adds to its summary.
+#[derive(Default)]
+pub struct Run {
+    pub timings: Option<PassTimes>,
+    pub camera_path: String,
+    /// Every frame's figures, in order (the files are the last frame's).
+    pub frames: Vec<FrameFigures>,
+    /// The `ssgi render` command that renders the same frame (none where
+    /// the camera is not the scene's).
+    pub reproduce: Option<String>,
+}
+
+/// summary.json.
+#[derive(serde::Serialize)]
+pub struct Summary {
+    pub scene: String,
+    pub faces: usize,
+    pub object_faces: usize,
+    pub mesh: crate::scenes::LoadReport,
+    pub size: [u32; 2],
+    pub compute_size: [u32; 2],
+    pub device: String,
+    pub config: Config,
+    /// What `--outputs` asked for.
+    pub outputs: Vec<&'static str>,
+    pub passes: Vec<&'static str>,
+    pub variants: Vec<&'static str>,
+    pub adaptive: Option<AdaptiveFrame>,
+    pub gpu_bytes_allocated: u64,
+    pub buffers: Vec<(&'static str, Stats)>,
+    pub timings: Option<PassTimes>,
+    pub camera_path: String,
+    pub frames: Vec<FrameFigures>,
+    pub reproduce: Option<String>,
+}
+
+/// Reads `frame`'s buffers back and writes its files and summary.json into `out`.
+pub fn write(gpu: &Gpu, frame: &SceneFrame, out: &Path, run: Run) -> Result<Summary, Error> {
+    std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.to_path_buf(), source })?;
+    let g = &frame.renderer.gbuffer;
+    let pipeline = &frame.pipeline;
+    let (width, height) = pipeline.size();
+    let n = (width * height) as usize;
+    let mut buffers = Vec::new();
+
+    let depth = gpu.read_texture(&g.depth)?;
+    let normals = gpu.read_texture(&g.normals)?;
+    let direct = gpu.read_texture(&g.direct)?;
+    buffers.push(("depth", Stats::of(&depth)));
+    buffers.push(("normals", Stats::of(&normals)));
+    buffers.push(("direct", Stats::of(&direct)));
+
+    let far = frame.camera.far_depth();
+    let (lx, ly) = frame.camera.depth_linearization();
+    let dist: Vec<f32> = depth.iter().map(|&d| if d == far { f32::NAN } else { 1.0 / (lx * d + ly) }).collect();
+    let covered = Stats::of(&dist);
+    let range = (covered.max - covered.min).max(1e-12);
+    output::write_png_gray(&out.join("depth.png"), width, height, |i| {
+        if dist[i].is_nan() {
+            1.0
+        } else {
+            (dist[i] - covered.min) / range
+        }
+    })?;
+    output::write_png_rgb(&out.join("normals.png"), width, height, |i| {
+        std::array::from_fn(|c| normals[4 * i + c] * 0.5 + 0.5)
+    })?;
+    output::write_png_rgb(&out.join("direct.png"), width, height, |i| {
+        std::array::from_fn(|c| output::tonemap(direct[4 * i + c], EXPOSURE))
+    })?;
+
+    if let Some(occlusion) = pipeline.occlusion() {
+        let data = gpu.read_texture(occlusion)?;
+        buffers.push(("occlusion", Stats::of(&data)));
+        let channels = data.len() / n;
+        // SSAO: the visibility; SSDO: the open fraction of directions (alpha).
+        let visibility = |i: usize| if channels == 1 { data[i] } else { data[4 * i + 3] };
+        output::write_png_gray(&out.join("occlusion.png"), width, height, visibility)?;
+        let rgba: Vec<f32> =
+            if channels == 1 { data.iter().flat_map(|&v| [v, v, v, 1.0]).collect() } else { data.clone() };
+        output::write_exr(&out.join("occlusion.exr"), width, height, rgba)?;
+    }
+    if let Some(bounce) = pipeline.bounce() {
+        let data = gpu.read_texture(bounce)?;
+        buffers.push(("bounce", Stats::of(&data)));
+        output::write_png_rgb(&out.join("bounce.png"), width, height, |i| {
+            std::array::from_fn(|c| output::tonemap(data[4 * i + c], 4.0 * EXPOSURE))
+        })?;
+    }
+    if let Some(lighting) = pipeline.lighting() {
+        let data = gpu.read_texture(lighting)?;
+        buffers.push(("lighting", Stats::of(&data)));
+        output::write_png_rgb(&out.join("final.png"), width, height, |i| {
+            std::array::from_fn(|c| output::tonemap(data[4 * i + c], EXPOSURE))
+        })?;
+    }
+
+    let adaptive = match pipeline.config().samples {
+        Samples::Adaptive(_) => Some(write_adaptive_maps(gpu, pipeline, out)?),
+        Samples::Uniform(_) => None,
+    };
+
+    let summary = Summary {
+        scene: frame.scene.name.clone(),
+        faces: frame.scene.mesh.triangle_count(),
+        object_faces: frame.scene.object_faces,
+        mesh: frame.scene.mesh.report.clone(),
+        size: [width, height],
+        compute_size: pipeline.compute_size().into(),
+        device: gpu.describe(),
+        config: *pipeline.config(),
+        outputs: pipeline.config().outputs.names(),
+        passes: pipeline.pass_names(),
+        variants: pipeline.variants().iter().map(|v| v.name).collect(),
+        adaptive,
+        gpu_bytes_allocated: pipeline.allocated_bytes(),
+        buffers,
+        timings: run.timings,
+        camera_path: run.camera_path,
+        frames: run.frames,
+        reproduce: run.reproduce,
+    };
+    let json = serde_json::to_string_pretty(&summary)
+        .map_err(|e| Error::Output { path: out.join("summary.json"), message: e.to_string() })?;
+    output::write_atomic(&out.join("summary.json"), |tmp| std::fs::write(tmp, json).map_err(|e| e.to_string()))?;
+    Ok(summary)
+}
+
+/// Writes importance.png and tiles.png (the tile map, lighter where a tile
+/// took more samples, as in the paper's Figure 2(a)) of an adaptive frame.
+fn write_adaptive_maps(gpu: &Gpu, pipeline: &Pipeline, out: &Path) -> Result<AdaptiveFrame, Error> {
+    let frame = read_adaptive(gpu, pipeline)?;
+    let (width, height) = pipeline.size();
+    let (importance, level_of) = (&frame.importance, &frame.level_of);
+    let counts = pipeline.config().samples.counts();
+    let (tx, ty) = pipeline.tiles();
+    let tile = pipeline.tile_size();
+    // Frame pixel (x, y) → its tile.
+    let scale = pipeline.config().scale;
+    let tile_of = |i: usize| {
+        let (x, y) = (i as u32 % width / scale / tile, i as u32 / width / scale / tile);
+        (y.min(ty - 1) * tx + x.min(tx - 1)) as usize
+    };
+    output::write_png_gray(&out.join("importance.png"), width, height, |i| importance[tile_of(i)].max(0.0))?;
+    let max = *counts.last().unwrap_or(&50) as f32;
+    output::write_png_gray(&out.join("tiles.png"), width, height, |i| {
+        let t = tile_of(i);
+        if importance[t] < 0.0 {
+            0.0
+        } else {
+            counts[level_of[t]] as f32 / max
+        }
+    })?;
+    Ok(frame)
+}

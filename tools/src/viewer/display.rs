@@ -1,0 +1,367 @@
+//! What the window shows: one render pass into the surface texture that
+//! maps the chosen buffer to display values (display.wgsl) and draws the
+//! text over it. No copy besides that pass: the buffers are read where the
+//! pipeline and the G-buffer left them.
+
+use super::controls::Buffer;
+use crate::frame::SceneFrame;
+use crate::output::PREVIEW_EXPOSURE as EXPOSURE;
+use crate::Error;
+use ssgi::{Gpu, Method, Target};
+use wgpu_text::glyph_brush::ab_glyph::FontRef;
+use wgpu_text::glyph_brush::{Section, Text};
+use wgpu_text::{BrushBuilder, TextBrush};
+
+const SHADER: &str = include_str!("display.wgsl");
+// Monospaced, so that the table of pass times lines up.
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSansMono.ttf");
+/// Text height in pixels.
+const TEXT_SIZE: f32 = 14.0;
+
+/// `View` of display.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Default, bytemuck::Pod, bytemuck::Zeroable)]
+struct ViewUniforms {
+    mode: u32,
+    channel: u32,
+    exposure: f32,
+    srgb_target: u32,
+    linearization: [f32; 2],
+    distance_range: [f32; 2],
+    far_depth: f32,
+    texel_size: f32,
+    _pad: [f32; 2],
+}
+
+const TONEMAP: u32 = 0;
+const GRAY: u32 = 1;
+const NORMALS: u32 = 2;
+const DISTANCE: u32 = 3;
+const NOTHING: u32 = 4;
+
+pub struct Display {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    uniforms: wgpu::Buffer,
+    srgb_target: bool,
+    brush: TextBrush<FontRef<'static>>,
+    /// The tile map's sample counts (a fraction of the largest), one texel
+    /// a tile, written from the tile lists when the tiles are shown.
+    tile_map: Option<wgpu::Texture>,
+    /// A 1×1 texture for buffers the configuration does not have.
+    empty: wgpu::Texture,
+}
+
+impl Display {
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, (width, height): (u32, u32)) -> Result<Self, Error> {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("viewer display"),
+            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+        });
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty,
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("viewer display"),
+            entries: &[
+                entry(
+                    0,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
+                entry(
+                    1,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                ),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("viewer display"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("viewer display"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(format.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("viewer display uniforms"),
+            size: std::mem::size_of::<ViewUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let brush = BrushBuilder::using_font_bytes(FONT)
+            .map_err(|e| Error::Window(format!("the bundled font: {e}")))?
+            .build(device, width, height, format);
+        let empty = ssgi::gpu::texture_2d(
+            device,
+            "viewer empty buffer",
+            (1, 1),
+            wgpu::TextureFormat::R32Float,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        Ok(Display { pipeline, layout, uniforms, srgb_target: format.is_srgb(), brush, tile_map: None, empty })
+    }
+
+    /// The text's projection for a window of `width` × `height`.
+    pub fn resize(&self, queue: &wgpu::Queue, (width, height): (u32, u32)) {
+        self.brush.resize_view(width as f32, height as f32, queue);
+    }
+
+    /// Encodes the pass that draws `buffer` of `frame`, and `lines` of text
+    /// over it, into `target`. Where the configuration has no such buffer
+    /// the window shows a dark gray, and the text says why.
+    pub fn encode(
+        &mut self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        frame: &SceneFrame,
+        buffer: Buffer,
+        lines: &[String],
+    ) -> Result<(), Error> {
+        let (texture, mut view, note) = self.source(gpu, frame, buffer)?;
+        view.srgb_target = u32::from(self.srgb_target);
+        gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&view));
+        let source = texture.create_view(&Default::default());
+        let group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("viewer display"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&source) },
+            ],
+        });
+        // The text twice: a dark copy a pixel down and right, so it reads on any buffer.
+        let mut text = lines.join("\n");
+        if let (Some(why), false) = (note, lines.is_empty()) {
+            text = format!("{text}\n{why}");
+        }
+        let shadow = Section::default()
+            .add_text(Text::new(&text).with_scale(TEXT_SIZE).with_color([0.0, 0.0, 0.0, 1.0]))
+            .with_screen_position((9.0, 9.0));
+        let light = Section::default()
+            .add_text(Text::new(&text).with_scale(TEXT_SIZE).with_color([1.0, 1.0, 0.85, 1.0]))
+            .with_screen_position((8.0, 8.0));
+        self.brush
+            .queue(&gpu.device, &gpu.queue, [&shadow, &light])
+            .map_err(|e| Error::Window(format!("laying out the text: {e}")))?;
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("viewer display"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })],
+            ..Default::default()
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        pass.draw(0..3, 0..1);
+        self.brush.draw(&mut pass);
+        Ok(())
+    }
+
+    /// The texture that holds `buffer`, how to show it, and a note when
+    /// there is none.
+    fn source(
+        &mut self,
+        gpu: &Gpu,
+        frame: &SceneFrame,
+        buffer: Buffer,
+    ) -> Result<(wgpu::Texture, ViewUniforms, Option<String>), Error> {
+        let p = &frame.pipeline;
+        let g = &frame.renderer.gbuffer;
+        let config = p.config();
+        let base = ViewUniforms { texel_size: 1.0, exposure: EXPOSURE, ..Default::default() };
+        let shown = |texture: &wgpu::Texture, view: ViewUniforms| Ok((texture.clone(), view, None));
+        let empty = self.empty.clone();
+        let none = |why: &str| Ok((empty.clone(), ViewUniforms { mode: NOTHING, ..base }, Some(why.to_string())));
+        let tile_pixels = (config.scale * config.tile_size) as f32;
+        match buffer {
+            Buffer::Final => match p.lighting() {
+                Some(t) => shown(t, ViewUniforms { mode: TONEMAP, ..base }),
+                None => none("no lighting: --outputs does not list final"),
+            },
+            Buffer::Occlusion => match p.occlusion() {
+                // SSAO: the visibility (r); SSDO: the open fraction (a).
+                Some(t) => {
+                    let channel = if t.format() == wgpu::TextureFormat::R32Float { 0 } else { 3 };
+                    shown(t, ViewUniforms { mode: GRAY, channel, ..base })
+                }
+                None if config.method == Method::None => none("no occlusion: method none (press m)"),
+                None => none("no full-resolution occlusion: --outputs does not list occlusion"),
+            },
+            Buffer::Bounce => match p.bounce() {
+                Some(t) => shown(t, ViewUniforms { mode: TONEMAP, exposure: 4.0 * EXPOSURE, ..base }),
+                None => none("no bounce: SSDO only, with occlusion or bounce in --outputs"),
+            },
+            Buffer::Normals => shown(&g.normals, ViewUniforms { mode: NORMALS, ..base }),
+            Buffer::Depth => {
+                let (x, y) = frame.camera.depth_linearization();
+                let eye = frame.camera.view.inverse().w_axis.truncate();
+                let (lo, hi) = frame.scene.mesh.bounds();
+                let (centre, reach) = ((lo + hi) * 0.5, 0.5 * (hi - lo).length());
+                let d = (eye - centre).length();
+                let range = [(d - reach).max(0.0), d + reach];
+                let far_depth = frame.camera.far_depth();
+                shown(
+                    &g.depth,
+                    ViewUniforms { mode: DISTANCE, linearization: [x, y], distance_range: range, far_depth, ..base },
+                )
+            }
+            Buffer::Importance => match p.target(Target::Importance) {
+                Some(t) => shown(t, ViewUniforms { mode: GRAY, texel_size: tile_pixels, ..base }),
+                None => none("no importance map: adaptive sampling only (press a)"),
+            },
+            Buffer::Tiles => match p.target(Target::Importance) {
+                Some(_) => {
+                    let map = self.tile_map(gpu, frame)?;
+                    shown(&map, ViewUniforms { mode: GRAY, texel_size: tile_pixels, ..base })
+                }
+                None => none("no tile lists: adaptive sampling only (press a)"),
+            },
+        }
+    }
+
+    /// The tile map of the frame's adaptive pass, read back from its tile
+    /// lists (as tiles.png is): a read-back a frame while it is shown.
+    fn tile_map(&mut self, gpu: &Gpu, frame: &SceneFrame) -> Result<wgpu::Texture, Error> {
+        let adaptive = crate::frame::read_adaptive(gpu, &frame.pipeline)?;
+        let (tx, ty) = frame.pipeline.tiles();
+        let counts = frame.pipeline.config().samples.counts();
+        let max = *counts.last().unwrap_or(&50) as f32;
+        let values: Vec<f32> = adaptive
+            .importance
+            .iter()
+            .zip(&adaptive.level_of)
+            .map(|(&i, &l)| if i < 0.0 { 0.0 } else { counts[l] as f32 / max })
+            .collect();
+        let fits = self.tile_map.as_ref().is_some_and(|t| (t.width(), t.height()) == (tx, ty));
+        if !fits {
+            self.tile_map = Some(ssgi::gpu::texture_2d(
+                &gpu.device,
+                "viewer tile map",
+                (tx, ty),
+                wgpu::TextureFormat::R32Float,
+                wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            ));
+        }
+        let map = self.tile_map.clone().ok_or_else(|| Error::gpu("the tile map texture"))?;
+        gpu.queue.write_texture(
+            map.as_image_copy(),
+            bytemuck::cast_slice(&values),
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * tx), rows_per_image: None },
+            map.size(),
+        );
+        Ok(map)
+    }
+}
+
+/// A copy of the window's texture, made in the frame's own submission
+/// before it is presented: what the window showed.
+pub struct Capture {
+    buffer: wgpu::Buffer,
+    width: u32,
+    height: u32,
+    padded: u32,
+    /// Blue first (Bgra8): swap to RGB.
+    bgra: bool,
+}
+
+impl Capture {
+    pub fn encode(device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture) -> Self {
+        let (width, height) = (texture.width(), texture.height());
+        let padded = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("viewer screen capture"),
+            size: u64::from(padded) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
+            },
+            texture.size(),
+        );
+        let bgra = matches!(texture.format(), wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb);
+        Capture { buffer, width, height, padded, bgra }
+    }
+
+    /// Waits for the copy and writes it as an RGB PNG.
+    pub fn write_png(&self, gpu: &Gpu, path: &std::path::Path) -> Result<(), Error> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        self.buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+            let _ = tx.send(r);
+        });
+        gpu.finish()?;
+        rx.recv()
+            .map_err(|e| Error::gpu(e.to_string()))?
+            .map_err(|e| Error::gpu(format!("mapping the screen capture: {e}")))?;
+        let mut image = image::RgbImage::new(self.width, self.height);
+        {
+            let data = self.buffer.get_mapped_range(..).map_err(|e| Error::gpu(e.to_string()))?;
+            for (y, row) in data.chunks_exact(self.padded as usize).enumerate() {
+                for (x, p) in row[..4 * self.width as usize].chunks_exact(4).enumerate() {
+                    let rgb = if self.bgra { [p[2], p[1], p[0]] } else { [p[0], p[1], p[2]] };
+                    image.put_pixel(x as u32, y as u32, image::Rgb(rgb));
+                }
+            }
+        }
+        self.buffer.unmap();
+        crate::output::write_atomic(path, |tmp| {
+            image.save_with_format(tmp, image::ImageFormat::Png).map_err(|e| e.to_string())
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_display_shader_validates() {
+        let module = match naga::front::wgsl::parse_str(super::SHADER) {
+            Ok(m) => m,
+            Err(e) => panic!("{}", e.emit_to_string(super::SHADER)),
+        };
+        let mut validator =
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty());
+        if let Err(e) = validator.validate(&module) {
+            panic!("{e:?}");
+        }
+    }
+}
