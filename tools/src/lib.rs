@@ -3,7 +3,9 @@
 //! ([`scenes`]), the G-buffer renderer and frame driver ([`frame`]), GPU
 //! timing ([`timing`]), PNG/EXR output ([`output`]), the ray-traced ground
 //! truth ([`ground_truth`]), error metrics ([`metrics`]), the bench
-//! ([`bench`](mod@bench)) and shader emission with naga's back ends ([`emit`]).
+//! ([`bench`](mod@bench)), shader emission with naga's back ends ([`emit`]),
+//! the files of one frame ([`snapshot`]), a configuration written out as
+//! what reproduces it ([`describe`]) and the interactive viewer ([`viewer`]).
 
 pub mod bench;
 pub mod describe;

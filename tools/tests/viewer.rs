@@ -156,3 +156,13 @@ fn the_scripted_viewer_shows_every_buffer_resizes_and_matches_render() {
     let mean = d.iter().map(|&x| f64::from(x)).sum::<f64>() / d.len() as f64;
     assert!(max <= 1 && mean < 0.05, "viewer vs `{reproduce}`: max {max}/255, mean {mean:.3}/255");
 }
+
+#[test]
+fn the_readme_lists_every_key() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md");
+    let readme = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    for (key, what) in ssgi_tools::viewer::controls::KEYS {
+        let row = format!("| `{key}` | {what} |");
+        assert!(readme.contains(&row), "README.md lacks the key row {row}");
+    }
+}

@@ -89,7 +89,7 @@ pub enum Action {
 }
 
 /// Every key: its name (as a script writes it), and what it does.
-pub const KEYS: [(&str, &str); 20] = [
+pub const KEYS: [(&str, &str); 19] = [
     ("m", "method: none, SSAO, SSDO"),
     ("1 .. 5", "10, 20, 30, 40, 50 samples (uniform)"),
     ("a", "adaptive sampling on/off (per tile, from the importance map)"),
@@ -109,7 +109,6 @@ pub const KEYS: [(&str, &str); 20] = [
     ("left drag", "orbit about the scene's centre"),
     ("right drag", "pan (or Shift + left drag)"),
     ("wheel", "zoom"),
-    ("", "every switch builds only the variants it needs, once"),
 ];
 
 impl Action {

@@ -167,6 +167,37 @@ pub struct Event {
     pub ms: Option<f64>,
 }
 
+/// The steady frames of a run (each configuration's after its first),
+/// as frames.json sums them up: quartiles (25 %, median, 75 %).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Steady {
+    pub config: String,
+    pub frames: usize,
+    /// Each frame's time over its G-buffer + GI time.
+    pub frame_over_work: [f64; 3],
+    pub display_ms: [f64; 3],
+    pub frame_ms: [f64; 3],
+}
+
+impl Steady {
+    fn of(records: &[&FrameRecord], config: &str) -> Self {
+        let quartiles = |f: fn(&FrameRecord) -> f64| -> [f64; 3] {
+            let mut v: Vec<f64> = records.iter().map(|r| f(r)).collect();
+            v.sort_by(|a, b| a.total_cmp(b));
+            let at =
+                |q: f64| v.get((v.len().saturating_sub(1) as f64 * q).round() as usize).copied().unwrap_or(f64::NAN);
+            [at(0.25), at(0.5), at(0.75)]
+        };
+        Steady {
+            config: config.to_string(),
+            frames: records.len(),
+            frame_over_work: quartiles(|r| r.frame_ms / (r.gbuffer_ms + r.gi_ms)),
+            display_ms: quartiles(|r| r.display_ms),
+            frame_ms: quartiles(|r| r.frame_ms),
+        }
+    }
+}
+
 /// A script being replayed.
 struct Player {
     steps: VecDeque<(usize, Step)>,
@@ -680,35 +711,30 @@ impl Viewer {
         if self.player.is_none() {
             return Ok(());
         }
-        // Frames of a configuration after its first (the first compiles), and not screenshots.
+        // Frames of a configuration after its first (the first compiles).
         let steady: Vec<&FrameRecord> = self.records.iter().filter(|r| r.compiled == 0).collect();
-        let mut ratios: Vec<f64> = steady.iter().map(|r| r.frame_ms / (r.gbuffer_ms + r.gi_ms)).collect();
-        let mut display: Vec<f64> = steady.iter().map(|r| r.display_ms).collect();
-        let quartiles = |v: &mut Vec<f64>| -> [f64; 3] {
-            v.sort_by(|a, b| a.total_cmp(b));
-            let at =
-                |q: f64| v.get(((v.len().saturating_sub(1)) as f64 * q).round() as usize).copied().unwrap_or(f64::NAN);
-            [at(0.25), at(0.5), at(0.75)]
-        };
-        let ratio = quartiles(&mut ratios);
-        let display_ms = quartiles(&mut display);
+        let overall = Steady::of(&steady, "all");
+        let mut by_config: Vec<Steady> = Vec::new();
+        for r in &steady {
+            if !by_config.iter().any(|s| s.config == r.config) {
+                let same: Vec<&FrameRecord> = steady.iter().copied().filter(|s| s.config == r.config).collect();
+                by_config.push(Steady::of(&same, &r.config));
+            }
+        }
         #[derive(serde::Serialize)]
         struct Report<'a> {
             device: String,
             clock: &'static str,
-            /// Frame time over G-buffer + GI, per frame: quartiles over the steady frames.
-            frame_over_work: [f64; 3],
-            display_ms: [f64; 3],
-            steady_frames: usize,
+            overall: &'a Steady,
+            by_config: &'a [Steady],
             frames: &'a [FrameRecord],
             events: &'a [Event],
         }
         let report = Report {
             device: self.gpu.describe(),
             clock: timing::clock(&self.gpu),
-            frame_over_work: ratio,
-            display_ms,
-            steady_frames: steady.len(),
+            overall: &overall,
+            by_config: &by_config,
             frames: &self.records,
             events: &self.events,
         };
@@ -717,16 +743,12 @@ impl Viewer {
         let json = serde_json::to_string_pretty(&report)
             .map_err(|e| Error::Output { path: path.clone(), message: e.to_string() })?;
         crate::output::write_atomic(&path, |tmp| std::fs::write(tmp, json).map_err(|e| e.to_string()))?;
-        println!(
-            "{} frames ({} steady): frame / (G-buffer + GI) median {:.3} (quartiles {:.3} to {:.3}); display and present {:.2} ms; wrote {}",
-            self.records.len(),
-            steady.len(),
-            ratio[1],
-            ratio[0],
-            ratio[2],
-            display_ms[1],
-            path.display()
-        );
+        println!("{:<72} {:>6} {:>24} {:>10}", "configuration", "frames", "frame / (G-buffer + GI)", "display ms");
+        for s in by_config.iter().chain([&overall]) {
+            let [q1, m, q3] = s.frame_over_work;
+            println!("{:<72} {:>6} {m:>9.3} ({q1:.3} to {q3:.3}) {:>10.2}", s.config, s.frames, s.display_ms[1]);
+        }
+        println!("wrote {}", path.display());
         Ok(())
     }
 }
