@@ -117,14 +117,8 @@ enum VariantsCommand {
 
 #[derive(Args)]
 struct RenderArgs {
-    /// dragon, buddha, cornell, boxes, or a path to an .obj / .obj.gz file.
-    #[arg(long, default_value = "dragon")]
-    scene: String,
     #[command(flatten)]
-    config: ConfigArgs,
-    /// Frame size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
-    size: (u32, u32),
+    frame: FrameArgs,
     #[arg(long, default_value = "out")]
     out: PathBuf,
     /// Print per-pass wall times (median of 20 frames after warm-up; the
@@ -145,15 +139,10 @@ struct RenderArgs {
 
 #[derive(Args)]
 struct ViewArgs {
-    /// dragon, buddha, cornell, boxes, or a path to an .obj / .obj.gz file.
-    #[arg(long, default_value = "dragon")]
-    scene: String,
-    /// The configuration the viewer starts with (its keys change it).
+    /// The scene, the window's size and the configuration the viewer starts
+    /// with (its keys change it).
     #[command(flatten)]
-    config: ConfigArgs,
-    /// Window size, WIDTHxHEIGHT (physical pixels).
-    #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
-    size: (u32, u32),
+    frame: FrameArgs,
     /// Replay this file's input (keys, orbit steps, waits, resizes,
     /// screenshots), then exit; see `ssgi_tools::viewer::script`.
     #[arg(long)]
@@ -161,6 +150,20 @@ struct ViewArgs {
     /// Where screenshots go (a folder a screenshot, with the files of `ssgi render`).
     #[arg(long, default_value = "out/view")]
     out: PathBuf,
+}
+
+/// What `ssgi render` and `ssgi view` both take: the scene, the frame size
+/// and the GI configuration.
+#[derive(Args)]
+struct FrameArgs {
+    /// dragon, buddha, cornell, boxes, or a path to an .obj / .obj.gz file.
+    #[arg(long, default_value = "dragon")]
+    scene: String,
+    /// Frame (or window) size, WIDTHxHEIGHT, physical pixels.
+    #[arg(long, default_value = "1024x768", value_parser = ssgi::config::parse_size)]
+    size: (u32, u32),
+    #[command(flatten)]
+    config: ConfigArgs,
 }
 
 /// The GI configuration, as `ssgi render` and `ssgi view` take it.
@@ -480,15 +483,15 @@ impl ConfigArgs {
 }
 
 fn render(args: &RenderArgs) -> Result<(), Error> {
-    let (width, height) = args.size;
-    let config = args.config.config(if args.frames > 1 { OnOff::On } else { OnOff::Off })?;
+    let (width, height) = args.frame.size;
+    let config = args.frame.config.config(if args.frames > 1 { OnOff::On } else { OnOff::Off })?;
     if args.frames == 0 {
         return Err(Error::invalid("frames", 0, "at least 1"));
     }
     let gpu = Gpu::new()?;
-    let scene = Scene::load(&args.scene)?;
+    let scene = Scene::load(&args.frame.scene)?;
     let mut frame =
-        SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.config.radius.is_none(), width, height)?;
+        SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.frame.config.radius.is_none(), width, height)?;
     // The read-back below holds up to 24 f32s a pixel at once (the G-buffer's
     // depth, distance, normals and direct light, then an output and its EXR
     // copy); on a CPU adapter the device's textures share the host's memory.
@@ -515,7 +518,12 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     let (figures, sheet) = frame.run_path(&gpu, path, args.frames, (width, height))?;
 
     let reproduce = (args.camera_path == CameraPath::Static && args.frames == 1).then(|| {
-        ssgi_tools::describe::render_args(&args.scene, frame.pipeline.config(), (width, height), frame.scene.radius)
+        ssgi_tools::describe::render_args(
+            &args.frame.scene,
+            frame.pipeline.config(),
+            (width, height),
+            frame.scene.radius,
+        )
     });
     let run = Run { timings, camera_path: path.to_string(), frames: figures, reproduce };
     let summary = ssgi_tools::snapshot::write(&gpu, &frame, &args.out, run)?;
@@ -549,12 +557,12 @@ fn print_timings(t: &ssgi_tools::timing::PassTimes) {
 }
 
 fn view(args: &ViewArgs) -> Result<(), Error> {
-    let config = args.config.config(OnOff::Off)?;
+    let config = args.frame.config.config(OnOff::Off)?;
     let options = ssgi_tools::viewer::Options {
-        scene: args.scene.clone(),
+        scene: args.frame.scene.clone(),
         config,
-        scene_radius: args.config.radius.is_none(),
-        size: args.size,
+        scene_radius: args.frame.config.radius.is_none(),
+        size: args.frame.size,
         script: args.script.clone(),
         out: args.out.clone(),
     };

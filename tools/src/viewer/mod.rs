@@ -67,6 +67,10 @@ pub fn run(options: Options) -> Result<(), Error> {
         Some(path) => Some(script::load(path)?),
         None => None,
     };
+    let (w, h) = options.size;
+    if w == 0 || h == 0 {
+        return Err(Error::invalid("size", format!("{w}x{h}"), "at least 1x1"));
+    }
     let scene = Scene::load(&options.scene)?;
     let event_loop = EventLoop::new().map_err(|e| {
         Error::Window(format!(
@@ -119,8 +123,13 @@ impl ApplicationHandler for App {
         }
     }
 
-    fn about_to_wait(&mut self, _: &ActiveEventLoop) {
-        if let Some(v) = &self.viewer {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(v) = &self.viewer else { return };
+        // Frame after frame while shown; a minimised window waits for its next event.
+        if v.minimized {
+            event_loop.set_control_flow(ControlFlow::Wait);
+        } else {
+            event_loop.set_control_flow(ControlFlow::Poll);
             v.window.request_redraw();
         }
     }
@@ -257,9 +266,6 @@ impl Viewer {
         script: Option<Vec<(usize, Step)>>,
     ) -> Result<Self, Error> {
         let (w, h) = options.size;
-        if w == 0 || h == 0 {
-            return Err(Error::invalid("size", format!("{w}x{h}"), "at least 1x1"));
-        }
         let attributes = Window::default_attributes()
             .with_title(format!("ssgi view: {}", scene.name))
             .with_inner_size(PhysicalSize::new(w, h));
