@@ -375,8 +375,7 @@ impl Pipeline {
             .passes
             .into_iter()
             .map(|planned| {
-                let variants = if planned.phases.is_empty() { vec![planned.variant] } else { planned.phases.clone() };
-                let pipelines = variants.into_iter().map(|v| cache.get(device, v)).collect();
+                let pipelines = planned.variants().into_iter().map(|v| cache.get(device, v)).collect();
                 Pass { plan: planned, pipelines }
             })
             .collect();

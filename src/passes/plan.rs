@@ -31,6 +31,17 @@ pub struct PlannedPass {
     pub(super) clears: Vec<AdaptiveBuffer>,
 }
 
+impl PlannedPass {
+    /// Every variant the pass can run: its phases, or its one variant.
+    pub fn variants(&self) -> Vec<&'static Variant> {
+        if self.phases.is_empty() {
+            vec![self.variant]
+        } else {
+            self.phases.clone()
+        }
+    }
+}
+
 /// A texture the plan's passes write.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct TargetSpec {

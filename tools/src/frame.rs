@@ -140,7 +140,7 @@ impl SceneFrame {
         let new: Vec<&'static str> = plan
             .passes()
             .iter()
-            .flat_map(|p| if p.phases.is_empty() { vec![p.variant] } else { p.phases.clone() })
+            .flat_map(|p| p.variants())
             .filter(|v| !self.cache.contains(v))
             .map(|v| v.name)
             .collect();

@@ -42,6 +42,17 @@ pub fn median(values: &mut [f64]) -> f64 {
     }
 }
 
+/// The `q` quantile (0 to 1) of ascending `sorted`, interpolated between
+/// neighbours; NaN when empty.
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let x = q * (sorted.len() - 1) as f64;
+    let (lo, hi) = (x.floor() as usize, x.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (x - lo as f64)
+}
+
 /// Times `encode` (a unit of GPU work) as one submission, in milliseconds.
 pub fn time_submission(
     gpu: &Gpu,

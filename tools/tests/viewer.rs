@@ -103,9 +103,9 @@ fn the_scripted_viewer_shows_every_buffer_resizes_and_matches_render() {
     }
     // ... and shows the buffer as `ssgi render` writes it (the display
     // pass's tone map and ramps are the PNG writer's, to a rounding step).
-    for name in ["final", "occlusion", "bounce", "normals"] {
+    for (name, shown) in BUFFERS.iter().zip(&shown).take(4) {
         let written = png(&out.join(name).join(format!("{name}.png")));
-        let d = differences(&shown[BUFFERS.iter().position(|b| *b == name).unwrap_or(0)], &written);
+        let d = differences(shown, &written);
         let max = d.iter().copied().max().unwrap_or(0);
         assert!(max <= 1, "{name}: the window differs from {name}.png by up to {max}/255");
     }

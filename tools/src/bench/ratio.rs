@@ -5,7 +5,7 @@
 //! ratio is the median of the per-round ratios, with their spread beside it.
 
 use crate::frame::SceneFrame;
-use crate::timing::{median, time_submission};
+use crate::timing::{median, quantile, time_submission};
 use crate::Error;
 use ssgi::Gpu;
 
@@ -55,15 +55,6 @@ fn selected(frame: &SceneFrame, times: &[f64], pass: &str) -> f64 {
         .filter(|(name, _)| pass == "GI" || name.starts_with(pass))
         .map(|(_, t)| t)
         .sum()
-}
-
-fn quantile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let x = q * (sorted.len() - 1) as f64;
-    let (lo, hi) = (x.floor() as usize, x.ceil() as usize);
-    sorted[lo] + (sorted[hi] - sorted[lo]) * (x - lo as f64)
 }
 
 /// What one comparison measures: the two frames (the same frame twice for

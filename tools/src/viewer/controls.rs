@@ -231,7 +231,7 @@ impl Controls {
 }
 
 /// One line for the window: method, samples, scale, kernels, temporal.
-pub fn describe(config: &Config) -> String {
+pub fn summary(config: &Config) -> String {
     let samples = match config.samples {
         Samples::Uniform(n) => format!("{n} samples"),
         Samples::Adaptive(a) => format!("adaptive, budget {}", a.budget),

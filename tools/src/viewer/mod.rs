@@ -193,9 +193,7 @@ impl Steady {
         let quartiles = |f: fn(&FrameRecord) -> f64| -> [f64; 3] {
             let mut v: Vec<f64> = records.iter().map(|r| f(r)).collect();
             v.sort_by(|a, b| a.total_cmp(b));
-            let at =
-                |q: f64| v.get((v.len().saturating_sub(1) as f64 * q).round() as usize).copied().unwrap_or(f64::NAN);
-            [at(0.25), at(0.5), at(0.75)]
+            [0.25, 0.5, 0.75].map(|q| timing::quantile(&v, q))
         };
         Steady {
             config: config.to_string(),
@@ -243,9 +241,8 @@ struct Viewer {
     mouse: Mouse,
     minimized: bool,
     out: PathBuf,
-    /// Per-pass times (G-buffer first) of the last frames of this configuration.
-    recent: VecDeque<Vec<f64>>,
-    recent_frame_ms: VecDeque<f64>,
+    /// The last frames of this configuration: (frame ms, per-pass ms with the G-buffer first).
+    recent: VecDeque<(f64, Vec<f64>)>,
     notices: Vec<(Instant, String)>,
     /// The folder the next frame's screenshot goes to.
     screenshot: Option<PathBuf>,
@@ -336,7 +333,6 @@ impl Viewer {
             minimized: false,
             out: options.out.clone(),
             recent: VecDeque::new(),
-            recent_frame_ms: VecDeque::new(),
             notices: Vec::new(),
             screenshot: None,
             screenshots_taken: 0,
@@ -440,14 +436,13 @@ impl Viewer {
             Err(Error::Ssgi(ssgi::Error::DeviceLost(m))) => return Err(Error::Ssgi(ssgi::Error::DeviceLost(m))),
             Err(e) => {
                 self.controls.config = *self.frame.pipeline.config();
-                self.notice(format!("cannot switch to {}: {e}", controls::describe(&config)));
+                self.notice(format!("cannot switch to {}: {e}", controls::summary(&config)));
                 return Ok(());
             }
         };
         self.controls.config = config;
         self.recent.clear();
-        self.recent_frame_ms.clear();
-        let described = controls::describe(&config);
+        let described = controls::summary(&config);
         if new.is_empty() {
             self.event("compiled", described, new, None);
             return Ok(());
@@ -482,7 +477,6 @@ impl Viewer {
         self.frame.resize(&self.gpu, &DEFAULT_VARIANTS, width, height)?;
         self.display.resize(&self.gpu.queue, (width, height));
         self.recent.clear();
-        self.recent_frame_ms.clear();
         self.event("resized", format!("{width}x{height}"), Vec::new(), None);
         Ok(())
     }
@@ -535,13 +529,11 @@ impl Viewer {
             display_ms: (end - display_start).as_secs_f64() * 1e3,
             buffer: self.controls.buffer.name(),
             compiled: std::mem::take(&mut self.compiled),
-            config: controls::describe(self.frame.pipeline.config()),
+            config: controls::summary(self.frame.pipeline.config()),
         });
-        self.recent_frame_ms.push_back((end - start).as_secs_f64() * 1e3);
-        self.recent.push_back(times);
-        while self.recent.len() > RECENT_FRAMES {
+        self.recent.push_back(((end - start).as_secs_f64() * 1e3, times));
+        if self.recent.len() > RECENT_FRAMES {
             self.recent.pop_front();
-            self.recent_frame_ms.pop_front();
         }
         if let Some(dir) = self.screenshot.take() {
             self.write_screenshot(&dir, capture)?;
@@ -584,13 +576,13 @@ impl Viewer {
         let info = self.gpu.adapter.get_info();
         let mut lines = vec![
             format!("{}  {w}x{h}  {} ({:?})", self.frame.scene.name, info.name, info.backend),
-            controls::describe(self.frame.pipeline.config()),
+            controls::summary(self.frame.pipeline.config()),
             format!("showing {} (Tab, F1-F7)   h: keys", self.controls.buffer.name()),
         ];
-        let mut frame_ms: Vec<f64> = self.recent_frame_ms.iter().copied().collect();
+        let mut frame_ms: Vec<f64> = self.recent.iter().map(|(ms, _)| *ms).collect();
         let medians: Vec<f64> = (0..times.len())
             .map(|i| {
-                let mut v: Vec<f64> = self.recent.iter().filter_map(|t| t.get(i).copied()).collect();
+                let mut v: Vec<f64> = self.recent.iter().filter_map(|(_, t)| t.get(i).copied()).collect();
                 v.push(times[i]);
                 median(&mut v)
             })
@@ -615,22 +607,23 @@ impl Viewer {
         lines
     }
 
+    /// The `ssgi render` command of the current configuration and size (at the scene's camera).
+    fn render_args(&self) -> String {
+        let p = &self.frame.pipeline;
+        crate::describe::render_args(&self.scene_name, p.config(), p.size(), self.frame.scene.radius)
+    }
+
     fn print_config(&self) {
-        let config = self.frame.pipeline.config();
-        let (w, h) = self.frame.pipeline.size();
-        let args = crate::describe::render_args(&self.scene_name, config, (w, h), self.frame.scene.radius);
         let camera = if self.orbit.at_home() { "" } else { " (with the scene's camera; the viewer's has moved)" };
-        println!("# as ssgi render arguments{camera}:\n{args}");
-        println!("# as a variants! grid:\n{}", crate::describe::grid(config));
+        println!("# as ssgi render arguments{camera}:\n{}", self.render_args());
+        println!("# as a variants! grid:\n{}", crate::describe::grid(self.frame.pipeline.config()));
     }
 
     /// Writes the files of `ssgi render` for the frame just presented, and
     /// what the window showed (screen.png).
     fn write_screenshot(&mut self, dir: &std::path::Path, capture: Option<Capture>) -> Result<(), Error> {
-        let config = *self.frame.pipeline.config();
-        let reproduce = (self.orbit.at_home() && config.temporal.is_none()).then(|| {
-            crate::describe::render_args(&self.scene_name, &config, self.frame.pipeline.size(), self.frame.scene.radius)
-        });
+        let reproducible = self.orbit.at_home() && self.frame.pipeline.config().temporal.is_none();
+        let reproduce = reproducible.then(|| self.render_args());
         let run = Run { camera_path: "viewer".into(), reproduce, ..Run::default() };
         crate::snapshot::write(&self.gpu, &self.frame, dir, run)?;
         let screen = match capture {
