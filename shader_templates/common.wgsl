@@ -52,7 +52,11 @@ fn environment_radiance(frame: FrameUniforms, w: vec3<f32>) -> vec3<f32> {
 // can be (no self-occlusion, and a radius far below a pixel gives exactly no
 // occlusion).
 fn project_sample(frame: FrameUniforms, s: vec3<f32>, pixel: vec2<u32>) -> vec4<f32> {
-    let clip = frame.view_proj * vec4<f32>(s, 1.0);
+    return project_clip(frame, frame.view_proj * vec4<f32>(s, 1.0), pixel);
+}
+
+// project_sample of the point whose clip-space position is `clip`.
+fn project_clip(frame: FrameUniforms, clip: vec4<f32>, pixel: vec2<u32>) -> vec4<f32> {
     if (!(clip.w > 0.0)) {
         return vec4<f32>(0.0);
     }

@@ -7,6 +7,7 @@ var<private> SAMPLE_COUNT: u32;
 const SAMPLE_COUNT: u32 = 10u; //#param
 //#endif
 const TILE_SIZE: u32 = 8u; //#param
+const MARCH_STEPS: u32 = 2u; //#param
 // One sample of the unrolled loop: tangent-space direction (xyz) and distance
 // as a fraction of the radius (w). The generator redefines it per iteration.
 const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);

@@ -1,22 +1,11 @@
 // Screen-space ambient occlusion: the fraction of Halton directions whose
-// sample point lies in front of the visible surface, cosine-weighted by
+// segment to the sample point the estimator finds open, cosine-weighted by
 // construction of the sample set.
 //#include common.wgsl
 
 //#include occlusion_inputs.wgsl
+//#include estimator.wgsl
 @group(0) @binding(5) var occlusion_out: texture_storage_2d<r32float, write>;
-
-// Occlusion weight of one sample point: 0 when it is open (in front of the
-// visible surface, off screen, or behind the camera), up to 1 when a surface
-// within the radius hides it. The range check fades far occluders out.
-fn sample_occlusion(s: vec3<f32>, pixel: vec2<u32>, radius: f32, bias: f32) -> f32 {
-    let q = project_sample(frame, s, pixel);
-    if (q.w == 0.0) {
-        return 0.0;
-    }
-    let scene = view_distance(frame, textureSampleLevel(depth_tex, point_sampler, q.xy, 0.0).r);
-    return occlusion_weight(q.z - scene, radius, bias);
-}
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(
@@ -42,7 +31,7 @@ fn main(
     //#unroll SAMPLE_COUNT
     {
         let d = vec3<f32>(c * SAMPLE.x - s * SAMPLE.y, s * SAMPLE.x + c * SAMPLE.y, SAMPLE.z);
-        occlusion += sample_occlusion(p + basis * d * (SAMPLE.w * radius), pixel, radius, bias);
+        occlusion += sample_occluder(p, p + basis * d * (SAMPLE.w * radius), SAMPLE.w, pixel, radius, bias).z;
     }
     //#endunroll
     let visibility = clamp(1.0 - occlusion / f32(SAMPLE_COUNT), 0.0, 1.0);

@@ -10,6 +10,7 @@
 //#include common.wgsl
 
 //#include occlusion_inputs.wgsl
+//#include estimator.wgsl
 // rgb: environment irradiance through open directions, a: open fraction.
 @group(0) @binding(5) var visibility_out: texture_storage_2d<rgba16float, write>;
 @group(0) @binding(6) var direct_tex: texture_2d<f32>;
@@ -17,17 +18,6 @@
 // rgb: irradiance of the one-bounce indirect light.
 @group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
 //#endif
-
-// The sample's screen position (xy), occlusion weight (z, as in ssao.wgsl)
-// and the hardware depth of the visible surface there (w).
-fn sample_occluder(s: vec3<f32>, pixel: vec2<u32>, radius: f32, bias: f32) -> vec4<f32> {
-    let q = project_sample(frame, s, pixel);
-    if (q.w == 0.0) {
-        return vec4<f32>(0.0);
-    }
-    let depth = textureSampleLevel(depth_tex, point_sampler, q.xy, 0.0).r;
-    return vec4<f32>(q.xy, occlusion_weight(q.z - view_distance(frame, depth), radius, bias), depth);
-}
 
 // Irradiance at p (normal n) from the occluder seen at `uv`: its direct
 // radiance times the form factor of a disc of the sample's share of the
@@ -78,7 +68,7 @@ fn main(
     //#unroll SAMPLE_COUNT
     {
         let w = basis * vec3<f32>(c * SAMPLE.x - s * SAMPLE.y, s * SAMPLE.x + c * SAMPLE.y, SAMPLE.z);
-        let hit = sample_occluder(p + w * (SAMPLE.w * radius), pixel, radius, bias);
+        let hit = sample_occluder(p, p + w * (SAMPLE.w * radius), SAMPLE.w, pixel, radius, bias);
         environment += environment_radiance(frame, w) * (1.0 - hit.z);
         open += 1.0 - hit.z;
         if (hit.z > 0.0) {

@@ -28,6 +28,12 @@ struct FrameUniforms {
     background_depth: f32,
     // Strength of SSDO's bounce.
     bounce_strength: f32,
+    // The thickness and march estimators' assumed surface thickness, a
+    // fraction of the radius.
+    thickness: f32,
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
 }
 
 // The temporal accumulation's settings (temporal.wgsl).

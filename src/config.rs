@@ -2,6 +2,7 @@
 
 use crate::constants::{one_of, FILTER_KERNELS, MAX_HISTORY, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
 use crate::registry::Registry;
+pub use crate::variant_key::Estimator;
 use crate::Error;
 
 /// Which screen-space method computes the ambient term.
@@ -310,8 +311,19 @@ pub struct Config {
     /// World-space radius of the sampled hemisphere (finite, > 0). Default 1.0.
     pub radius: f32,
     /// Minimum depth difference that counts as occlusion, as a fraction of
-    /// the radius, [0, 1). Suppresses self-occlusion. Default 0.02.
+    /// the radius, [0, 1). Suppresses self-occlusion where the depth buffer is
+    /// coarse; the paper's is 0.02. Default 0 (chosen by `ssgi bench
+    /// --estimators`, as are the estimator and thickness).
     pub bias: f32,
+    /// How a sample counts as blocked (see [`Estimator`]); the grid's
+    /// `estimator:` list must hold it. Default [`Estimator::March`] (the
+    /// paper's is [`Estimator::Point`]).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub estimator: Estimator,
+    /// The `thickness` and `march` estimators' assumed thickness of what
+    /// the depth buffer shows, a fraction of the radius, (0, 64]. Default 0.5.
+    #[cfg_attr(feature = "serde", serde(default = "default_thickness"))]
+    pub thickness: f32,
     /// Compute resolution divisor: 1 (full), 2 (half) or 4 (quarter). Default 2.
     pub scale: u32,
     /// Tile edge in pixels at the compute resolution, 8 or 16: the unit the
@@ -364,7 +376,9 @@ impl Default for Config {
             method: Method::Ssdo,
             samples: Samples::Uniform(10),
             radius: 1.0,
-            bias: 0.02,
+            bias: 0.0,
+            estimator: Estimator::default(),
+            thickness: default_thickness(),
             scale: 2,
             tile_size: 8,
             filter_kernel: 7,
@@ -380,6 +394,10 @@ impl Default for Config {
             temporal: None,
         }
     }
+}
+
+fn default_thickness() -> f32 {
+    0.5
 }
 
 fn invalid(field: &'static str, value: impl std::fmt::Display, expected: &str) -> Error {
@@ -443,6 +461,9 @@ impl Config {
         }
         if !(self.bias >= 0.0 && self.bias < 1.0) {
             return Err(invalid("bias", self.bias, "a fraction of the radius in [0, 1)"));
+        }
+        if !(self.thickness > 0.0 && self.thickness <= 64.0) {
+            return Err(invalid("thickness", self.thickness, "a fraction of the radius in (0, 64]"));
         }
         if !SCALES.contains(&self.scale) {
             return Err(invalid("scale", self.scale, &one_of(&SCALES)));
@@ -515,6 +536,13 @@ impl Config {
                 field: "method",
                 value: self.method.name().to_string(),
                 generated: list(&grid.methods.iter().map(|m| m.name()).collect::<Vec<_>>()),
+            });
+        }
+        if self.method != Method::None && !grid.estimators.contains(&self.estimator) {
+            return Err(Error::NotInGrid {
+                field: "estimator",
+                value: self.estimator.name().to_string(),
+                generated: list(&grid.estimators.iter().map(|e| e.name()).collect::<Vec<_>>()),
             });
         }
         for n in self.samples.counts() {

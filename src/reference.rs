@@ -10,6 +10,7 @@
 
 use crate::halton;
 use crate::passes::{FrameUniforms, TemporalUniforms};
+use crate::Estimator;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 /// A float image, `channels` values per texel, rows top to bottom.
@@ -76,6 +77,9 @@ pub struct Frame {
     lin: Vec2,
     far_depth: f32,
     bounce_strength: f32,
+    thickness: f32,
+    /// The occlusion pass's estimator (a variant's, not a uniform).
+    estimator: Estimator,
 }
 
 impl Frame {
@@ -96,7 +100,14 @@ impl Frame {
             lin: Vec2::from(u.depth_linearization),
             far_depth: u.background_depth,
             bounce_strength: u.bounce_strength,
+            thickness: u.thickness,
+            estimator: Estimator::default(),
         }
+    }
+
+    /// This frame with the occlusion pass's estimator `estimator`.
+    pub fn with_estimator(self, estimator: Estimator) -> Frame {
+        Frame { estimator, ..self }
     }
 
     fn view_distance(&self, depth: f32) -> f32 {
@@ -171,26 +182,70 @@ fn uv_of(x: u32, y: u32, size: Vec2) -> Vec2 {
     (Vec2::new(x as f32, y as f32) + 0.5) / size
 }
 
-/// Screen position, occlusion weight and hardware depth of one sample point
-/// (`sample_occlusion` / `sample_occluder` in the templates).
-fn sample_occluder(f: &Frame, depth: &Image, s: Vec3, pixel: (u32, u32)) -> (Vec2, f32, f32) {
-    let clip = f.view_proj * s.extend(1.0);
+/// Where a point (its clip-space position) lands on screen and how far behind the visible surface it
+/// lies: uv, view-distance difference and hardware depth there; `None` off
+/// screen, behind the camera or in the pixel's own texel (`project_sample`).
+fn project(f: &Frame, depth: &Image, clip: Vec4, pixel: (u32, u32)) -> Option<(Vec2, f32, f32)> {
     if !(clip.w > 0.0) {
-        return (Vec2::ZERO, 0.0, 0.0);
+        return None;
     }
     let ndc = clip.truncate().truncate() / clip.w;
     let uv = Vec2::new(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
     let texel = uv * f.compute;
     let own = (texel.x as u32, texel.y as u32) == pixel;
     if !(uv.cmpge(Vec2::ZERO).all() && uv.cmple(Vec2::ONE).all()) || own {
-        return (Vec2::ZERO, 0.0, 0.0);
+        return None;
     }
     let d = depth.sample(uv).x;
-    let delta = clip.w - f.view_distance(d);
-    if !(delta > f.bias * f.radius) {
-        return (uv, 0.0, d);
+    Some((uv, clip.w - f.view_distance(d), d))
+}
+
+/// `thickness_weight` in estimator.wgsl.
+fn thickness_weight(delta: f32, bias: f32, inv_thickness: f32) -> f32 {
+    if !(delta > bias) {
+        return 0.0;
     }
-    (uv, smoothstep(f.radius / delta), d)
+    (2.0 - delta * inv_thickness).clamp(0.0, 1.0)
+}
+
+/// Screen position, occlusion weight and hardware depth of the occluder of
+/// the segment p → s, by the frame's estimator (`sample_occluder` in
+/// estimator.wgsl); the segment is `reach` × the radius long.
+fn sample_occluder(f: &Frame, depth: &Image, p: Vec3, s: Vec3, reach: f32, pixel: (u32, u32)) -> (Vec2, f32, f32) {
+    let bias = f.bias * f.radius;
+    let inv_thickness = 1.0 / (f.thickness * f.radius);
+    match f.estimator {
+        Estimator::Point | Estimator::Thickness | Estimator::Reach => {
+            let Some((uv, delta, d)) = project(f, depth, f.view_proj * s.extend(1.0), pixel) else {
+                return (Vec2::ZERO, 0.0, 0.0);
+            };
+            let w = match f.estimator {
+                Estimator::Thickness => thickness_weight(delta, bias, inv_thickness),
+                _ if !(delta > bias) => 0.0,
+                Estimator::Reach => (2.0 - f.world_position(uv, d).distance(p) / (reach * f.radius)).clamp(0.0, 1.0),
+                _ => smoothstep(f.radius / delta),
+            };
+            (uv, w, d)
+        }
+        Estimator::March => {
+            // Steps of at most R / MARCH_STEPS along the segment, `reach` × R long.
+            let (clip_p, clip_s) = (f.view_proj * p.extend(1.0), f.view_proj * s.extend(1.0));
+            let steps = Estimator::March.depth_fetches(reach);
+            let (mut hit, mut open) = ((Vec2::ZERO, 0.0, 0.0), 1.0);
+            for k in 1..=steps {
+                // Interpolated in clip space, with mix() as the shader computes it.
+                let t = k as f32 / steps as f32;
+                if let Some((uv, delta, d)) = project(f, depth, clip_p * (1.0 - t) + clip_s * t, pixel) {
+                    let w = thickness_weight(delta, bias, inv_thickness);
+                    if w > hit.1 {
+                        hit = (uv, w, d);
+                    }
+                    open *= 1.0 - w;
+                }
+            }
+            (hit.0, 1.0 - open, hit.2)
+        }
+    }
 }
 
 /// Pixel setup shared by SSAO and SSDO: position, normal, basis, rotation.
@@ -235,7 +290,10 @@ pub fn ssao_with(f: &Frame, depth: &Image, normals: &Image, set: &[halton::Hemis
             };
             let occlusion: f32 = set
                 .iter()
-                .map(|s| sample_occluder(f, depth, px.p + sample_direction(&px, s) * (s.radius * f.radius), (x, y)).1)
+                .map(|s| {
+                    let end = px.p + sample_direction(&px, s) * (s.radius * f.radius);
+                    sample_occluder(f, depth, px.p, end, s.radius, (x, y)).1
+                })
                 .sum();
             out.store(x, y, Vec4::splat((1.0 - occlusion / samples as f32).clamp(0.0, 1.0)));
         }
@@ -271,7 +329,7 @@ pub fn ssdo_with(
             let (mut env, mut bounce, mut open) = (Vec3::ZERO, Vec3::ZERO, 0.0);
             for s in set {
                 let w = sample_direction(&px, s);
-                let (uv, occ, d) = sample_occluder(f, depth, px.p + w * (s.radius * f.radius), (x, y));
+                let (uv, occ, d) = sample_occluder(f, depth, px.p, px.p + w * (s.radius * f.radius), s.radius, (x, y));
                 env += f.environment_radiance(w) * (1.0 - occ);
                 open += 1.0 - occ;
                 if occ > 0.0 {

@@ -1,6 +1,7 @@
 //! The static registry that `ssgi::variants!` expands to: variant key →
 //! WGSL source, entry point, workgroup size and the bindings it expects.
 
+use crate::Estimator;
 use crate::{Config, Error, Method, Samples};
 
 pub use crate::variant_key::{Key, PassKind};
@@ -81,6 +82,8 @@ pub struct Variant {
 pub struct Grid {
     /// `method:` the methods.
     pub methods: &'static [Method],
+    /// `estimator:` the occlusion estimators.
+    pub estimators: &'static [Estimator],
     /// `samples:` uniform sample counts (10 to 50, multiples of 10).
     pub samples: &'static [u32],
     /// `filter_kernel:` bilateral filter kernels (3 to 9, odd); empty: no filter.

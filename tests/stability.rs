@@ -7,7 +7,7 @@ mod common;
 
 use common::synthetic::{self, assert_defined, run, SyntheticGBuffer};
 use glam::{Mat4, Vec3};
-use ssgi::{Config, Method, Outputs, Samples};
+use ssgi::{Config, Estimator, Method, Outputs, Samples};
 use ssgi_tools::DEFAULT_VARIANTS;
 
 const W: u32 = 48;
@@ -295,9 +295,10 @@ fn isolated_pixel_keeps_its_own_value_through_filter_and_upsampling() {
 fn filter_does_not_bleed_across_a_depth_step() {
     // Two camera-facing planes: the left half at distance 2, the right half
     // at distance 4. Raw AO on the near plane is exactly 1 (nothing is in
-    // front of it); the far plane by the step is shaded by the near one.
-    // The filter must keep the near side at 1 and not pull the far side's
-    // shade across the step.
+    // front of it); the point estimator shades the far plane by the step,
+    // its samples lying behind the near one (march, two radii behind it,
+    // rightly would not). The filter must keep the near side at 1 and not
+    // pull the far side's shade across the step.
     let gpu = common::gpu();
     let (w, h) = (64usize, 32usize);
     let proj = Mat4::perspective_rh(0.9, w as f32 / h as f32, 0.1, 100.0);
@@ -309,7 +310,7 @@ fn filter_does_not_bleed_across_a_depth_step() {
         t.depth = clip.z / clip.w;
         t.normal = [0.0, 0.0, 1.0, 0.0];
     }
-    let config = Config { scale: 1, filter_kernel: 9, radius: 1.0, ..base(Method::Ssao) };
+    let config = Config { scale: 1, filter_kernel: 9, radius: 1.0, estimator: Estimator::Point, ..base(Method::Ssao) };
     let out = run(&gpu, &DEFAULT_VARIANTS, config, &g);
     let (raw, filtered) = (out.raw.unwrap_or_else(|| panic!()), out.occlusion.unwrap_or_else(|| panic!()));
     let far_side_min = (0..h).map(|y| raw.data[y * w + w / 2]).fold(1.0f32, f32::min);

@@ -22,9 +22,10 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // 5 counts × tile sizes 8 and 16, each in its five temporal phases
     // (`temporal: true`; phase 0 is uniform sampling's), and one generic
     // variant per tile size. SSDO twice: its environment and bounce
-    // separate, and summed (`ssdo_ambient`).
-    assert_eq!(count(PassKind::Ssao), 5 * 10 + 2);
-    assert_eq!(count(PassKind::Ssdo), 2 * (5 * 10 + 2));
+    // separate, and summed (`ssdo_ambient`). All of it once per estimator
+    // (`estimator: [point, thickness, reach, march]`).
+    assert_eq!(count(PassKind::Ssao), 4 * (5 * 10 + 2));
+    assert_eq!(count(PassKind::Ssdo), 4 * 2 * (5 * 10 + 2));
     // The temporal pass: three signal layouts, by cameras or motion vectors.
     assert_eq!(count(PassKind::Temporal), 3 * 2);
     // Three signal layouts × the separable x and y passes, and the 2D kernel
@@ -38,8 +39,9 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     assert_eq!(count(PassKind::FetchRate), 4);
     // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 36 filter + 8 upsample
     // + 12 resolve + 4 composite = 100 for the GI, 21 generic, 4 fetch rate
-    // kernels, 120 occlusion variants of phases 1 to 4 and 6 temporal passes.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 100 + 21 + 4 + 120 + 6);
+    // kernels, 120 occlusion variants of phases 1 to 4 and 6 temporal passes;
+    // then the other three estimators' copies of the 156 occlusion variants.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 100 + 21 + 4 + 120 + 6 + 3 * 156);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();

@@ -3,6 +3,7 @@
 
 use proc_macro2::Span;
 use ssgi_templates::constants::{FILTER_KERNELS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
+use ssgi_templates::variant_key::Estimator;
 use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
 use syn::{bracketed, Ident, LitBool, LitInt, LitStr, Token};
@@ -10,6 +11,7 @@ use syn::{bracketed, Ident, LitBool, LitInt, LitStr, Token};
 /// A parsed and range-checked grid.
 pub struct Grid {
     pub methods: Vec<String>,
+    pub estimators: Vec<Estimator>,
     pub samples: Vec<u32>,
     pub filter_kernels: Vec<u32>,
     pub upsample_kernels: Vec<u32>,
@@ -107,6 +109,7 @@ impl Parse for Grid {
         let entries = Punctuated::<Entry, Token![,]>::parse_terminated(input)?;
         let mut grid = Grid {
             methods: Vec::new(),
+            estimators: vec![Estimator::default()],
             samples: Vec::new(),
             filter_kernels: Vec::new(),
             upsample_kernels: Vec::new(),
@@ -143,6 +146,27 @@ impl Parse for Grid {
                         grid.methods.push(s);
                     }
                 }
+                "estimator" => {
+                    let Value::Idents(items) = value else {
+                        return Err(syn::Error::new(key.span(), "`estimator` takes a list of `point`, `thickness`, `reach`, `march`"));
+                    };
+                    grid.estimators.clear();
+                    for e in items {
+                        let Some(estimator) = Estimator::from_name(&e.to_string()) else {
+                            return Err(syn::Error::new(
+                                e.span(),
+                                format!("unknown estimator `{e}`: expected `point`, `thickness`, `reach` or `march`"),
+                            ));
+                        };
+                        if grid.estimators.contains(&estimator) {
+                            return Err(syn::Error::new(e.span(), format!("`estimator` lists {e} twice")));
+                        }
+                        grid.estimators.push(estimator);
+                    }
+                    if grid.estimators.is_empty() {
+                        return Err(syn::Error::new(key.span(), "`estimator` is empty: list `point`, `thickness`, `reach` or `march`"));
+                    }
+                }
                 "samples" => {
                     grid.samples = ints(
                         &key,
@@ -174,7 +198,7 @@ impl Parse for Grid {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown grid key `{name}`: expected method, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate, temporal or template_dir"
+                            "unknown grid key `{name}`: expected method, estimator, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate, temporal or template_dir"
                         ),
                     ))
                 }

@@ -13,7 +13,7 @@ mod reflect;
 mod template;
 
 use ssgi_templates::halton;
-use ssgi_templates::variant_key::{Key, Signal, Upsampling};
+use ssgi_templates::variant_key::{Estimator, Key, Signal, Upsampling};
 
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
@@ -121,6 +121,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
         let ident = syn::Ident::new(if m == "ssao" { "Ssao" } else { "Ssdo" }, Span::call_site());
         quote! { ::ssgi::Method::#ident }
     });
+    let estimators = grid.estimators.iter().map(|&e| estimator_tokens(e));
     let samples = &grid.samples;
     let filters = &grid.filter_kernels;
     let upsamples = &grid.upsample_kernels;
@@ -139,6 +140,7 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
             ::ssgi::registry::Registry {
                 grid: ::ssgi::registry::Grid {
                     methods: &[#(#methods),*],
+                    estimators: &[#(#estimators),*],
                     samples: &[#(#samples),*],
                     filter_kernels: &[#(#filters),*],
                     upsample_kernels: &[#(#upsamples),*],
@@ -154,6 +156,12 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
             }
         }
     })
+}
+
+/// The tokens of an `ssgi::variant_key::Estimator`.
+fn estimator_tokens(e: Estimator) -> TokenStream {
+    let ident = syn::Ident::new(&format!("{e:?}"), Span::call_site());
+    quote! { ::ssgi::variant_key::Estimator::#ident }
 }
 
 /// The tokens of `key` as an `ssgi::variant_key::Key` expression.
@@ -185,9 +193,9 @@ fn key_tokens(key: Key) -> TokenStream {
             quote! { #k::Key::Downsample { scale: #scale } }
         }
         Key::Importance { tile } => quote! { #k::Key::Importance { tile: #tile } },
-        Key::Occlusion { signal: s, samples, tile, phase } => {
-            let (s, samples) = (signal(s), opt(samples));
-            quote! { #k::Key::Occlusion { signal: #s, samples: #samples, tile: #tile, phase: #phase } }
+        Key::Occlusion { signal: s, estimator, samples, tile, phase } => {
+            let (s, e, samples) = (signal(s), estimator_tokens(estimator), opt(samples));
+            quote! { #k::Key::Occlusion { signal: #s, estimator: #e, samples: #samples, tile: #tile, phase: #phase } }
         }
         Key::Temporal { signal: s, motion } => {
             let s = signal(s);

@@ -51,8 +51,9 @@ fn spec(key: Key) -> Spec {
         Key::Importance { tile } => {
             param("TILE_SIZE", format!("{tile}u"));
         }
-        Key::Occlusion { signal, samples, tile, phase } => {
+        Key::Occlusion { signal, estimator, samples, tile, phase } => {
             param("TILE_SIZE", format!("{tile}u"));
+            s.flags.push(estimator.flag());
             if let Some(n) = samples {
                 param("SAMPLE_COUNT", format!("{n}u"));
                 s.samples = sample_literals(&halton::phase_samples(n, phase, TEMPORAL_PHASES));
@@ -159,10 +160,18 @@ fn keys(grid: &Grid) -> Vec<Key> {
         for &tile in &grid.tile_sizes {
             // Phase 0 is uniform sampling's set; temporal accumulation adds the others.
             let phases = if grid.temporal { TEMPORAL_PHASES } else { 1 };
-            for phase in 0..phases {
-                out.extend(grid.samples.iter().map(|&n| Key::Occlusion { signal, samples: Some(n), tile, phase }));
+            for &estimator in &grid.estimators {
+                for phase in 0..phases {
+                    out.extend(grid.samples.iter().map(|&n| Key::Occlusion {
+                        signal,
+                        estimator,
+                        samples: Some(n),
+                        tile,
+                        phase,
+                    }));
+                }
+                generic(&mut out, Key::Occlusion { signal, estimator, samples: None, tile, phase: 0 });
             }
-            generic(&mut out, Key::Occlusion { signal, samples: None, tile, phase: 0 });
         }
         if grid.temporal {
             out.extend([false, true].map(|motion| Key::Temporal { signal, motion }));

@@ -16,8 +16,10 @@ use std::collections::BTreeMap;
 /// The flags a variant may set, which `//#if` tests: the method (`none`,
 /// `ssao`, `ssdo`), `ambient` (SSDO's environment and bounce summed into one
 /// signal), `generic` and `motion` (the temporal accumulation's reprojection
-/// by motion vectors).
-pub const FLAGS: [&str; 6] = ["none", "ssao", "ssdo", "ambient", "generic", "motion"];
+/// by motion vectors), and the occlusion estimator (`point`, `thickness`,
+/// `reach`, `march`).
+pub const FLAGS: [&str; 10] =
+    ["none", "ssao", "ssdo", "ambient", "generic", "motion", "point", "thickness", "reach", "march"];
 
 /// Where a generated line came from, for error messages.
 #[derive(Clone, Debug)]

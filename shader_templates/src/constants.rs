@@ -30,6 +30,11 @@ pub const MAX_LEVELS: u32 = 8;
 pub const TEMPORAL_PHASES: u32 = 5;
 /// The longest temporal history, in frames, a configuration may ask for.
 pub const MAX_HISTORY: u32 = 255;
+/// The `march` estimator steps along each sample's segment by at most
+/// radius / MARCH_STEPS, the sample point included: with 2, a segment longer
+/// than half the radius tests its midpoint and its end, a shorter one its
+/// end alone.
+pub const MARCH_STEPS: u32 = 2;
 /// Fetches per invocation of the fetch rate microbenchmark.
 pub const FETCH_RATE_FETCHES: u32 = 32;
 
@@ -45,7 +50,8 @@ pub fn one_of(values: &[u32]) -> String {
 }
 
 /// The constants a template may declare with `//#param`, as WGSL literals.
-pub const WGSL: [(&str, u32); 4] = [
+pub const WGSL: [(&str, u32); 5] = [
+    ("MARCH_STEPS", MARCH_STEPS),
     ("HISTOGRAM_BINS", HISTOGRAM_BINS),
     ("MAX_LEVELS", MAX_LEVELS),
     ("MAX_SAMPLES", MAX_SAMPLES),

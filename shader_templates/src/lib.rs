@@ -32,6 +32,7 @@ pub const TEMPLATES: &[(&str, &str)] = templates!(
     "common.wgsl",
     "composite.wgsl",
     "downsample.wgsl",
+    "estimator.wgsl",
     "fetch_rate.wgsl",
     "gbuffer.wgsl",
     "generic.wgsl",

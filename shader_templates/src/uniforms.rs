@@ -39,6 +39,15 @@ pub struct FrameUniforms {
     pub background_depth: f32,
     /// Strength of SSDO's bounce.
     pub bounce_strength: f32,
+    /// The `thickness` and `march` estimators' assumed thickness of a
+    /// surface, a fraction of the radius.
+    pub thickness: f32,
+    /// Padding to the struct's 16-byte alignment.
+    pub pad0: f32,
+    /// Padding.
+    pub pad1: f32,
+    /// Padding.
+    pub pad2: f32,
 }
 
 /// `AdaptiveUniforms` in common.wgsl: the importance map's weights, the
@@ -136,6 +145,10 @@ pub const LAYOUTS: [Layout; 4] = [
         depth_linearization,
         background_depth,
         bounce_strength,
+        thickness,
+        pad0,
+        pad1,
+        pad2,
     }),
     layout!(AdaptiveUniforms { normal_weight, depth_weight, budget, pad, tiles, list_stride, levels, counts }),
     layout!(GenericUniforms { sample_count, filter_kernel, upsample_kernel, scale, samples }),

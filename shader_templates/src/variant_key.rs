@@ -5,7 +5,7 @@
 //! variant's name (`ssao_s10`, `filter_ssdo_k7_x`, `resolve_ssdo_ambient_k3_x2`),
 //! which `ssgi variants list` prints and file names use.
 
-use crate::constants::TILE_SIZE;
+use crate::constants::{MARCH_STEPS, TILE_SIZE};
 use std::fmt;
 
 /// Which pass a variant implements.
@@ -102,6 +102,102 @@ impl Signal {
     }
 }
 
+/// How the occlusion pass decides that a sample's direction is blocked
+/// (see the README's "Estimators"). Each is its own variant, unrolled. The
+/// default, `March`, is what `ssgi bench --estimators` chose: the lowest
+/// error to the ray-traced truth on every scene, within 1.3× the paper's
+/// occlusion time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "lowercase"))]
+pub enum Estimator {
+    /// The paper's test: the sample point lies behind the depth buffer (by
+    /// more than the bias), faded out beyond the radius.
+    Point,
+    /// The point test, counted only within an assumed thickness behind the
+    /// visible surface (`thickness` × radius), fading out over a second
+    /// thickness: a point farther behind is taken to be in free space behind
+    /// the surface.
+    Thickness,
+    /// The point test, counted only when the visible surface that hides the
+    /// sample point lies within the sample's reach of the pixel (fading out
+    /// to twice that distance): an occluder nearer to the pixel than the
+    /// sample point most likely crosses the segment to it, one farther away
+    /// (in front, towards the camera) most likely does not.
+    Reach,
+    /// The ray test the ground truth makes, against a depth buffer of
+    /// assumed thickness: points along the segment from the pixel to the
+    /// sample point, at most radius / [`MARCH_STEPS`]
+    /// apart and the sample point last, each tested as `Thickness` tests
+    /// its point; the segment is blocked if any is. A segment shorter than
+    /// one step tests its sample point alone ([`Estimator::depth_fetches`]).
+    #[default]
+    March,
+}
+
+impl Estimator {
+    /// Every estimator, in the grid's order.
+    pub const ALL: [Estimator; 4] = [Estimator::Point, Estimator::Thickness, Estimator::Reach, Estimator::March];
+
+    /// The name in grids, the command line and results.
+    pub fn name(self) -> &'static str {
+        match self {
+            Estimator::Point => "point",
+            Estimator::Thickness => "thickness",
+            Estimator::Reach => "reach",
+            Estimator::March => "march",
+        }
+    }
+
+    /// Whether it reads the `thickness` setting.
+    pub fn uses_thickness(self) -> bool {
+        matches!(self, Estimator::Thickness | Estimator::March)
+    }
+
+    /// Depth fetches for a sample whose segment is `reach` × the radius long
+    /// (a [`HemisphereSample`](crate::halton::HemisphereSample)'s `radius`):
+    /// march steps by at most radius / [`MARCH_STEPS`], the others test the
+    /// sample point alone. estimator.wgsl computes the same count.
+    pub fn depth_fetches(self, reach: f32) -> u32 {
+        match self {
+            Estimator::March => ((reach * MARCH_STEPS as f32).ceil() as u32).max(1),
+            _ => 1,
+        }
+    }
+
+    /// The estimator of a name.
+    pub fn from_name(name: &str) -> Option<Estimator> {
+        Estimator::ALL.into_iter().find(|e| e.name() == name)
+    }
+
+    /// The template flag (`//#if march`, …).
+    pub fn flag(self) -> &'static str {
+        self.name()
+    }
+
+    /// Suffix of variant names: none for the default.
+    fn suffix(self) -> &'static str {
+        match self {
+            Estimator::Point => "_point",
+            Estimator::Thickness => "_thick",
+            Estimator::Reach => "_reach",
+            Estimator::March => "",
+        }
+    }
+}
+
+impl fmt::Display for Estimator {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Estimator {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Estimator::from_name(s).ok_or_else(|| format!("`{s}`: expected point, thickness, reach or march"))
+    }
+}
+
 /// Which pass of the bilateral filter: the separable x and y passes (the
 /// filter) or the 2D kernel (for comparison).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -168,6 +264,8 @@ pub enum Key {
     Occlusion {
         /// Which method and signal layout.
         signal: Signal,
+        /// How a sample counts as blocked.
+        estimator: Estimator,
         /// Samples per pixel, baked in; `None`: generic.
         samples: Option<u32>,
         /// Tile edge in pixels (the workgroup edge).
@@ -282,12 +380,12 @@ impl fmt::Display for Key {
             Key::ClassifyLevels => f.write_str("classify_levels"),
             Key::Classify => f.write_str("classify"),
             Key::ClassifyArgs => f.write_str("classify_args"),
-            Key::Occlusion { signal, samples: Some(n), tile, phase } => {
+            Key::Occlusion { signal, estimator, samples: Some(n), tile, phase } => {
                 let phase = if phase > 0 { format!("_p{phase}") } else { String::new() };
-                write!(f, "{}_s{n}{}{phase}", signal.name(), tile_suffix(tile))
+                write!(f, "{}_s{n}{}{}{phase}", signal.name(), estimator.suffix(), tile_suffix(tile))
             }
-            Key::Occlusion { signal, samples: None, tile, .. } => {
-                write!(f, "{}_generic{}", signal.name(), tile_suffix(tile))
+            Key::Occlusion { signal, estimator, samples: None, tile, .. } => {
+                write!(f, "{}_generic{}{}", signal.name(), estimator.suffix(), tile_suffix(tile))
             }
             Key::Temporal { signal, motion } => {
                 write!(f, "temporal_{}{}", signal.name(), if motion { "_motion" } else { "" })

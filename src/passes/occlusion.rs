@@ -32,6 +32,7 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], out: S
         (0..phases)
             .map(|phase| Key::Occlusion {
                 signal: p.signal(),
+                estimator: p.config.estimator,
                 samples: p.specialised(samples),
                 tile: p.config.tile_size,
                 phase,

@@ -60,6 +60,10 @@ pub fn frame_uniforms(config: &Config, camera: &Camera, full: (u32, u32), comput
         depth_linearization: [lx, ly],
         background_depth: camera.far_depth(),
         bounce_strength: config.bounce_strength,
+        thickness: config.thickness,
+        pad0: 0.0,
+        pad1: 0.0,
+        pad2: 0.0,
     }
 }
 

@@ -31,6 +31,16 @@ pub fn render_args(scene: &str, config: &Config, (width, height): (u32, u32), sc
     if scene_radius != config.radius {
         args.push(format!("--radius {}", config.radius));
     }
+    let default = Config::default();
+    if config.estimator != default.estimator {
+        args.push(format!("--estimator {}", config.estimator.name()));
+    }
+    if config.thickness != default.thickness {
+        args.push(format!("--thickness {}", config.thickness));
+    }
+    if config.bias != default.bias {
+        args.push(format!("--bias {}", config.bias));
+    }
     if config.shader == Shader::Generic {
         args.push("--shader generic".into());
     }
@@ -52,7 +62,11 @@ pub fn grid(config: &Config) -> String {
         m => m,
     };
     let samples: Vec<String> = config.samples.counts().iter().map(u32::to_string).collect();
-    let mut lines = vec![format!("method: [{}]", method.name()), format!("samples: [{}]", samples.join(", "))];
+    let mut lines = vec![format!("method: [{}]", method.name())];
+    if config.estimator != ssgi::Estimator::default() {
+        lines.push(format!("estimator: [{}]", config.estimator.name()));
+    }
+    lines.push(format!("samples: [{}]", samples.join(", ")));
     if config.filter_kernel > 1 {
         lines.push(format!("filter_kernel: [{}]", config.filter_kernel));
         if config.filter_2d {

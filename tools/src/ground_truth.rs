@@ -13,9 +13,14 @@
 //!   radiance: albedo/π · light · max(n_q·l, 0), shadowed by a shadow ray
 //!   (the renderer uses a shadow map).
 //!
-//! Sampling: Owen-scrambled Sobol (sobol_burley), one seed per pixel.
-//! The estimate's own noise is measured by splitting the samples into two
-//! halves: noise ≈ RMSE(half A, half B) / 2.
+//! Sampling: randomised quasi-Monte Carlo. Each pixel's rays are
+//! [`REPLICATES`] independently Owen-scrambled Sobol sets (sobol_burley,
+//! one seed per pixel and replicate), averaged. The estimate's own noise is
+//! the standard error of that average from the spread of the replicates,
+//! which is unbiased because the scrambles are independent. (Splitting one
+//! Sobol set into halves is not: its halves are not independent, and on
+//! cornell that estimate was 4× the error measured against a 4×-ray
+//! reference; `ssgi bench --estimators` measures it again.)
 
 use crate::scenes::{Mesh, Scene};
 use glam::{Vec3, Vec4};
@@ -90,7 +95,7 @@ pub struct GroundTruth {
     pub ao: Vec<f32>,
     /// SSDO ambient irradiance (environment through open directions + bounce), rgb.
     pub ambient: Vec<[f32; 3]>,
-    /// Estimated RMSE of `ao` from its own sampling (half-split).
+    /// Estimated RMSE of `ao` from its own sampling (the replicates' spread).
     pub ao_noise: f32,
     /// Estimated RMSE of the normalised ambient luminance from sampling.
     pub ambient_noise: f32,
@@ -109,6 +114,9 @@ pub struct Setup<'a> {
     pub radius: f32,
     pub environment: EnvironmentLight,
     pub samples: u32,
+    /// Which independent set of rays (0: the bench's truth; another seed
+    /// gives a truth whose noise is independent of it).
+    pub seed: u32,
 }
 
 fn luminance(c: Vec3) -> f32 {
@@ -127,8 +135,12 @@ fn environment_radiance(env: &EnvironmentLight, w: Vec3) -> Vec3 {
     Vec3::from(env.ground).lerp(Vec3::from(env.sky), (0.5 + 0.5 * w.dot(up)).clamp(0.0, 1.0))
 }
 
-/// One pixel's estimate: AO, ambient irradiance, and the half-split
-/// differences of both (for the noise estimate).
+/// Independent scrambles a pixel's rays are split into (see the module's
+/// doc): the noise estimate's degrees of freedom.
+pub const REPLICATES: u32 = 4;
+
+/// One pixel's estimate: AO, ambient irradiance, and the variance of each
+/// estimate from its replicates (for the noise estimate).
 type PixelTruth = (f32, [f32; 3], f32, f32);
 
 /// Traces the ground truth, reporting progress as rows complete.
@@ -140,7 +152,9 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
     let (lo, hi) = scene.mesh.bounds();
     let eps = 1e-4 * (hi - lo).length().max(setup.radius);
     let light = scene.light_dir.normalize();
-    let n_samples = setup.samples.max(2);
+    // Rays per replicate; the total is rounded up to a multiple of REPLICATES.
+    let per_replicate = setup.samples.div_ceil(REPLICATES).max(1);
+    let n_samples = per_replicate * REPLICATES;
     let rows: Vec<Vec<PixelTruth>> = (0..h)
         .into_par_iter()
         .map(|y| {
@@ -163,21 +177,22 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
                         .normalize_or(Vec3::Y);
                     let (t, b) = n.any_orthonormal_pair();
                     let origin = p + n * eps;
-                    let seed = (i as u32).wrapping_mul(0x9E37_79B9);
-                    // Sums for the two halves (even and odd samples).
-                    let mut blocked = [0.0f32; 2];
-                    let mut ambient = [Vec3::ZERO; 2];
+                    // Sums per replicate.
+                    let mut blocked = [0.0f32; REPLICATES as usize];
+                    let mut ambient = [Vec3::ZERO; REPLICATES as usize];
                     for s in 0..n_samples {
-                        let [u, v, r, _] = sobol_burley::sample_4d(s, 0, seed);
+                        let (replicate, index) = (s / per_replicate, s % per_replicate);
+                        let seed = hash(hash(i as u32 ^ hash(setup.seed)) ^ replicate);
+                        let [u, v, r, _] = sobol_burley::sample_4d(index, 0, seed);
                         let (sin_t, cos_t) = (u.sqrt(), (1.0 - u).sqrt());
                         let phi = std::f32::consts::TAU * v;
                         let dir = t * (sin_t * phi.cos()) + b * (sin_t * phi.sin()) + n * cos_t;
                         let tmax = (0.1 + 0.9 * r) * setup.radius;
-                        let half = (s & 1) as usize;
+                        let r_index = replicate as usize;
                         match tracer.closest(origin, dir, tmax) {
-                            None => ambient[half] += environment_radiance(&setup.environment, dir),
+                            None => ambient[r_index] += environment_radiance(&setup.environment, dir),
                             Some((dist, tri)) => {
-                                blocked[half] += 1.0;
+                                blocked[r_index] += 1.0;
                                 let q = origin + dir * dist;
                                 let nq = tracer.normal[tri];
                                 let nq = if nq.dot(dir) > 0.0 { -nq } else { nq };
@@ -185,19 +200,18 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
                                 if cos_l > 0.0 && !tracer.occluded(q + nq * eps, light, f32::MAX) {
                                     let radiance =
                                         tracer.albedo[tri] * std::f32::consts::FRAC_1_PI * scene.light_color * cos_l;
-                                    ambient[half] += radiance;
+                                    ambient[r_index] += radiance;
                                 }
                             }
                         }
                     }
-                    let per_half = (n_samples / 2) as f32;
                     let pi = std::f32::consts::PI;
-                    let ao = 1.0 - (blocked[0] + blocked[1]) / n_samples as f32;
-                    let amb = (ambient[0] + ambient[1]) * (pi / n_samples as f32);
                     let norm = luminance(environment_irradiance(&setup.environment, n)).max(1e-6);
-                    let ao_halves = (1.0 - blocked[0] / per_half) - (1.0 - blocked[1] / per_half);
-                    let amb_halves = luminance((ambient[0] - ambient[1]) * (pi / per_half)) / norm;
-                    (ao, amb.to_array(), ao_halves, amb_halves)
+                    let ao_r = blocked.map(|b| 1.0 - b / per_replicate as f32);
+                    let amb_r = ambient.map(|a| a * (pi / per_replicate as f32));
+                    let ao = ao_r.iter().sum::<f32>() / REPLICATES as f32;
+                    let amb = amb_r.iter().sum::<Vec3>() / REPLICATES as f32;
+                    (ao, amb.to_array(), variance_of_mean(&ao_r), variance_of_mean(&amb_r.map(|a| luminance(a) / norm)))
                 })
                 .collect();
             progress(1);
@@ -205,18 +219,34 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
         })
         .collect();
     let flat: Vec<_> = rows.into_iter().flatten().collect();
-    let covered = flat.iter().filter(|v| !v.0.is_nan()).count().max(1) as f32;
-    let half_rmse = |f: fn(&PixelTruth) -> f32| {
-        (flat.iter().filter(|v| !v.0.is_nan()).map(|v| f(v) * f(v)).sum::<f32>() / covered).sqrt() / 2.0
+    let covered = flat.iter().filter(|v| !v.0.is_nan()).count().max(1) as f64;
+    // RMSE of the estimate from its own sampling: the root of the mean
+    // variance over the covered pixels.
+    let noise = |f: fn(&PixelTruth) -> f32| {
+        (flat.iter().filter(|v| !v.0.is_nan()).map(|v| f64::from(f(v))).sum::<f64>() / covered).sqrt() as f32
     };
     GroundTruth {
         width: setup.width,
         height: setup.height,
-        ao_noise: half_rmse(|v| v.2),
-        ambient_noise: half_rmse(|v| v.3),
+        ao_noise: noise(|v| v.2),
+        ambient_noise: noise(|v| v.3),
         ao: flat.iter().map(|v| v.0).collect(),
         ambient: flat.iter().map(|v| v.1).collect(),
     }
+}
+
+/// The variance of the mean of independent replicates, from their spread.
+fn variance_of_mean(replicates: &[f32]) -> f32 {
+    let k = replicates.len() as f32;
+    let mean = replicates.iter().sum::<f32>() / k;
+    replicates.iter().map(|r| (r - mean) * (r - mean)).sum::<f32>() / (k * (k - 1.0))
+}
+
+/// Integer hash (the PCG output permutation, as common.wgsl's `hash_u32`).
+fn hash(v: u32) -> u32 {
+    let state = v.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
+    (word >> 22) ^ word
 }
 
 /// A cache key over everything the ground truth depends on.
@@ -225,7 +255,7 @@ pub fn cache_key(setup: &Setup) -> String {
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
     let bits =
         |v: &[f32], h: &mut std::collections::hash_map::DefaultHasher| v.iter().for_each(|f| f.to_bits().hash(h));
-    "ssgi-ground-truth-v1".hash(&mut hasher);
+    "ssgi-ground-truth-v2-replicated".hash(&mut hasher);
     setup.scene.name.hash(&mut hasher);
     let m = &setup.scene.mesh;
     bits(&m.positions.iter().flatten().copied().collect::<Vec<_>>(), &mut hasher);
@@ -233,7 +263,7 @@ pub fn cache_key(setup: &Setup) -> String {
     bits(&m.albedo.iter().flatten().copied().collect::<Vec<_>>(), &mut hasher);
     bits(&setup.camera.view.to_cols_array(), &mut hasher);
     bits(&setup.camera.proj.to_cols_array(), &mut hasher);
-    (setup.width, setup.height, setup.samples).hash(&mut hasher);
+    (setup.width, setup.height, setup.samples, setup.seed).hash(&mut hasher);
     bits(setup.depth, &mut hasher);
     bits(setup.normals, &mut hasher);
     bits(&[setup.radius], &mut hasher);
@@ -250,6 +280,11 @@ impl GroundTruth {
         v.extend(&self.ao);
         v.extend(self.ambient.iter().flatten());
         bytemuck::cast_slice(&v).to_vec()
+    }
+
+    /// Bytes of a `width` × `height` truth in the cache.
+    pub fn cache_bytes(width: u32, height: u32) -> u64 {
+        4 * (4 + 4 * u64::from(width) * u64::from(height))
     }
 
     pub fn from_bytes(bytes: &[u8]) -> Option<GroundTruth> {

@@ -36,7 +36,9 @@ enum Command {
 
 #[derive(Args)]
 struct BenchArgs {
-    /// A reduced sweep (two scenes, 160x120, 64-ray ground truth) that runs in about a minute.
+    /// A reduced sweep (two scenes, 160x120, 64-ray ground truth) that runs
+    /// in about a minute; with --estimators: cornell at 96x72, two
+    /// thicknesses and two biases.
     #[arg(long)]
     quick: bool,
     /// Only the filter comparison: every kernel as two separable passes and as one 2D pass.
@@ -58,7 +60,7 @@ struct BenchArgs {
     /// Frame size (default 1024x768; --quick: 160x120).
     #[arg(long, value_parser = ssgi::config::parse_size)]
     size: Option<(u32, u32)>,
-    /// Rays per pixel of the ground truth (default 1024; --quick: 64).
+    /// Rays per pixel of the ground truth (default 1024; --quick: 64; --estimators: 2048).
     #[arg(long)]
     gt_samples: Option<u32>,
     /// Where ground truths are cached, keyed by everything they depend on.
@@ -84,6 +86,23 @@ struct BenchArgs {
     /// --temporal: the errors alone, no timing.
     #[arg(long)]
     errors_only: bool,
+    /// Only the occlusion estimators: point, thickness, reach and march, their
+    /// thickness and bias swept at the converged configuration against the
+    /// ray-traced truth, the default chosen by the error, timed against
+    /// point (default size 512x384; pass --out).
+    #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal"])]
+    estimators: bool,
+    /// One scene to sweep: a name or any .obj / .obj.gz file, framed as
+    /// `ssgi render --scene` frames it (same as --scenes with one entry).
+    #[arg(long, conflicts_with = "scenes")]
+    scene: Option<String>,
+    /// --estimators: stand an OBJ scene on a ground plane.
+    #[arg(long)]
+    floor: bool,
+    /// --estimators: on this scene also trace a truth of 4x the rays from
+    /// independent ones, and measure the truth's real noise against it.
+    #[arg(long)]
+    truth_check: Option<String>,
 }
 
 #[derive(Args)]
@@ -197,6 +216,17 @@ struct ConfigArgs {
     /// World-space GI radius (default: the scene's).
     #[arg(long)]
     radius: Option<f32>,
+    /// How a sample counts as blocked: point (the paper's), thickness, reach
+    /// or march (see the README's "Estimators").
+    #[arg(long, default_value_t = Config::default().estimator, value_parser = str::parse::<ssgi::Estimator>)]
+    estimator: ssgi::Estimator,
+    /// Thickness assumed behind the depth buffer by the thickness and march
+    /// estimators, a fraction of the radius, (0, 64].
+    #[arg(long, default_value_t = Config::default().thickness)]
+    thickness: f32,
+    /// Depth bias, a fraction of the radius, [0, 1).
+    #[arg(long, default_value_t = Config::default().bias)]
+    bias: f32,
     /// Tile edge at the compute resolution: 8 or 16.
     #[arg(long, default_value_t = 8)]
     tile_size: u32,
@@ -307,6 +337,9 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     if args.temporal {
         return run_temporal_bench(args);
     }
+    if args.estimators {
+        return run_estimator_bench(args);
+    }
     if args.report {
         let path = args.out.join("results.json");
         let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
@@ -325,8 +358,8 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         (_, _, true) => ssgi_tools::bench::Sweep::Triangles,
         _ => ssgi_tools::bench::Sweep::All,
     };
-    if let Some(s) = &args.scenes {
-        options.scenes = s.clone();
+    if let Some(s) = args.scene_list() {
+        options.scenes = s;
     }
     if let Some((w, h)) = args.size {
         (options.width, options.height) = (w, h);
@@ -347,6 +380,57 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     write_report(&results, &args.out)
 }
 
+impl BenchArgs {
+    /// The scenes asked for: `--scene`, or `--scenes`.
+    fn scene_list(&self) -> Option<Vec<String>> {
+        self.scene.clone().map(|s| vec![s]).or_else(|| self.scenes.clone())
+    }
+}
+
+fn run_estimator_bench(args: &BenchArgs) -> Result<(), Error> {
+    use ssgi_tools::bench::estimators;
+    let path = args.out.join("results.json");
+    let results = if args.report {
+        let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
+        serde_json::from_str(&text)
+            .map_err(|e| Error::Output { path: path.clone(), message: format!("not an estimator results file: {e}") })?
+    } else {
+        let mut options = if args.quick {
+            estimators::Options::quick(args.cache.clone())
+        } else {
+            estimators::Options::full(args.cache.clone())
+        };
+        if let Some(s) = args.scene_list() {
+            options.scenes = s;
+        }
+        if let Some((w, h)) = args.size {
+            (options.width, options.height) = (w, h);
+        }
+        if let Some(n) = args.gt_samples {
+            options.gt_samples = n;
+        }
+        (options.floor, options.truth_check) = (args.floor, args.truth_check.clone());
+        let mut results = estimators::run(&Gpu::new()?, &options)?;
+        let command: Vec<String> = std::env::args().skip(1).collect();
+        results.command = format!("ssgi {}", command.join(" "));
+        std::fs::create_dir_all(&args.out).map_err(|source| Error::Io { path: args.out.clone(), source })?;
+        let json = serde_json::to_string_pretty(&results)
+            .map_err(|e| Error::Output { path: path.clone(), message: e.to_string() })?;
+        write_text(&path, &json)?;
+        results
+    };
+    write_text(&args.out.join("results.md"), &estimators::markdown(&results))?;
+    let charts = estimators::charts(&results, &args.out)?;
+    println!(
+        "{} settings judged; chosen: {:?}; wrote results.md and {} charts to {}",
+        results.errors.len(),
+        results.choice,
+        charts.len(),
+        args.out.display()
+    );
+    Ok(())
+}
+
 fn run_temporal_bench(args: &BenchArgs) -> Result<(), Error> {
     use ssgi_tools::bench::temporal;
     let path = args.out.join("results.json");
@@ -356,8 +440,8 @@ fn run_temporal_bench(args: &BenchArgs) -> Result<(), Error> {
             .map_err(|e| Error::Output { path: path.clone(), message: format!("not a temporal results file: {e}") })?
     } else {
         let mut options = temporal::Options::full();
-        if let Some(s) = &args.scenes {
-            options.scenes = s.clone();
+        if let Some(s) = args.scene_list() {
+            options.scenes = s;
         }
         if let Some((w, h)) = args.size {
             (options.width, options.height) = (w, h);
@@ -465,6 +549,9 @@ impl ConfigArgs {
             method: self.method,
             samples,
             radius: self.radius.unwrap_or(1.0),
+            estimator: self.estimator,
+            thickness: self.thickness,
+            bias: self.bias,
             scale: self.scale,
             tile_size: self.tile_size,
             filter_kernel: self.filter,

@@ -150,3 +150,56 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
     assert!(stderr.contains("`budget-ms` = 0.0001") && stderr.contains("at least"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `ssgi bench --estimators --quick` on any OBJ file (here one the
+/// estimators were not tuned on, standing on a ground plane): every setting
+/// judged for both methods, a choice from them, the truth's noise checked
+/// against a 4×-ray truth, and the report's charts.
+#[test]
+fn estimator_bench_runs_on_any_obj() {
+    let dir = std::env::temp_dir().join(format!("ssgi-bench-estimators-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (out, cache) = (dir.join("out"), dir.join("cache"));
+    let (out_s, cache_s) = (out.to_string_lossy().into_owned(), cache.to_string_lossy().into_owned());
+    let obj = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/CornellBox-Original.obj");
+    let scene = "CornellBox-Original.obj";
+    let args = ["bench", "--estimators", "--quick", "--scene", obj, "--floor", "--truth-check", obj];
+    let (code, stdout, stderr) = ssgi(&[&args[..], &["--out", &out_s, "--cache", &cache_s]].concat());
+    assert_eq!(code, 0, "stdout: {stdout}\nstderr: {stderr}");
+    let text = std::fs::read_to_string(out.join("results.json")).unwrap_or_else(|e| panic!("results.json: {e}"));
+    let results: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("results.json: {e}"));
+    // Point and reach at 2 biases, thickness and march at 2 thicknesses × 2
+    // biases, both methods.
+    let errors = field(&results, "errors").as_array().cloned().unwrap_or_default();
+    assert_eq!(errors.len(), 2 * (2 * 2 + 2 * 2 * 2), "{text}");
+    for e in &errors {
+        assert_eq!(field(e, "scene"), scene, "{e}");
+        let rmse = field(e, "rmse").as_f64().unwrap_or(-1.0);
+        assert!(rmse > 0.0 && rmse < 1.0, "rmse: {e}");
+        assert!(field(e, "mean_error").as_f64().is_some_and(|b| b.abs() <= rmse + 1e-6), "bias: {e}");
+    }
+    let estimator = field(field(&results, "choice"), "estimator").as_str().unwrap_or("");
+    assert!(["point", "thickness", "reach", "march"].contains(&estimator), "{text}");
+    // Each estimator's best setting, timed against point and over the sample counts.
+    assert_eq!(field(&results, "best").as_array().map(Vec::len), Some(4), "{text}");
+    let ratios = field(&results, "ratios").as_array().map(Vec::len);
+    assert_eq!(
+        ratios,
+        Some(4 * 2 * 2),
+        "each estimator against point (point: the A / A control) × two methods × (pass, GI)"
+    );
+    assert_eq!(field(&results, "timed").as_array().map(Vec::len), Some(4 * 2 * 4), "{text}");
+    let check = &field(&results, "truth_checks")[0];
+    assert_eq!(field(check, "reference_samples"), 4 * 64, "{check}");
+    for i in 0..2 {
+        let (estimated, measured) = (check["estimated"][i].as_f64(), check["measured"][i].as_f64());
+        assert!(estimated.is_some_and(|v| v > 0.0) && measured.is_some_and(|v| v.is_finite()), "{check}");
+    }
+    let md = std::fs::read_to_string(out.join("results.md")).unwrap_or_else(|e| panic!("results.md: {e}"));
+    assert!(md.contains("## Targets") && md.contains(&format!("| {scene} | ssdo |")), "{md}");
+    for chart in [format!("estimators-{scene}.png"), format!("pareto-estimators-{scene}.svg")] {
+        let len = std::fs::metadata(out.join(&chart)).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 1000, "{chart} is missing or empty");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -27,6 +27,10 @@ struct FrameUniforms {
     background_depth: f32,
     // Strength of SSDO's bounce.
     bounce_strength: f32,
+    thickness: f32,
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
 }
 
 // The adaptive path's settings, shared by importance.wgsl and classify.wgsl.

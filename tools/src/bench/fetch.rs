@@ -224,8 +224,10 @@ pub fn bounds(
                 let s = f64::from(config.scale);
                 (depth * (s * s) + normal, compute)
             }
-            Key::Occlusion { .. } if samples.is_finite() => {
-                (pass(normal + Fetches { scattered32: samples, ..Default::default() }), compute)
+            Key::Occlusion { estimator, .. } if samples.is_finite() => {
+                let set = ssgi::halton::hemisphere_samples(samples as u32);
+                let depths: u32 = set.iter().map(|s| estimator.depth_fetches(s.radius)).sum();
+                (pass(normal + Fetches { scattered32: f64::from(depths), ..Default::default() }), compute)
             }
             Key::Filter { axis: Axis::Both, .. } => (signal(1.0) + pass(normal + neighbour * (k * k)), compute),
             Key::Filter { .. } => (signal(1.0) + pass(normal + neighbour * k), compute),

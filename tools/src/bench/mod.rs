@@ -3,6 +3,7 @@
 //! ray-traced ground truth, per scene; results as JSON, Markdown (with the
 //! paper's Table 1) and Pareto charts.
 
+pub mod estimators;
 pub mod fetch;
 pub mod ratio;
 pub mod temporal;
@@ -427,6 +428,60 @@ fn ground_truth(setup: &Setup, cache: &Path) -> Result<(GroundTruth, TruthInfo),
     Ok((gt.clone(), info(&gt, false)))
 }
 
+/// A scene's ground truth at a frame's size, with what judging against it needs.
+struct SceneTruth {
+    gt: GroundTruth,
+    /// SSDO's judged value: ambient luminance over the unoccluded irradiance.
+    ssdo: Vec<f32>,
+    covered: Vec<bool>,
+    normals: Vec<f32>,
+    environment: ssgi::EnvironmentLight,
+    info: TruthInfo,
+}
+
+/// The truth of the G-buffer `frame` rendered last, `samples` rays a pixel
+/// from ray set `seed`: from the cache, or traced and cached.
+fn scene_truth(gpu: &Gpu, frame: &SceneFrame, samples: u32, seed: u32, cache: &Path) -> Result<SceneTruth, Error> {
+    let depth = gpu.read_texture(&frame.renderer.gbuffer.depth)?;
+    let normals = gpu.read_texture(&frame.renderer.gbuffer.normals)?;
+    let far = frame.camera.far_depth();
+    let covered: Vec<bool> = depth.iter().map(|&d| d != far && d.is_finite()).collect();
+    let scene = &frame.scene;
+    let (width, height) = frame.pipeline.size();
+    let setup = Setup {
+        scene,
+        camera: frame.camera,
+        width,
+        height,
+        depth: &depth,
+        normals: &normals,
+        radius: scene.radius,
+        environment: scene.environment,
+        samples,
+        seed,
+    };
+    let (gt, info) = ground_truth(&setup, cache)?;
+    eprintln!(
+        "ground truth {}: {} rays/px, noise {:.4} (AO) {:.4} (SSDO), {}",
+        scene.name,
+        info.samples,
+        info.ao_noise,
+        info.ambient_noise,
+        if info.cached { "cached".to_string() } else { format!("{:.1} s", info.seconds) }
+    );
+    let ssdo = (0..covered.len())
+        .map(|i| {
+            if !covered[i] {
+                return f32::NAN;
+            }
+            let n = Vec3::new(normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]).normalize_or(Vec3::Y);
+            luminance(Vec3::from(gt.ambient[i]))
+                / luminance(ground_truth::environment_irradiance(&scene.environment, n)).max(1e-6)
+        })
+        .collect();
+    Ok(SceneTruth { gt, ssdo, covered, normals, environment: scene.environment, info })
+}
+
 /// Runs the sweep.
 pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
     let mut records = Vec::new();
@@ -452,41 +507,10 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         // The G-buffer the ground truth starts from.
         let probe = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), Config::default(), true, w, h)?;
         probe.render(gpu)?;
-        let depth = gpu.read_texture(&probe.renderer.gbuffer.depth)?;
-        let normals = gpu.read_texture(&probe.renderer.gbuffer.normals)?;
-        let far = probe.camera.far_depth();
-        let covered: Vec<bool> = depth.iter().map(|&d| d != far && d.is_finite()).collect();
+        let SceneTruth { gt, ssdo: gt_ssdo, covered, normals, info, .. } =
+            scene_truth(gpu, &probe, options.gt_samples, 0, &options.cache)?;
         let covered_fraction = covered.iter().filter(|&&c| c).count() as f64 / covered.len().max(1) as f64;
-        let setup = Setup {
-            scene: &scene,
-            camera: probe.camera,
-            width: w,
-            height: h,
-            depth: &depth,
-            normals: &normals,
-            radius: scene.radius,
-            environment: scene.environment,
-            samples: options.gt_samples,
-        };
-        let (gt, info) = ground_truth(&setup, &options.cache)?;
-        eprintln!(
-            "ground truth {name}: {} rays/px, noise {:.4} (AO) {:.4} (SSDO), {}",
-            info.samples,
-            info.ao_noise,
-            info.ambient_noise,
-            if info.cached { "cached".to_string() } else { format!("{:.1} s", info.seconds) }
-        );
         truths.push(info);
-        let gt_ssdo: Vec<f32> = (0..covered.len())
-            .map(|i| {
-                if !covered[i] {
-                    return f32::NAN;
-                }
-                let n = Vec3::new(normals[4 * i], normals[4 * i + 1], normals[4 * i + 2]).normalize_or(Vec3::Y);
-                luminance(Vec3::from(gt.ambient[i]))
-                    / luminance(ground_truth::environment_irradiance(&scene.environment, n)).max(1e-6)
-            })
-            .collect();
         // The composite (composite.wgsl) with the ground truth's ambient light;
         // None on the background, where both images show the environment.
         let albedo = gpu.read_texture(&probe.renderer.gbuffer.albedo)?;

@@ -34,12 +34,19 @@ pub struct Ratio {
 }
 
 /// Ms per pass of one frame of `frame`'s GI, each pass one submission
-/// (wall clock, as `timing::time_passes` times a CPU adapter).
-fn frame_ms(gpu: &Gpu, frame: &SceneFrame) -> Result<Vec<f64>, Error> {
+/// (wall clock, as `timing::time_passes` times a CPU adapter), the fastest
+/// of `repeats` submissions: an interruption only ever adds time.
+fn frame_ms(gpu: &Gpu, frame: &SceneFrame, repeats: usize) -> Result<Vec<f64>, Error> {
     let inputs = frame.inputs();
     frame.pipeline.prepare(&inputs)?;
     (0..frame.pipeline.pass_names().len())
-        .map(|i| time_submission(gpu, |e| frame.pipeline.encode_pass(e, &inputs, i)))
+        .map(|i| {
+            let mut best = f64::INFINITY;
+            for _ in 0..repeats.max(1) {
+                best = best.min(time_submission(gpu, |e| frame.pipeline.encode_pass(e, &inputs, i))?);
+            }
+            Ok(best)
+        })
         .collect()
 }
 
@@ -70,6 +77,20 @@ pub struct Pair<'a> {
 /// entry of `passes`, all from the same rounds. A pass that B or A does not
 /// run is left out.
 pub fn measure(gpu: &Gpu, scene: &str, pair: &Pair, passes: &[&str], rounds: usize) -> Result<Vec<Ratio>, Error> {
+    measure_best_of(gpu, scene, pair, passes, rounds, 1)
+}
+
+/// [`measure`] with each pass of a round timed `repeats` times, its fastest
+/// kept: for passes of a few ms, where one interruption of lavapipe's
+/// threads can double a single timing.
+pub fn measure_best_of(
+    gpu: &Gpu,
+    scene: &str,
+    pair: &Pair,
+    passes: &[&str],
+    rounds: usize,
+    repeats: usize,
+) -> Result<Vec<Ratio>, Error> {
     let (a, b) = (pair.a.0, pair.b.0);
     for f in [a, b] {
         f.warm_up(gpu)?;
@@ -78,11 +99,11 @@ pub fn measure(gpu: &Gpu, scene: &str, pair: &Pair, passes: &[&str], rounds: usi
     let mut rounds_ms = Vec::with_capacity(rounds);
     for round in 0..rounds {
         let (ta, tb) = if round % 2 == 0 {
-            let ta = frame_ms(gpu, a)?;
-            (ta, frame_ms(gpu, b)?)
+            let ta = frame_ms(gpu, a, repeats)?;
+            (ta, frame_ms(gpu, b, repeats)?)
         } else {
-            let tb = frame_ms(gpu, b)?;
-            (frame_ms(gpu, a)?, tb)
+            let tb = frame_ms(gpu, b, repeats)?;
+            (frame_ms(gpu, a, repeats)?, tb)
         };
         rounds_ms.push((ta, tb));
     }

@@ -81,6 +81,23 @@ impl Scene {
         }
     }
 
+    /// An `.obj` / `.obj.gz` file standing on a ground plane (as the dragon
+    /// and the buddha stand), framed as they are; its albedo is kept.
+    pub fn load_on_floor(path: &str) -> Result<Scene, Error> {
+        if !(path.ends_with(".obj") || path.ends_with(".obj.gz")) {
+            return Err(Error::UnknownScene(format!("{path} (a ground plane goes under an .obj or .obj.gz file)")));
+        }
+        let p = Path::new(path);
+        let name = p.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| path.to_string());
+        let mesh = load_obj(p)?;
+        let albedo = mesh.albedo.clone();
+        let mut scene = Scene::on_floor(&name, mesh, Vec3::new(0.3, 0.2, 1.0), 0.5);
+        scene.mesh.albedo[..albedo.len()].copy_from_slice(&albedo);
+        // The file's winding is unknown.
+        scene.cull_back_faces = false;
+        Ok(scene)
+    }
+
     /// The camera for a `width` × `height` frame.
     pub fn camera(&self, width: u32, height: u32) -> Camera {
         self.camera_at(self.eye, self.target, width, height)

@@ -2,7 +2,7 @@
 //! key pressed in the window and a `key` line of a script go through the
 //! same [`Action::for_key`], so a script replays exactly what a user does.
 
-use ssgi::{Adaptive, Config, Method, Samples, Temporal};
+use ssgi::{Adaptive, Config, Estimator, Method, Samples, Temporal};
 
 /// The buffer the window shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -71,6 +71,8 @@ pub enum Action {
     CycleUpsample,
     /// Temporal accumulation on or off.
     ToggleTemporal,
+    /// point → thickness → reach → march → point.
+    CycleEstimator,
     /// Show this buffer.
     Show(Buffer),
     /// The next (+1) or previous (−1) buffer.
@@ -89,7 +91,7 @@ pub enum Action {
 }
 
 /// Every key: its name (as a script writes it), and what it does.
-pub const KEYS: [(&str, &str); 19] = [
+pub const KEYS: [(&str, &str); 20] = [
     ("m", "method: none, SSAO, SSDO"),
     ("1 .. 5", "10, 20, 30, 40, 50 samples (uniform)"),
     ("a", "adaptive sampling on/off (per tile, from the importance map)"),
@@ -98,6 +100,7 @@ pub const KEYS: [(&str, &str); 19] = [
     ("f", "filter kernel: off, 3, 5, 7, 9"),
     ("u", "upsampling kernel: 3, 5"),
     ("t", "temporal accumulation on/off"),
+    ("e", "estimator: point, thickness, reach, march"),
     ("Tab", "next buffer (Shift+Tab: previous)"),
     ("F1 .. F7", "final, occlusion, bounce, normals, depth, importance, tiles"),
     ("p", "screenshot: the files of ssgi render, and screen.png"),
@@ -125,6 +128,7 @@ impl Action {
             "f" => Action::CycleFilter,
             "u" => Action::CycleUpsample,
             "t" => Action::ToggleTemporal,
+            "e" => Action::CycleEstimator,
             "Tab" => Action::NextBuffer(if shift { -1 } else { 1 }),
             "p" => Action::Screenshot,
             "c" => Action::PrintConfig,
@@ -208,6 +212,10 @@ impl Controls {
             Action::CycleScale => c.scale = next(&[1, 2, 4], c.scale),
             Action::CycleFilter => c.filter_kernel = next(&[1, 3, 5, 7, 9], c.filter_kernel),
             Action::CycleUpsample => c.upsample_kernel = next(&[3, 5], c.upsample_kernel),
+            Action::CycleEstimator => {
+                let at = Estimator::ALL.iter().position(|&e| e == c.estimator).map_or(0, |i| i + 1);
+                c.estimator = Estimator::ALL[at % Estimator::ALL.len()];
+            }
             Action::ToggleTemporal => {
                 c.temporal = match c.temporal {
                     Some(t) => {
@@ -230,7 +238,7 @@ impl Controls {
     }
 }
 
-/// One line for the window: method, samples, scale, kernels, temporal.
+/// One line for the window: method, samples, estimator, scale, kernels, temporal.
 pub fn summary(config: &Config) -> String {
     let samples = match config.samples {
         Samples::Uniform(n) => format!("{n} samples"),
@@ -250,7 +258,10 @@ pub fn summary(config: &Config) -> String {
         Some(t) => format!("on ({} frames)", t.max_history),
         None => "off".into(),
     };
-    format!("{method}, {samples}, scale 1/{}, filter {filter}{upsample}, temporal {temporal}", config.scale)
+    format!(
+        "{method}, {samples}, {} estimator, scale 1/{}, filter {filter}{upsample}, temporal {temporal}",
+        config.estimator, config.scale
+    )
 }
 
 #[cfg(test)]
@@ -259,7 +270,8 @@ mod tests {
 
     #[test]
     fn every_listed_key_has_an_action() {
-        for name in ["m", "1", "5", "a", "[", "]", "s", "f", "u", "t", "Tab", "F1", "F7", "p", "c", "h", "o", "r", "q"]
+        for name in
+            ["m", "1", "5", "a", "[", "]", "s", "f", "u", "t", "e", "Tab", "F1", "F7", "p", "c", "h", "o", "r", "q"]
         {
             assert!(Action::for_key(name, false).is_some(), "{name}");
         }

@@ -1,5 +1,5 @@
 //! `ssgi view`: a window on a scene. The mouse orbits, zooms and pans; the
-//! keys ([`controls::KEYS`]) switch the method, samples, scale, kernels,
+//! keys ([`controls::KEYS`]) switch the method, samples, estimator, scale, kernels,
 //! temporal accumulation and the buffer shown; each pass's time is on
 //! screen. A switch builds only the variants the new configuration needs
 //! and names them on screen the first time they compile; a switch back
