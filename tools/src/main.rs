@@ -333,6 +333,29 @@ fn write_text(path: &Path, text: &str) -> Result<(), Error> {
     output::write_atomic(path, |tmp| std::fs::write(tmp, text).map_err(|e| e.to_string()))
 }
 
+/// `--report`: the results a bench wrote to `out/results.json` (`what`
+/// names the kind in the error).
+fn read_results<T: serde::de::DeserializeOwned>(out: &Path, what: &str) -> Result<T, Error> {
+    let path = out.join("results.json");
+    let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
+    serde_json::from_str(&text).map_err(|e| Error::Output { path, message: format!("not {what} results file: {e}") })
+}
+
+/// Writes a bench's results to `out/results.json`.
+fn write_results<T: serde::Serialize>(out: &Path, results: &T) -> Result<(), Error> {
+    let path = out.join("results.json");
+    std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.to_path_buf(), source })?;
+    let json = serde_json::to_string_pretty(results)
+        .map_err(|e| Error::Output { path: path.clone(), message: e.to_string() })?;
+    write_text(&path, &json)
+}
+
+/// This run's command line, as results record it.
+fn command_line() -> String {
+    let command: Vec<String> = std::env::args().skip(1).collect();
+    format!("ssgi {}", command.join(" "))
+}
+
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     if args.temporal {
         return run_temporal_bench(args);
@@ -341,10 +364,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         return run_estimator_bench(args);
     }
     if args.report {
-        let path = args.out.join("results.json");
-        let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
-        let results: ssgi_tools::bench::Results = serde_json::from_str(&text)
-            .map_err(|e| Error::Output { path: path.clone(), message: format!("not a bench results file: {e}") })?;
+        let results: ssgi_tools::bench::Results = read_results(&args.out, "a bench")?;
         return write_report(&results, &args.out);
     }
     let mut options = if args.quick {
@@ -370,12 +390,8 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     options.images = Some(args.out.clone());
     let gpu = Gpu::new()?;
     let mut results = ssgi_tools::bench::run(&gpu, &options)?;
-    let command: Vec<String> = std::env::args().skip(1).collect();
-    results.command = format!("ssgi {}", command.join(" "));
-    std::fs::create_dir_all(&args.out).map_err(|source| Error::Io { path: args.out.clone(), source })?;
-    let json = serde_json::to_string_pretty(&results)
-        .map_err(|e| Error::Output { path: args.out.join("results.json"), message: e.to_string() })?;
-    write_text(&args.out.join("results.json"), &json)?;
+    results.command = command_line();
+    write_results(&args.out, &results)?;
     println!("wrote {}", args.out.join("results.json").display());
     write_report(&results, &args.out)
 }
@@ -389,11 +405,8 @@ impl BenchArgs {
 
 fn run_estimator_bench(args: &BenchArgs) -> Result<(), Error> {
     use ssgi_tools::bench::estimators;
-    let path = args.out.join("results.json");
     let results = if args.report {
-        let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
-        serde_json::from_str(&text)
-            .map_err(|e| Error::Output { path: path.clone(), message: format!("not an estimator results file: {e}") })?
+        read_results(&args.out, "an estimator")?
     } else {
         let mut options = if args.quick {
             estimators::Options::quick(args.cache.clone())
@@ -411,12 +424,8 @@ fn run_estimator_bench(args: &BenchArgs) -> Result<(), Error> {
         }
         (options.floor, options.truth_check) = (args.floor, args.truth_check.clone());
         let mut results = estimators::run(&Gpu::new()?, &options)?;
-        let command: Vec<String> = std::env::args().skip(1).collect();
-        results.command = format!("ssgi {}", command.join(" "));
-        std::fs::create_dir_all(&args.out).map_err(|source| Error::Io { path: args.out.clone(), source })?;
-        let json = serde_json::to_string_pretty(&results)
-            .map_err(|e| Error::Output { path: path.clone(), message: e.to_string() })?;
-        write_text(&path, &json)?;
+        results.command = command_line();
+        write_results(&args.out, &results)?;
         results
     };
     write_text(&args.out.join("results.md"), &estimators::markdown(&results))?;
@@ -433,11 +442,8 @@ fn run_estimator_bench(args: &BenchArgs) -> Result<(), Error> {
 
 fn run_temporal_bench(args: &BenchArgs) -> Result<(), Error> {
     use ssgi_tools::bench::temporal;
-    let path = args.out.join("results.json");
     let results = if args.report {
-        let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
-        serde_json::from_str(&text)
-            .map_err(|e| Error::Output { path: path.clone(), message: format!("not a temporal results file: {e}") })?
+        read_results(&args.out, "a temporal")?
     } else {
         let mut options = temporal::Options::full();
         if let Some(s) = args.scene_list() {
@@ -452,12 +458,8 @@ fn run_temporal_bench(args: &BenchArgs) -> Result<(), Error> {
             options.rounds = 0;
         }
         let mut results = temporal::run(&Gpu::new()?, &options)?;
-        let command: Vec<String> = std::env::args().skip(1).collect();
-        results.command = format!("ssgi {}", command.join(" "));
-        std::fs::create_dir_all(&args.out).map_err(|source| Error::Io { path: args.out.clone(), source })?;
-        let json = serde_json::to_string_pretty(&results)
-            .map_err(|e| Error::Output { path: path.clone(), message: e.to_string() })?;
-        write_text(&path, &json)?;
+        results.command = command_line();
+        write_results(&args.out, &results)?;
         results
     };
     write_text(&args.out.join("results.md"), &temporal::markdown(&results))?;

@@ -10,10 +10,9 @@
 //! measures the bench truth's real noise against it.
 
 use super::ratio::{self, Ratio};
-use super::{judged, Case, TruthInfo, JUDGED, TIMED};
+use super::{Case, TruthInfo, JUDGED, TIMED};
 use crate::frame::SceneFrame;
 use crate::ground_truth::GroundTruth;
-use crate::metrics;
 use crate::scenes::Scene;
 use crate::timing::time_passes;
 use crate::{Error, DEFAULT_VARIANTS};
@@ -195,28 +194,6 @@ fn with_setting(config: Config, (estimator, thickness, bias): (Estimator, f32, f
     Config { estimator, thickness: if thickness > 0.0 { thickness } else { config.thickness }, bias, ..config }
 }
 
-/// The truth of one scene, with what judging against it needs.
-struct Judge {
-    truth: super::SceneTruth,
-}
-
-impl Judge {
-    /// The error of `frame`'s current pipeline (judged outputs) against the truth.
-    fn errors(&self, gpu: &Gpu, frame: &SceneFrame, method: Method) -> Result<metrics::Errors, Error> {
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        frame.pipeline.encode(&mut encoder, &frame.inputs())?;
-        gpu.queue.submit([encoder.finish()]);
-        gpu.finish()?;
-        let p = &frame.pipeline;
-        let occlusion = gpu.read_texture(p.occlusion().ok_or_else(|| Error::gpu("no occlusion output"))?)?;
-        let bounce = p.bounce().map(|b| gpu.read_texture(b)).transpose()?;
-        let t = &self.truth;
-        let values = judged(method, &occlusion, bounce.as_deref(), &t.normals, &t.covered, &t.environment);
-        let reference = if method == Method::Ssao { &t.gt.ao } else { &t.ssdo };
-        Ok(metrics::compare(&values, reference, t.gt.width, t.gt.height))
-    }
-}
-
 fn load(options: &Options, name: &str) -> Result<Scene, Error> {
     if options.floor && !crate::scenes::NAMES.contains(&name) {
         Scene::load_on_floor(name)
@@ -243,7 +220,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<EstimatorResults, Error> {
         timed: Vec::new(),
     };
     let swept = settings(options);
-    let mut judges = Vec::new();
+    let mut truths = Vec::new();
     for name in &options.scenes {
         let scene = load(options, name)?;
         let converged = |method| super::converged(method).config(JUDGED);
@@ -260,12 +237,11 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<EstimatorResults, Error> {
             );
             results.truth_checks.push(check);
         }
-        let judge = Judge { truth };
         for method in [Method::Ssao, Method::Ssdo] {
             let base = Config { radius: scene.radius, environment: scene.environment, ..converged(method) };
             for (k, &setting) in swept.iter().enumerate() {
                 frame.reconfigure(gpu, &DEFAULT_VARIANTS, with_setting(base, setting))?;
-                let e = judge.errors(gpu, &frame, method)?;
+                let e = truth.errors(gpu, &frame, method)?;
                 eprintln!(
                     "[{}/{}] {name} {} {} thickness {} bias {}: rmse {:.4}, bias {:+.4}",
                     k + 1,
@@ -288,11 +264,11 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<EstimatorResults, Error> {
                 });
             }
         }
-        judges.push((scene, judge));
+        truths.push((scene, truth));
     }
     results.best = Estimator::ALL.iter().filter_map(|&e| best(&results.errors, e)).collect();
 
-    for (scene, judge) in &judges {
+    for (scene, truth) in &truths {
         // Each estimator's occlusion pass against point's, interleaved, at the
         // paper's settings and at each estimator's best setting; point
         // against itself is the A / A control.
@@ -341,7 +317,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<EstimatorResults, Error> {
                         .sum();
                     let judged_config = Config { outputs: JUDGED, ..*frame.pipeline.config() };
                     frame.reconfigure(gpu, &DEFAULT_VARIANTS, judged_config)?;
-                    let e = judge.errors(gpu, &frame, method)?;
+                    let e = truth.errors(gpu, &frame, method)?;
                     let Samples::Uniform(samples) = case.samples else { continue };
                     let record = TimedRecord {
                         scene: scene.name.clone(),

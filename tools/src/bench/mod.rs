@@ -439,6 +439,23 @@ struct SceneTruth {
     info: TruthInfo,
 }
 
+impl SceneTruth {
+    /// The error against this truth of `frame`'s pipeline (judged outputs),
+    /// run once more.
+    fn errors(&self, gpu: &Gpu, frame: &SceneFrame, method: Method) -> Result<Errors, Error> {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        frame.pipeline.encode(&mut encoder, &frame.inputs())?;
+        gpu.queue.submit([encoder.finish()]);
+        gpu.finish()?;
+        let p = &frame.pipeline;
+        let occlusion = gpu.read_texture(p.occlusion().ok_or_else(|| Error::gpu("no occlusion output"))?)?;
+        let bounce = p.bounce().map(|b| gpu.read_texture(b)).transpose()?;
+        let values = judged(method, &occlusion, bounce.as_deref(), &self.normals, &self.covered, &self.environment);
+        let reference = if method == Method::Ssao { &self.gt.ao } else { &self.ssdo };
+        Ok(metrics::compare(&values, reference, self.gt.width, self.gt.height))
+    }
+}
+
 /// The truth of the G-buffer `frame` rendered last, `samples` rays a pixel
 /// from ray set `seed`: from the cache, or traced and cached.
 fn scene_truth(gpu: &Gpu, frame: &SceneFrame, samples: u32, seed: u32, cache: &Path) -> Result<SceneTruth, Error> {
