@@ -346,7 +346,7 @@ pub struct Config {
     pub environment: EnvironmentLight,
     /// Run the bilateral filter as one 2D pass instead of the default two
     /// separable passes (x, then y). The separable filter was measured 1.8
-    /// to 5.7× faster at kernels 7 and 9 at equal output (see the README).
+    /// to 5.7× faster at kernels 7 and 9 at equal output (see docs/speed-accuracy.md in the repository).
     /// Needs a grid with `filter_2d: true`. Default false.
     pub filter_2d: bool,
     /// The full-resolution results to produce (see [`Outputs`]). Default

@@ -103,7 +103,7 @@ impl Signal {
 }
 
 /// How the occlusion pass decides that a sample's direction is blocked
-/// (see the README's "Estimators"). Each is its own variant, unrolled. The
+/// (see docs/estimators.md in the repository). Each is its own variant, unrolled. The
 /// default, `March`, is what `ssgi bench --estimators` chose: the lowest
 /// error to the ray-traced truth on every scene, within 1.3× the paper's
 /// occlusion time.

@@ -217,7 +217,7 @@ struct ConfigArgs {
     #[arg(long)]
     radius: Option<f32>,
     /// How a sample counts as blocked: point (the paper's), thickness, reach
-    /// or march (see the README's "Estimators").
+    /// or march (see docs/estimators.md).
     #[arg(long, default_value_t = Config::default().estimator, value_parser = str::parse::<ssgi::Estimator>)]
     estimator: ssgi::Estimator,
     /// Thickness assumed behind the depth buffer by the thickness and march

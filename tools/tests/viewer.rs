@@ -158,11 +158,11 @@ fn the_scripted_viewer_shows_every_buffer_resizes_and_matches_render() {
 }
 
 #[test]
-fn the_readme_lists_every_key() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md");
+fn the_viewer_page_lists_every_key() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/viewer.md");
     let readme = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     for (key, what) in ssgi_tools::viewer::controls::KEYS {
         let row = format!("| `{key}` | {what} |");
-        assert!(readme.contains(&row), "README.md lacks the key row {row}");
+        assert!(readme.contains(&row), "docs/viewer.md lacks the key row {row}");
     }
 }

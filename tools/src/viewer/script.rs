@@ -1,4 +1,4 @@
-//! Scripted input for `ssgi view --script FILE`: the tests' and the README
+//! Scripted input for `ssgi view --script FILE`: the tests' and docs/viewer.md's
 //! pictures' way to drive the window. One command a line, `#` starts a comment:
 //!
 //! ```text
@@ -71,7 +71,7 @@ fn parse_step(words: &[&str]) -> Result<Step, String> {
                 Some(other) => return Err(format!("`{other}`: the only key modifier is `shift`")),
             };
             if super::controls::Action::for_key(name, shift).is_none() {
-                return Err(format!("unknown key `{name}` (see the key table in the README)"));
+                return Err(format!("unknown key `{name}` (see the key table in docs/viewer.md)"));
             }
             Step::Key { name: name.to_string(), shift }
         }
