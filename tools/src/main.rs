@@ -3,6 +3,7 @@
 
 use clap::{Args, Parser, Subcommand};
 use ssgi::{Adaptive, Config, Gpu, Method, SampleSet, Samples};
+use ssgi_tools::bench::{command_line, read_results, write_results};
 use ssgi_tools::emit::Format;
 use ssgi_tools::frame::{CameraPath, SceneFrame};
 use ssgi_tools::output;
@@ -331,29 +332,6 @@ fn emit<'a>(
 
 fn write_text(path: &Path, text: &str) -> Result<(), Error> {
     output::write_atomic(path, |tmp| std::fs::write(tmp, text).map_err(|e| e.to_string()))
-}
-
-/// `--report`: the results a bench wrote to `out/results.json` (`what`
-/// names the kind in the error).
-fn read_results<T: serde::de::DeserializeOwned>(out: &Path, what: &str) -> Result<T, Error> {
-    let path = out.join("results.json");
-    let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
-    serde_json::from_str(&text).map_err(|e| Error::Output { path, message: format!("not {what} results file: {e}") })
-}
-
-/// Writes a bench's results to `out/results.json`.
-fn write_results<T: serde::Serialize>(out: &Path, results: &T) -> Result<(), Error> {
-    let path = out.join("results.json");
-    std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.to_path_buf(), source })?;
-    let json = serde_json::to_string_pretty(results)
-        .map_err(|e| Error::Output { path: path.clone(), message: e.to_string() })?;
-    write_text(&path, &json)
-}
-
-/// This run's command line, as results record it.
-fn command_line() -> String {
-    let command: Vec<String> = std::env::args().skip(1).collect();
-    format!("ssgi {}", command.join(" "))
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {

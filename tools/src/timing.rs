@@ -30,16 +30,12 @@ impl PassTimes {
     }
 }
 
-pub fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(|a, b| a.total_cmp(b));
-    let n = values.len();
-    if n == 0 {
-        0.0
-    } else if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
+/// The median of the finite values of `values` (the mean of the middle two
+/// on an even count); NaN when none is finite. The one median of the tools.
+pub fn median(values: &[f64]) -> f64 {
+    let mut sorted: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    sorted.sort_by(f64::total_cmp);
+    quantile(&sorted, 0.5)
 }
 
 /// The `q` quantile (0 to 1) of ascending `sorted`, interpolated between
@@ -99,7 +95,7 @@ pub fn time_passes(
     Ok(PassTimes {
         passes,
         first_ms: first,
-        median_ms: samples.iter_mut().map(|s| median(s)).collect(),
+        median_ms: samples.iter().map(|s| median(s)).collect(),
         frames,
         clock: clock(gpu),
     })

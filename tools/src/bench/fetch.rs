@@ -111,7 +111,7 @@ pub fn measure(
                 with.push(run(&fetch)?);
                 without.push(run(&alu)?);
             }
-            let (fetch_ms, alu_ms) = (median(&mut with), median(&mut without));
+            let (fetch_ms, alu_ms) = (median(&with), median(&without));
             let fetches = (texels * u64::from(FETCH_RATE_FETCHES)) as f64;
             // A difference within the noise leaves the rate unknown (NaN), not infinite.
             let per_ms = if fetch_ms > alu_ms { fetches / (fetch_ms - alu_ms) } else { f64::NAN };

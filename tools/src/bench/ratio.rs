@@ -109,7 +109,7 @@ pub fn measure_best_of(
     }
     let mut out = Vec::new();
     for &pass in passes {
-        let (mut a_ms, mut b_ms): (Vec<f64>, Vec<f64>) =
+        let (a_ms, b_ms): (Vec<f64>, Vec<f64>) =
             rounds_ms.iter().map(|(ta, tb)| (selected(a, ta, pass), selected(b, tb, pass))).unzip();
         if a_ms.iter().chain(&b_ms).any(|&t| t <= 0.0) {
             continue;
@@ -122,8 +122,8 @@ pub fn measure_best_of(
             a: pair.a.1.clone(),
             b: pair.b.1.clone(),
             pass: pass.to_string(),
-            a_ms: median(&mut a_ms),
-            b_ms: median(&mut b_ms),
+            a_ms: median(&a_ms),
+            b_ms: median(&b_ms),
             ratio: quantile(&ratios, 0.5),
             q1: quantile(&ratios, 0.25),
             q3: quantile(&ratios, 0.75),

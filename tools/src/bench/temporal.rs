@@ -6,8 +6,8 @@
 //! pixels whose history the accumulation rejected this frame (disoccluded),
 //! each configuration on the same pixels.
 
+use super::core::{self, judged, met, Case, JUDGED, TIMED};
 use super::ratio::{self, Ratio};
-use super::{judged, Case, JUDGED, TIMED};
 use crate::frame::{CameraPath, SceneFrame};
 use crate::scenes::Scene;
 use crate::timing::time_passes;
@@ -103,7 +103,7 @@ pub fn warm_up(results: &TemporalResults) -> u32 {
 }
 
 fn case(options: &Options, method: Method, temporal: bool, samples: u32) -> Config {
-    let paper = Case { samples: Samples::Uniform(samples), ..super::paper(method) };
+    let paper = Case { samples: Samples::Uniform(samples), ..core::paper(method) };
     Config { temporal: temporal.then_some(options.temporal), ..paper.config(JUDGED) }
 }
 
@@ -251,7 +251,7 @@ fn sequence(
     // judged) and shares its sample pattern with uniform sampling, so it
     // would favour the configurations that repeat that pattern.
     let still = Temporal { max_history: TEMPORAL_PHASES, ..Temporal::default() };
-    let converged = Config { temporal: Some(still), ..super::converged(method).config(JUDGED) };
+    let converged = Config { temporal: Some(still), ..core::converged(method).config(JUDGED) };
     let mut base = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), converged, true, w, h)?;
     let pipelines: Vec<Pipeline> = CONFIGS
         .iter()
@@ -351,14 +351,6 @@ fn mean(values: impl Iterator<Item = f32>) -> f32 {
     v.iter().sum::<f32>() / v.len().max(1) as f32
 }
 
-fn met(ok: bool) -> &'static str {
-    if ok {
-        "**met**"
-    } else {
-        "**missed**"
-    }
-}
-
 /// results.md: every target, met or missed, with its figures.
 pub fn markdown(r: &TemporalResults) -> String {
     let warm = warm_up(r);
@@ -441,7 +433,7 @@ pub fn charts(r: &TemporalResults, out: &Path) -> Result<Vec<PathBuf>, Error> {
     for scene in scenes {
         for path in ["static", "orbit"] {
             let file = format!("error-{scene}-{path}");
-            written.extend(super::plot(out, &file, (1200, 520), &ErrorChart { results: r, scene, path })?);
+            written.extend(super::charts::plot(out, &file, (1200, 520), &ErrorChart { results: r, scene, path })?);
         }
     }
     Ok(written)
@@ -456,7 +448,7 @@ struct ErrorChart<'a> {
     path: &'a str,
 }
 
-impl super::Figure for ErrorChart<'_> {
+impl super::charts::Figure for ErrorChart<'_> {
     fn draw<DB: plotters::prelude::DrawingBackend>(
         &self,
         root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,

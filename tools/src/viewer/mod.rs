@@ -13,8 +13,11 @@
 
 pub mod controls;
 mod display;
+mod frames;
 mod orbit;
 pub mod script;
+
+pub use frames::{Event, FrameRecord, Steady};
 
 use crate::frame::SceneFrame;
 use crate::scenes::Scene;
@@ -139,70 +142,6 @@ impl ApplicationHandler for App {
 enum Flow {
     Continue,
     Exit,
-}
-
-/// One frame's times, as frames.json records them.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct FrameRecord {
-    pub frame: u32,
-    /// This frame, from its start to the end of its present (the G-buffer,
-    /// the GI, the display pass, present, and the viewer's own work), ms.
-    pub frame_ms: f64,
-    /// From this frame's start to the next's (events, script and
-    /// screenshots included), ms; null for the last.
-    pub interval_ms: Option<f64>,
-    /// The G-buffer's time (the scene's raster passes).
-    pub gbuffer_ms: f64,
-    /// The GI passes' time, summed.
-    pub gi_ms: f64,
-    /// The display pass, present and the wait for them.
-    pub display_ms: f64,
-    pub buffer: &'static str,
-    /// Variants compiled before this frame (its configuration's first frame).
-    pub compiled: usize,
-    pub config: String,
-}
-
-/// What happened, in order, as frames.json records it.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct Event {
-    /// The frame it happened before.
-    pub frame: u32,
-    pub kind: &'static str,
-    pub detail: String,
-    /// `compiled`: the variants it compiled (none: a switch to known ones).
-    pub variants: Vec<&'static str>,
-    /// `compiled`: building the pipeline and its first (warm-up) frame, ms.
-    pub ms: Option<f64>,
-}
-
-/// The steady frames of a run (each configuration's after its first),
-/// as frames.json sums them up: quartiles (25 %, median, 75 %).
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct Steady {
-    pub config: String,
-    pub frames: usize,
-    /// Each frame's time over its G-buffer + GI time.
-    pub frame_over_work: [f64; 3],
-    pub display_ms: [f64; 3],
-    pub frame_ms: [f64; 3],
-}
-
-impl Steady {
-    fn of(records: &[&FrameRecord], config: &str) -> Self {
-        let quartiles = |f: fn(&FrameRecord) -> f64| -> [f64; 3] {
-            let mut v: Vec<f64> = records.iter().map(|r| f(r)).collect();
-            v.sort_by(|a, b| a.total_cmp(b));
-            [0.25, 0.5, 0.75].map(|q| timing::quantile(&v, q))
-        };
-        Steady {
-            config: config.to_string(),
-            frames: records.len(),
-            frame_over_work: quartiles(|r| r.frame_ms / (r.gbuffer_ms + r.gi_ms)),
-            display_ms: quartiles(|r| r.display_ms),
-            frame_ms: quartiles(|r| r.frame_ms),
-        }
-    }
 }
 
 /// A script being replayed.
@@ -579,18 +518,18 @@ impl Viewer {
             controls::summary(self.frame.pipeline.config()),
             format!("showing {} (Tab, F1-F7)   h: keys", self.controls.buffer.name()),
         ];
-        let mut frame_ms: Vec<f64> = self.recent.iter().map(|(ms, _)| *ms).collect();
+        let frame_ms: Vec<f64> = self.recent.iter().map(|(ms, _)| *ms).collect();
         let medians: Vec<f64> = (0..times.len())
             .map(|i| {
                 let mut v: Vec<f64> = self.recent.iter().filter_map(|(_, t)| t.get(i).copied()).collect();
                 v.push(times[i]);
-                median(&mut v)
+                median(&v)
             })
             .collect();
         let work: f64 = medians.iter().sum();
         lines.push(format!(
             "frame {:.1} ms   G-buffer + GI {work:.1} ms   ({} clock, median of {} frames)",
-            if frame_ms.is_empty() { f64::NAN } else { median(&mut frame_ms) },
+            median(&frame_ms),
             timing::clock(&self.gpu),
             self.recent.len() + 1,
         ));
