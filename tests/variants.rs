@@ -89,6 +89,7 @@ static APP: ssgi::Registry = ssgi::variants! {
 
 #[test]
 fn a_reduced_grid_generates_only_its_variants() {
+    assert_eq!(APP.variants.len(), 5);
     let mut keys: Vec<_> = APP.names().collect();
     keys.sort_unstable();
     assert_eq!(keys, ["composite_none", "composite_ssao", "filter_ssao_k5_x", "filter_ssao_k5_y", "ssao_s20"]);

@@ -1,5 +1,10 @@
 //! Broken templates and out-of-range grids fail the build with a readable
 //! message (the expected messages are the .stderr files next to each case).
+//! The cases expand `ssgi::variants!` as an app does, through `ssgi`; they
+//! live here, beside the generator, so that trybuild checks them against
+//! this crate's few dependencies and not the whole workspace's. That a
+//! valid grid of another crate compiles and runs is `tests/variants.rs`'s
+//! `a_reduced_grid_generates_only_its_variants`.
 
 #[test]
 fn generator_errors_fail_the_build() {
@@ -9,5 +14,4 @@ fn generator_errors_fail_the_build() {
     t.compile_fail("tests/ui/samples_too_many.rs");
     t.compile_fail("tests/ui/even_kernel.rs");
     t.compile_fail("tests/ui/mismatched_uniforms.rs");
-    t.pass("tests/ui/reduced_grid.rs");
 }
