@@ -79,6 +79,18 @@ pub enum Error {
         name: &'static str,
     },
 
+    /// A variant binds a resource that its pass wires to something of
+    /// another kind (a buffer for a texture, a target of another format).
+    #[error("variant `{key}` binds `{name}`, which its pass wires to something else: it needs {expected}")]
+    MiswiredResource {
+        /// The variant.
+        key: &'static str,
+        /// The WGSL variable it binds.
+        name: &'static str,
+        /// What the binding needs.
+        expected: &'static str,
+    },
+
     /// A frame size the pipeline cannot run at.
     #[error("frame size {width}x{height} is not supported: {reason}")]
     FrameSize {

@@ -1,8 +1,9 @@
 //! The generated registry: every default variant translates to all five
 //! formats; keys and errors; a reduced grid from another crate.
 
+use ssgi::passes::Plan;
 use ssgi::registry::PassKind;
-use ssgi::{Config, Error, Method, Samples};
+use ssgi::{Adaptive, Config, Error, Method, Outputs, Samples, Shader, Temporal};
 use ssgi_tools::emit::{translate, Format};
 use ssgi_tools::DEFAULT_VARIANTS;
 
@@ -33,15 +34,16 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     assert_eq!(count(PassKind::Filter), 3 * 4 * 3 + 3 * 3);
     // The separate upsampling for the two layouts that keep their signals apart.
     assert_eq!(count(PassKind::Upsample), 2 * 2 * 2 + 2);
-    // The fused resolve for all three: 2 kernels × 2 scales, and generic.
-    assert_eq!(count(PassKind::Resolve), 3 * 2 * 2 + 3);
+    // The fused resolve (the lighting alone) for the two layouts it can
+    // read, SSAO's and SSDO's summed: 2 kernels × 2 scales, and generic.
+    assert_eq!(count(PassKind::Resolve), 2 * 2 * 2 + 2);
     assert_eq!(count(PassKind::Downsample), 2 + 1);
     assert_eq!(count(PassKind::FetchRate), 4);
     // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 36 filter + 8 upsample
-    // + 12 resolve + 4 composite = 100 for the GI, 21 generic, 4 fetch rate
+    // + 8 resolve + 4 composite = 96 for the GI, 20 generic, 4 fetch rate
     // kernels, 120 occlusion variants of phases 1 to 4 and 6 temporal passes;
     // then the other three estimators' copies of the 156 occlusion variants.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 100 + 21 + 4 + 120 + 6 + 3 * 156);
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 96 + 20 + 4 + 120 + 6 + 3 * 156);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();
@@ -103,4 +105,88 @@ fn a_reduced_grid_generates_only_its_variants() {
     );
     assert!(Config { scale: 2, ..ok }.validate(&APP).is_err());
     assert!(Config { method: Method::Ssdo, ..ok }.validate(&APP).is_err());
+}
+
+/// Every configuration of the default grid that validates: each dimension
+/// only where it changes the plan (the upsampling kernel at reduced scales,
+/// the 2D filter with a filter).
+fn default_grid_configs() -> Vec<Config> {
+    let g = &DEFAULT_VARIANTS.grid;
+    let mut samples: Vec<Samples> = g.samples.iter().map(|&n| Samples::Uniform(n)).collect();
+    if g.adaptive {
+        samples.push(Samples::Adaptive(Adaptive::default()));
+    }
+    let filters: Vec<u32> = std::iter::once(1).chain(g.filter_kernels.iter().copied()).collect();
+    let temporal = [None, Some(Temporal::default()), Some(Temporal { motion_vectors: true, ..Temporal::default() })];
+    let bounce = Outputs { lighting: false, occlusion: false, bounce: true };
+    let outputs = [Outputs::ALL, Outputs::LIGHTING, Outputs::OCCLUSION, bounce, Outputs::NONE];
+    let mut configs = Vec::new();
+    for method in std::iter::once(Method::None).chain(g.methods.iter().copied()) {
+        for (&estimator, &samples, &filter_kernel, &scale) in itertools4(g.estimators, &samples, &filters, g.scales) {
+            let upsample_kernels = if scale > 1 { g.upsample_kernels } else { &g.upsample_kernels[..1] };
+            let filter_2d: &[bool] = if filter_kernel > 1 { &[false, true] } else { &[false] };
+            for (&upsample_kernel, &tile_size, &filter_2d) in itertools3(upsample_kernels, g.tile_sizes, filter_2d) {
+                for shader in [Shader::Specialised, Shader::Generic] {
+                    for temporal in temporal {
+                        for outputs in outputs {
+                            let config = Config {
+                                method,
+                                estimator,
+                                samples,
+                                filter_kernel,
+                                scale,
+                                upsample_kernel,
+                                tile_size,
+                                filter_2d,
+                                shader,
+                                temporal,
+                                outputs,
+                                ..Config::default()
+                            };
+                            if config.validate(&DEFAULT_VARIANTS).is_ok() {
+                                configs.push(config);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    configs
+}
+
+fn itertools3<'a, A, B, C>(a: &'a [A], b: &'a [B], c: &'a [C]) -> impl Iterator<Item = (&'a A, &'a B, &'a C)> {
+    a.iter().flat_map(move |x| b.iter().flat_map(move |y| c.iter().map(move |z| (x, y, z))))
+}
+
+fn itertools4<'a, A, B, C, D>(
+    a: &'a [A],
+    b: &'a [B],
+    c: &'a [C],
+    d: &'a [D],
+) -> impl Iterator<Item = (&'a A, &'a B, &'a C, &'a D)> {
+    a.iter().flat_map(move |w| itertools3(b, c, d).map(move |(x, y, z)| (w, x, y, z)))
+}
+
+/// No device: every plan of the default grid gives every group-0 binding of
+/// every variant it runs a slot that can bind it (`Plan::check_wiring`,
+/// which `Plan::new` runs), so a template and its pass module cannot drift
+/// apart unseen until a frame is encoded.
+#[test]
+fn every_plan_of_the_default_grid_wires_every_binding_of_its_variants() {
+    let configs = default_grid_configs();
+    assert!(configs.len() > 1000, "{} configurations", configs.len());
+    let mut variants = std::collections::BTreeSet::new();
+    for config in &configs {
+        let plan = Plan::new(&DEFAULT_VARIANTS, config).unwrap_or_else(|e| panic!("{config:?}: {e}"));
+        assert_eq!(plan.check_wiring().map_err(|e| e.to_string()), Ok(()), "{config:?}");
+        variants.extend(plan.passes().iter().flat_map(|p| p.variants()).map(|v| v.name));
+    }
+    // Every screen-space variant of the grid is run by some plan, so each was checked.
+    let screen_space = DEFAULT_VARIANTS
+        .variants
+        .iter()
+        .filter(|v| !matches!(v.key.pass(), PassKind::Shadow | PassKind::Gbuffer | PassKind::FetchRate));
+    let unplanned: Vec<_> = screen_space.filter(|v| !variants.contains(v.name)).map(|v| v.name).collect();
+    assert!(unplanned.is_empty(), "variants no plan runs: {unplanned:?}");
 }

@@ -191,7 +191,11 @@ fn keys(grid: &Grid) -> Vec<Key> {
                 upsamplings.push(None);
             }
             for &upsampling in &upsamplings {
-                out.push(Key::Resolve { signal, upsampling });
+                // The resolve runs for the lighting alone, where SSDO's
+                // signal is always summed (Config::ssdo_summed).
+                if signal != Signal::Ssdo {
+                    out.push(Key::Resolve { signal, upsampling });
+                }
                 if signal != Signal::SsdoSummed {
                     out.push(Key::Upsample { signal, upsampling });
                 }

@@ -3,7 +3,7 @@
 //! (classify.wgsl): the histogram of importance, the bin → count table that
 //! meets the budget, the lists, and the indirect arguments of each.
 
-use super::plan::Planner;
+use super::planner::Planner;
 use super::{AdaptiveBuffer as B, Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
 use crate::Error;

@@ -2,7 +2,7 @@
 //! times the ambient term, from the full-resolution signals, or from the
 //! environment alone without GI.
 
-use super::plan::Planner;
+use super::planner::Planner;
 use super::{Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
 use crate::{Error, Method};

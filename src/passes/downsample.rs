@@ -2,7 +2,7 @@
 //! depth medoid of each block and its normal, so that the geometry the
 //! occlusion pass sees is real geometry, never an average across an edge.
 
-use super::plan::Planner;
+use super::planner::Planner;
 use super::{Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
 use crate::Error;

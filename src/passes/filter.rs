@@ -1,7 +1,7 @@
 //! The geometry-aware bilateral filter (bilateral.wgsl): two separable
 //! passes, x then y, or the 2D kernel in one (`Config::filter_2d`).
 
-use super::plan::{stage_wiring, Planner, Stage, OUTPUT};
+use super::planner::{stage_wiring, Planner, StageTargets, OUTPUT};
 use super::{Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
 use crate::variant_key::Axis;
@@ -9,7 +9,11 @@ use crate::Error;
 
 /// Plans the filter of stage `from`; returns the stage it writes (the
 /// full-resolution outputs at scale 1).
-pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], from: Stage) -> Result<Stage, Error> {
+pub(super) fn plan(
+    p: &mut Planner,
+    geometry: &[(&'static str, Slot); 2],
+    from: StageTargets,
+) -> Result<StageTargets, Error> {
     let to = if p.config.scale > 1 { (Target::Filtered, Target::FilteredBounce, Extent::Compute) } else { OUTPUT };
     let key =
         |p: &Planner, axis| Key::Filter { signal: p.signal(), kernel: p.specialised(p.config.filter_kernel), axis };

@@ -23,6 +23,7 @@ mod downsample;
 mod filter;
 mod occlusion;
 mod plan;
+mod planner;
 mod temporal;
 mod uniforms;
 mod upsample;
@@ -39,8 +40,7 @@ pub use plan::{InputNeeds, Plan, PlannedPass};
 use crate::registry::{Registry, Variant};
 use crate::{Config, Error, Samples};
 use plan::TargetSpec;
-use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
-use std::sync::Mutex;
+use temporal::History;
 
 /// The app's G-buffer, at the pipeline's full resolution: every texture the
 /// same size (the depth's size is the frame's), each created with
@@ -207,18 +207,6 @@ struct Texture {
     side: u32,
     texture: wgpu::Texture,
     view: wgpu::TextureView,
-}
-
-/// What the temporal accumulation carries from frame to frame.
-struct History {
-    /// `TemporalUniforms`.
-    uniforms: wgpu::Buffer,
-    /// Frames prepared: its parity is this frame's side of each alternating target.
-    frames: AtomicU32,
-    /// Whether last frame's side holds a whole frame at this size.
-    written: AtomicBool,
-    /// The camera of that frame.
-    camera: Mutex<Option<Camera>>,
 }
 
 struct Buffers {
@@ -399,17 +387,7 @@ impl Pipeline {
             }
             _ => None,
         };
-        let history = config.temporal.map(|_| History {
-            uniforms: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("ssgi temporal uniforms"),
-                size: std::mem::size_of::<TemporalUniforms>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
-            frames: AtomicU32::new(0),
-            written: AtomicBool::new(false),
-            camera: Mutex::new(None),
-        });
+        let history = config.temporal.map(|_| History::new(device));
         // Nearest, clamped: textureSampleLevel through it is exact and faster
         // than textureLoad on llvmpipe, and off-frame reads clamp to the edge.
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -472,7 +450,7 @@ impl Pipeline {
     /// a camera cut; a resize does it itself). Nothing without temporal accumulation.
     pub fn reset_history(&self) {
         if let Some(h) = &self.history {
-            h.written.store(false, Ordering::Relaxed);
+            h.reset();
         }
     }
 
@@ -592,7 +570,7 @@ impl Pipeline {
             return None;
         }
         let side = match &self.history {
-            Some(h) if alternating => (h.frames.load(Ordering::Relaxed) & 1) ^ u32::from(previous),
+            Some(h) if alternating => h.side(previous),
             _ => 0,
         };
         self.textures.iter().find(|t| t.target == target && t.side == side)
@@ -666,7 +644,7 @@ impl Pipeline {
             + self.buffers.all_tiles.size()
             + self.frame.size()
             + self.generic.as_ref().map_or(0, |b| b.size())
-            + self.history.as_ref().map_or(0, |h| h.uniforms.size())
+            + self.history.as_ref().map_or(0, |h| h.uniforms().size())
     }
 
     /// The uniforms every pass reads for a frame seen by `camera`.
@@ -712,12 +690,7 @@ impl Pipeline {
         let uniforms = self.frame_uniforms(&inputs.camera);
         self.queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
         if let (Some(h), Some(t)) = (&self.history, &self.config.temporal) {
-            h.frames.fetch_add(1, Ordering::Relaxed);
-            let mut camera = h.camera.lock().unwrap_or_else(|e| e.into_inner());
-            let previous = if h.written.swap(true, Ordering::Relaxed) { camera.as_ref() } else { None };
-            let values = temporal_uniforms(t, previous);
-            self.queue.write_buffer(&h.uniforms, 0, bytemuck::bytes_of(&values));
-            *camera = Some(inputs.camera);
+            h.next_frame(&self.queue, t, inputs.camera);
             // The generic shader reads its frame's subset from its uniform.
             if let (Some(buffer), Samples::Uniform(n)) = (&self.generic, self.config.samples) {
                 let values = generic_uniforms(&self.config, n, inputs.frame);
@@ -766,7 +739,7 @@ impl Pipeline {
                 Slot::Albedo => Resource::View(inputs.albedo?),
                 Slot::DirectLight => Resource::View(inputs.direct_light?),
                 Slot::Motion => Resource::View(inputs.motion?),
-                Slot::Temporal => Resource::Buffer(&self.history.as_ref()?.uniforms),
+                Slot::Temporal => Resource::Buffer(self.history.as_ref()?.uniforms()),
                 Slot::Target(t) => Resource::View(&self.texture(t, false)?.view),
                 Slot::Previous(t) => Resource::View(&self.texture(t, true)?.view),
                 Slot::Buffer(b) => Resource::Buffer(adaptive(b)?),

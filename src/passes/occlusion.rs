@@ -3,14 +3,18 @@
 //! sample count. Uniform sampling has one list of every tile; adaptive
 //! sampling first builds the lists on the GPU ([`adaptive`](super::adaptive)).
 
-use super::plan::{Planner, Stage, COMMON};
+use super::planner::{Planner, StageTargets, COMMON};
 use super::{adaptive, Dispatch, Slot};
 use crate::constants::TEMPORAL_PHASES;
 use crate::registry::Key;
 use crate::{Error, Method, Samples};
 
 /// Plans the occlusion pass, writing stage `out`; returns it.
-pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], out: Stage) -> Result<Stage, Error> {
+pub(super) fn plan(
+    p: &mut Planner,
+    geometry: &[(&'static str, Slot); 2],
+    out: StageTargets,
+) -> Result<StageTargets, Error> {
     p.stage(out);
     let mut wiring: Vec<_> = COMMON.iter().chain(geometry).copied().collect();
     if p.config.method == Method::Ssdo {

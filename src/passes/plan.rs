@@ -7,11 +7,11 @@
 //! [`Plan::new`] reads top to bottom like the frame; each pass's part (its
 //! key and its wiring) lives in the pass's own module.
 
+use super::planner::{Planner, OUTPUT};
 use super::{composite, downsample, filter, occlusion, temporal, upsample};
 use super::{AdaptiveBuffer, Dispatch, Extent, FrameSizes, Slot, Target};
-use crate::registry::{Key, Registry, Variant};
-use crate::variant_key::{Signal, Upsampling};
-use crate::{Config, Error, Method, Shader};
+use crate::registry::{BindingType, Registry, Variant};
+use crate::{Config, Error, Method};
 
 /// One pass of a plan.
 #[derive(Clone, Debug)]
@@ -77,9 +77,6 @@ pub struct Plan {
     pub(super) signal: Option<(Target, Target)>,
 }
 
-/// A stage's signal targets: (signal, bounce, extent).
-pub(super) type Stage = (Target, Target, Extent);
-
 impl Plan {
     /// The plan of `config` with `registry`'s variants: fails if the
     /// configuration is out of range or needs a variant the registry lacks.
@@ -116,10 +113,61 @@ impl Plan {
         if config.outputs.lighting && !p.plan.has(Target::Lighting) {
             composite::plan(&mut p)?;
         }
+        p.plan.check_wiring()?;
         Ok(p.plan)
     }
 
-    fn empty(config: Config) -> Plan {
+    /// Every group-0 binding of every variant a pass runs has a slot in the
+    /// pass's wiring that can bind it: a uniform or storage buffer, a
+    /// sampler, a texture the plan allocates (a storage texture in the
+    /// target's own format) or one of the app's inputs. A template and its
+    /// pass module out of step fail here, when the plan is made, not on a
+    /// device at the first encode. Slots that a variant does not bind (the
+    /// generic uniforms of a specialised variant) are allowed.
+    pub fn check_wiring(&self) -> Result<(), Error> {
+        for pass in &self.passes {
+            for variant in pass.variants() {
+                for b in variant.bindings.iter().filter(|b| b.group == 0) {
+                    let slot = pass.wiring.iter().find(|(n, _)| *n == b.name).map(|&(_, s)| s);
+                    let slot = slot.ok_or(Error::UnboundResource { key: variant.name, name: b.name })?;
+                    if let Some(expected) = self.slot_mismatch(slot, b.ty) {
+                        return Err(Error::MiswiredResource { key: variant.name, name: b.name, expected });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// What a binding of type `ty` needs, if `slot` is not it.
+    fn slot_mismatch(&self, slot: Slot, ty: BindingType) -> Option<&'static str> {
+        use BindingType as B;
+        let target_format = |t: Target| self.targets.iter().find(|s| s.target == t).map(|s| s.format);
+        let ok = match slot {
+            Slot::Frame | Slot::Generic | Slot::Temporal => ty == B::Uniform,
+            Slot::Buffer(_) => matches!(ty, B::Uniform | B::Storage { .. }),
+            Slot::AllTiles | Slot::LevelTiles(_) => matches!(ty, B::Storage { .. }),
+            Slot::Sampler => ty == B::Sampler,
+            Slot::Depth => matches!(ty, B::Texture | B::DepthTexture),
+            Slot::Normals | Slot::Albedo | Slot::DirectLight | Slot::Motion => ty == B::Texture,
+            Slot::Previous(t) => ty == B::Texture && target_format(t).is_some(),
+            Slot::Target(t) => match (ty, target_format(t)) {
+                (B::Texture, Some(_)) => true,
+                (B::StorageTexture { format }, Some(f)) => format == f,
+                _ => false,
+            },
+        };
+        (!ok).then_some(match slot {
+            Slot::Target(_) | Slot::Previous(_) => "a texture the plan allocates, in the binding's format",
+            Slot::Sampler => "a sampler",
+            Slot::Frame | Slot::Generic | Slot::Temporal | Slot::Buffer(_) | Slot::AllTiles | Slot::LevelTiles(_) => {
+                "a buffer of the binding's kind"
+            }
+            Slot::Depth | Slot::Normals | Slot::Albedo | Slot::DirectLight | Slot::Motion => "a sampled texture",
+        })
+    }
+
+    pub(super) fn empty(config: Config) -> Plan {
         Plan { config, passes: Vec::new(), targets: Vec::new(), signal: None }
     }
 
@@ -154,124 +202,6 @@ impl Plan {
     fn has(&self, target: Target) -> bool {
         self.targets.iter().any(|t| t.target == target)
     }
-}
-
-/// The full-resolution outputs.
-pub(super) const OUTPUT: Stage = (Target::Occlusion, Target::Bounce, Extent::Full);
-
-/// A plan under construction, handed to each pass's `plan` in turn.
-pub(super) struct Planner<'a> {
-    registry: &'a Registry,
-    pub config: &'a Config,
-    pub plan: Plan,
-}
-
-impl Planner<'_> {
-    /// Appends a pass running the variant of `key`.
-    pub fn pass(
-        &mut self,
-        name: Option<&'static str>,
-        key: Key,
-        wiring: Vec<(&'static str, Slot)>,
-        dispatch: Dispatch,
-    ) -> Result<&mut PlannedPass, Error> {
-        let variant = self.registry.get(key)?;
-        let name = name.unwrap_or(variant.name);
-        let index = self.plan.passes.len();
-        self.plan.passes.push(PlannedPass { name, variant, phases: Vec::new(), wiring, dispatch, clears: Vec::new() });
-        Ok(&mut self.plan.passes[index])
-    }
-
-    /// Appends a pass that runs the variant of `keys[f mod keys.len()]` in
-    /// frame `f` (one key: [`pass`](Self::pass)).
-    pub fn phased_pass(
-        &mut self,
-        name: Option<&'static str>,
-        keys: &[Key],
-        wiring: Vec<(&'static str, Slot)>,
-        dispatch: Dispatch,
-    ) -> Result<&mut PlannedPass, Error> {
-        let phases = if keys.len() > 1 {
-            keys.iter().map(|&k| self.registry.get(k)).collect::<Result<Vec<_>, _>>()?
-        } else {
-            Vec::new()
-        };
-        let pass = self.pass(name, keys[0], wiring, dispatch)?;
-        pass.phases = phases;
-        Ok(pass)
-    }
-
-    /// Allocates `target` in `format` at `extent`.
-    pub fn texture(&mut self, target: Target, format: wgpu::TextureFormat, extent: Extent) {
-        self.plan.targets.push(TargetSpec { target, format, extent, alternating: false });
-    }
-
-    /// Allocates `target` as two textures that swap roles every frame.
-    pub fn alternating(&mut self, target: Target, format: wgpu::TextureFormat, extent: Extent) {
-        self.plan.targets.push(TargetSpec { target, format, extent, alternating: true });
-    }
-
-    /// Allocates a stage's signal (and SSDO's separate bounce).
-    pub fn stage(&mut self, (signal, bounce, extent): Stage) {
-        let format = if self.config.method == Method::Ssdo {
-            wgpu::TextureFormat::Rgba16Float
-        } else {
-            wgpu::TextureFormat::R32Float
-        };
-        self.texture(signal, format, extent);
-        if self.separate_bounce() {
-            self.texture(bounce, wgpu::TextureFormat::Rgba16Float, extent);
-        }
-    }
-
-    /// SSDO's bounce as a signal of its own (not summed, see [`Config::ssdo_summed`]).
-    pub fn separate_bounce(&self) -> bool {
-        self.config.method == Method::Ssdo && !self.config.ssdo_summed()
-    }
-
-    /// The signal layout in the keys.
-    pub fn signal(&self) -> Signal {
-        match self.config.method {
-            Method::Ssao => Signal::Ssao,
-            _ if self.config.ssdo_summed() => Signal::SsdoSummed,
-            _ => Signal::Ssdo,
-        }
-    }
-
-    /// `value` for a specialised variant, `None` for the generic one.
-    pub fn specialised<T>(&self, value: T) -> Option<T> {
-        (self.config.shader == Shader::Specialised).then_some(value)
-    }
-
-    /// The joint bilateral upsampling's specialisation (jbu.wgsl).
-    pub fn upsampling(&self) -> Option<Upsampling> {
-        self.specialised(Upsampling { kernel: self.config.upsample_kernel, scale: self.config.scale })
-    }
-}
-
-/// The uniforms and sampler that most passes bind.
-pub(super) const COMMON: [(&str, Slot); 3] =
-    [("frame", Slot::Frame), ("point_sampler", Slot::Sampler), ("generic", Slot::Generic)];
-
-/// The full-resolution geometry, as the upsampling and the composite bind it.
-pub(super) const FULL_GEOMETRY: [(&str, Slot); 2] =
-    [("full_depth_tex", Slot::Depth), ("full_normal_tex", Slot::Normals)];
-
-/// A pass that reads stage `from` and writes stage `to`: the common
-/// bindings, the geometry, `extra`, and the signals in and out.
-pub(super) fn stage_wiring(
-    p: &Planner,
-    geometry: &[(&'static str, Slot)],
-    from: Stage,
-    to: Stage,
-    extra: &[(&'static str, Slot)],
-) -> Vec<(&'static str, Slot)> {
-    let mut wiring: Vec<_> = COMMON.iter().chain(geometry).chain(extra).copied().collect();
-    wiring.extend([("signal_in", Slot::Target(from.0)), ("signal_out", Slot::Target(to.0))]);
-    if p.separate_bounce() {
-        wiring.extend([("bounce_in", Slot::Target(from.1)), ("bounce_out", Slot::Target(to.1))]);
-    }
-    wiring
 }
 
 /// The plan as `(pass name, variant name)` pairs, for tests and summaries.

@@ -4,19 +4,22 @@
 //! ([`TargetSpec::alternating`](super::plan::TargetSpec)): this frame's side
 //! is what the next passes read, last frame's side is the history.
 
-use super::plan::{Planner, Stage, COMMON};
+use super::planner::{Planner, StageTargets, COMMON};
+use super::uniforms::{temporal_uniforms, Camera, TemporalUniforms};
 use super::{Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
-use crate::Error;
+use crate::{Error, Temporal};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::Mutex;
 
 /// Plans the accumulation of stage `from` into stage `to`; returns `to`.
 pub(super) fn plan(
     p: &mut Planner,
     geometry: &[(&'static str, Slot); 2],
-    from: Stage,
-    to: Stage,
+    from: StageTargets,
+    to: StageTargets,
     motion_vectors: bool,
-) -> Result<Stage, Error> {
+) -> Result<StageTargets, Error> {
     // 32-bit float: a running average's small updates survive.
     let format = if p.config.method == crate::Method::Ssao {
         wgpu::TextureFormat::R32Float
@@ -48,4 +51,60 @@ pub(super) fn plan(
     let key = Key::Temporal { signal: p.signal(), motion: motion_vectors };
     p.pass(Some("temporal"), key, wiring, Dispatch::Texels(Extent::Compute))?;
     Ok(to)
+}
+
+/// What the accumulation carries from frame to frame: its uniforms, which
+/// side of each alternating target is this frame's, and the camera to
+/// reproject from.
+pub(super) struct History {
+    /// `TemporalUniforms`.
+    uniforms: wgpu::Buffer,
+    /// Frames prepared: its parity is this frame's side of each alternating target.
+    frames: AtomicU32,
+    /// Whether last frame's side holds a whole frame at this size.
+    written: AtomicBool,
+    /// The camera of that frame.
+    camera: Mutex<Option<Camera>>,
+}
+
+impl History {
+    pub(super) fn new(device: &wgpu::Device) -> Self {
+        History {
+            uniforms: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("ssgi temporal uniforms"),
+                size: std::mem::size_of::<TemporalUniforms>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            frames: AtomicU32::new(0),
+            written: AtomicBool::new(false),
+            camera: Mutex::new(None),
+        }
+    }
+
+    pub(super) fn uniforms(&self) -> &wgpu::Buffer {
+        &self.uniforms
+    }
+
+    /// This frame's side of an alternating target, or (`previous`) last frame's.
+    pub(super) fn side(&self, previous: bool) -> u32 {
+        (self.frames.load(Ordering::Relaxed) & 1) ^ u32::from(previous)
+    }
+
+    /// The next frame reads no history (new textures, a camera cut).
+    pub(super) fn reset(&self) {
+        self.written.store(false, Ordering::Relaxed);
+    }
+
+    /// Starts a frame seen by `camera`: the sides swap, and its uniforms
+    /// reproject from the last prepared frame's camera when that frame wrote
+    /// a whole history (else it starts afresh).
+    pub(super) fn next_frame(&self, queue: &wgpu::Queue, temporal: &Temporal, camera: Camera) {
+        self.frames.fetch_add(1, Ordering::Relaxed);
+        let mut last = self.camera.lock().unwrap_or_else(|e| e.into_inner());
+        let previous = if self.written.swap(true, Ordering::Relaxed) { last.as_ref() } else { None };
+        let values = temporal_uniforms(temporal, previous);
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&values));
+        *last = Some(camera);
+    }
 }

@@ -3,13 +3,13 @@
 //! straight into the lighting (resolve.wgsl, the fused resolve) when it asks
 //! for the lighting alone.
 
-use super::plan::{stage_wiring, Planner, Stage, COMMON, FULL_GEOMETRY, OUTPUT};
+use super::planner::{stage_wiring, Planner, StageTargets, COMMON, FULL_GEOMETRY, OUTPUT};
 use super::{Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
 use crate::Error;
 
 /// Plans the upsampling of stage `from` (scale > 1).
-pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], from: Stage) -> Result<(), Error> {
+pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], from: StageTargets) -> Result<(), Error> {
     let (signal, upsampling) = (p.signal(), p.upsampling());
     if p.config.outputs.signals() {
         p.stage(OUTPUT);

@@ -200,6 +200,9 @@ impl SceneFrame {
                 Some(t) => Some(history_figures(&gpu.read_texture(t)?)),
                 None => None,
             };
+            if frames > 1 {
+                eprintln!("frame {}/{frames}: {ms:.1} ms", index + 1);
+            }
             let in_sheet = shown.contains(&index);
             if in_sheet {
                 sheet.push(self.thumbnail(gpu, width, height)?);

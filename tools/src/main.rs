@@ -3,7 +3,6 @@
 
 use clap::{Args, Parser, Subcommand};
 use ssgi::{Adaptive, Config, Gpu, Method, SampleSet, Samples};
-use ssgi_tools::bench::{command_line, read_results, write_results};
 use ssgi_tools::emit::Format;
 use ssgi_tools::frame::{CameraPath, SceneFrame};
 use ssgi_tools::output;
@@ -62,7 +61,7 @@ struct BenchArgs {
     #[arg(long, value_parser = ssgi::config::parse_size)]
     size: Option<(u32, u32)>,
     /// Rays per pixel of the ground truth (default 1024; --quick: 64; --estimators: 2048).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     gt_samples: Option<u32>,
     /// Where ground truths are cached, keyed by everything they depend on.
     #[arg(long, default_value = "bench/cache")]
@@ -76,13 +75,13 @@ struct BenchArgs {
     #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "quick"])]
     temporal: bool,
     /// --temporal: frames of the orbit.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, allow_negative_numbers = true)]
     orbit_frames: u32,
     /// --temporal: degrees the orbit turns a frame.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     orbit_degrees: f32,
     /// --temporal: the accumulation's longest history, frames.
-    #[arg(long, default_value_t = ssgi::Temporal::default().max_history)]
+    #[arg(long, default_value_t = ssgi::Temporal::default().max_history, allow_negative_numbers = true)]
     max_history: u32,
     /// --temporal: the errors alone, no timing.
     #[arg(long)]
@@ -111,7 +110,7 @@ struct TuneArgs {
     #[arg(long)]
     scene: String,
     /// GI time budget, ms.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     budget_ms: f64,
     /// A sweep's results.json; when it does not exist, that scene is swept now.
     #[arg(long, default_value = "bench/lavapipe/results.json")]
@@ -147,13 +146,13 @@ struct RenderArgs {
     timings: bool,
     /// Frames to render along --camera-path; the files are the last frame's,
     /// summary.json has every frame's figures, contact_sheet.png a few frames.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     frames: u32,
     /// `static`, or `orbit` (about the scene's centre, --orbit-degrees a frame).
     #[arg(long, default_value = "static", value_parser = str::parse::<CameraPath>)]
     camera_path: CameraPath,
     /// Degrees the orbit turns each frame.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     orbit_degrees: f32,
 }
 
@@ -197,25 +196,25 @@ struct ConfigArgs {
     #[arg(long, default_value = "10")]
     samples: String,
     /// Adaptive: target mean samples per pixel over the tiles that show geometry.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     budget: f32,
     /// Adaptive: the sample counts tiles may get.
     #[arg(long, default_value = "10,20,30,40,50", value_delimiter = ',')]
     counts: Vec<u32>,
     /// Resolution divisor of the GI passes: 1, 2 or 4.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
     scale: u32,
     /// Bilateral filter kernel: 1 (off), 3, 5, 7 or 9.
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, default_value_t = 7, allow_negative_numbers = true)]
     filter: u32,
     /// Joint bilateral upsampling kernel: 3 or 5.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
     upsample: u32,
     /// Run the bilateral filter as one 2D pass instead of two separable ones.
     #[arg(long)]
     filter_2d: bool,
     /// World-space GI radius (default: the scene's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     radius: Option<f32>,
     /// How a sample counts as blocked: point (the paper's), thickness, reach
     /// or march (see docs/estimators.md).
@@ -223,13 +222,13 @@ struct ConfigArgs {
     estimator: ssgi::Estimator,
     /// Thickness assumed behind the depth buffer by the thickness and march
     /// estimators, a fraction of the radius, (0, 64].
-    #[arg(long, default_value_t = Config::default().thickness)]
+    #[arg(long, default_value_t = Config::default().thickness, allow_negative_numbers = true)]
     thickness: f32,
     /// Depth bias, a fraction of the radius, [0, 1).
-    #[arg(long, default_value_t = Config::default().bias)]
+    #[arg(long, default_value_t = Config::default().bias, allow_negative_numbers = true)]
     bias: f32,
     /// Tile edge at the compute resolution: 8 or 16.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = 8, allow_negative_numbers = true)]
     tile_size: u32,
     /// `specialised` (the generated variant of each pass) or `generic` (one
     /// variant per pass reading samples, kernels and scale from a uniform,
@@ -238,7 +237,7 @@ struct ConfigArgs {
     shader: ssgi::Shader,
     /// Most MiB of GPU memory the GI pipeline may allocate (default: no
     /// budget; on a CPU adapter the host's available memory).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     memory_budget_mib: Option<u64>,
     /// The full-resolution outputs to compute, a comma list of `final`,
     /// `occlusion`, `bounce`: `--outputs final` runs the fused resolve
@@ -250,7 +249,7 @@ struct ConfigArgs {
     #[arg(long)]
     temporal: Option<OnOff>,
     /// Temporal accumulation: longest history in frames, 1 to 255.
-    #[arg(long, default_value_t = ssgi::Temporal::default().max_history)]
+    #[arg(long, default_value_t = ssgi::Temporal::default().max_history, allow_negative_numbers = true)]
     max_history: u32,
 }
 
@@ -330,66 +329,58 @@ fn emit<'a>(
     Ok(written)
 }
 
-fn write_text(path: &Path, text: &str) -> Result<(), Error> {
-    output::write_atomic(path, |tmp| std::fs::write(tmp, text).map_err(|e| e.to_string()))
-}
-
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {
+    use ssgi_tools::bench::{self, estimators, run_or_report, temporal};
     if args.temporal {
-        return run_temporal_bench(args);
+        run_or_report(&args.out, args.report, || {
+            let mut options = temporal::Options::full();
+            if let Some(s) = args.scene_list() {
+                options.scenes = s;
+            }
+            if let Some((w, h)) = args.size {
+                (options.width, options.height) = (w, h);
+            }
+            (options.orbit_frames, options.orbit_degrees) = (args.orbit_frames, args.orbit_degrees);
+            options.temporal.max_history = args.max_history;
+            if args.errors_only {
+                options.rounds = 0;
+            }
+            temporal::run(&Gpu::new()?, &options)
+        })?;
+        return Ok(());
     }
     if args.estimators {
-        return run_estimator_bench(args);
+        run_or_report(&args.out, args.report, || {
+            let mut options = if args.quick {
+                estimators::Options::quick(args.cache.clone())
+            } else {
+                estimators::Options::full(args.cache.clone())
+            };
+            if let Some(s) = args.scene_list() {
+                options.scenes = s;
+            }
+            if let Some((w, h)) = args.size {
+                (options.width, options.height) = (w, h);
+            }
+            if let Some(n) = args.gt_samples {
+                options.gt_samples = n;
+            }
+            (options.floor, options.truth_check) = (args.floor, args.truth_check.clone());
+            estimators::run(&Gpu::new()?, &options)
+        })?;
+        return Ok(());
     }
-    if args.report {
-        let results: ssgi_tools::bench::Results = read_results(&args.out, "a bench")?;
-        return write_report(&results, &args.out);
-    }
-    let mut options = if args.quick {
-        ssgi_tools::bench::Options::quick(args.cache.clone())
-    } else {
-        ssgi_tools::bench::Options::full(args.cache.clone())
-    };
-    options.sweep = match (args.filters, args.shaders, args.triangles) {
-        (true, _, _) => ssgi_tools::bench::Sweep::Filters,
-        (_, true, _) => ssgi_tools::bench::Sweep::Shaders,
-        (_, _, true) => ssgi_tools::bench::Sweep::Triangles,
-        _ => ssgi_tools::bench::Sweep::All,
-    };
-    if let Some(s) = args.scene_list() {
-        options.scenes = s;
-    }
-    if let Some((w, h)) = args.size {
-        (options.width, options.height) = (w, h);
-    }
-    if let Some(n) = args.gt_samples {
-        options.gt_samples = n;
-    }
-    options.images = Some(args.out.clone());
-    let gpu = Gpu::new()?;
-    let mut results = ssgi_tools::bench::run(&gpu, &options)?;
-    results.command = command_line();
-    write_results(&args.out, &results)?;
-    println!("wrote {}", args.out.join("results.json").display());
-    write_report(&results, &args.out)
-}
-
-impl BenchArgs {
-    /// The scenes asked for: `--scene`, or `--scenes`.
-    fn scene_list(&self) -> Option<Vec<String>> {
-        self.scene.clone().map(|s| vec![s]).or_else(|| self.scenes.clone())
-    }
-}
-
-fn run_estimator_bench(args: &BenchArgs) -> Result<(), Error> {
-    use ssgi_tools::bench::estimators;
-    let results = if args.report {
-        read_results(&args.out, "an estimator")?
-    } else {
+    run_or_report(&args.out, args.report, || {
         let mut options = if args.quick {
-            estimators::Options::quick(args.cache.clone())
+            bench::Options::quick(args.cache.clone())
         } else {
-            estimators::Options::full(args.cache.clone())
+            bench::Options::full(args.cache.clone())
+        };
+        options.sweep = match (args.filters, args.shaders, args.triangles) {
+            (true, _, _) => bench::Sweep::Filters,
+            (_, true, _) => bench::Sweep::Shaders,
+            (_, _, true) => bench::Sweep::Triangles,
+            _ => bench::Sweep::All,
         };
         if let Some(s) = args.scene_list() {
             options.scenes = s;
@@ -400,70 +391,17 @@ fn run_estimator_bench(args: &BenchArgs) -> Result<(), Error> {
         if let Some(n) = args.gt_samples {
             options.gt_samples = n;
         }
-        (options.floor, options.truth_check) = (args.floor, args.truth_check.clone());
-        let mut results = estimators::run(&Gpu::new()?, &options)?;
-        results.command = command_line();
-        write_results(&args.out, &results)?;
-        results
-    };
-    write_text(&args.out.join("results.md"), &estimators::markdown(&results))?;
-    let charts = estimators::charts(&results, &args.out)?;
-    println!(
-        "{} settings judged; chosen: {:?}; wrote results.md and {} charts to {}",
-        results.errors.len(),
-        results.choice,
-        charts.len(),
-        args.out.display()
-    );
+        options.images = Some(args.out.clone());
+        bench::run(&Gpu::new()?, &options)
+    })?;
     Ok(())
 }
 
-fn run_temporal_bench(args: &BenchArgs) -> Result<(), Error> {
-    use ssgi_tools::bench::temporal;
-    let results = if args.report {
-        read_results(&args.out, "a temporal")?
-    } else {
-        let mut options = temporal::Options::full();
-        if let Some(s) = args.scene_list() {
-            options.scenes = s;
-        }
-        if let Some((w, h)) = args.size {
-            (options.width, options.height) = (w, h);
-        }
-        (options.orbit_frames, options.orbit_degrees) = (args.orbit_frames, args.orbit_degrees);
-        options.temporal.max_history = args.max_history;
-        if args.errors_only {
-            options.rounds = 0;
-        }
-        let mut results = temporal::run(&Gpu::new()?, &options)?;
-        results.command = command_line();
-        write_results(&args.out, &results)?;
-        results
-    };
-    write_text(&args.out.join("results.md"), &temporal::markdown(&results))?;
-    let charts = temporal::charts(&results, &args.out)?;
-    println!(
-        "{} records; wrote results.md and {} charts to {}",
-        results.records.len(),
-        charts.len(),
-        args.out.display()
-    );
-    Ok(())
-}
-
-/// results.md and the Pareto charts of `results`, into `out`.
-fn write_report(results: &ssgi_tools::bench::Results, out: &Path) -> Result<(), Error> {
-    write_text(&out.join("results.md"), &ssgi_tools::bench::markdown(results))?;
-    let charts = ssgi_tools::bench::charts(results, out)?;
-    let scenes: std::collections::BTreeSet<_> = results.records.iter().map(|r| &r.scene).collect();
-    println!(
-        "{} configurations on {} scenes; wrote results.md and {} charts to {}",
-        results.records.len(),
-        scenes.len(),
-        charts.len(),
-        out.display()
-    );
-    Ok(())
+impl BenchArgs {
+    /// The scenes asked for: `--scene`, or `--scenes`.
+    fn scene_list(&self) -> Option<Vec<String>> {
+        self.scene.clone().map(|s| vec![s]).or_else(|| self.scenes.clone())
+    }
 }
 
 fn run_tune(args: &TuneArgs) -> Result<(), Error> {
@@ -554,6 +492,14 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     let config = args.frame.config.config(if args.frames > 1 { OnOff::On } else { OnOff::Off })?;
     if args.frames == 0 {
         return Err(Error::invalid("frames", 0, "at least 1"));
+    }
+    // Checked before anything is rendered: a NaN orbit would render frames of nothing.
+    if !(args.orbit_degrees.is_finite() && args.orbit_degrees.abs() <= 180.0) {
+        return Err(Error::invalid(
+            "orbit-degrees",
+            args.orbit_degrees,
+            "a finite turn a frame, in [-180, 180] degrees",
+        ));
     }
     let gpu = Gpu::new()?;
     let scene = Scene::load(&args.frame.scene)?;

@@ -16,5 +16,8 @@ pub mod temporal;
 pub use charts::{charts, pareto_front};
 pub use ratio::Ratio;
 pub use report::markdown;
-pub use results::{command_line, config_for, read_results, tune, write_results, Record, Results, TruthInfo};
+pub use results::{
+    command_line, config_for, read_results, run_or_report, tune, write_results, BenchResults, Record, Results,
+    SampleCount, TruthInfo,
+};
 pub use sweep::{run, Options, Sweep};

@@ -4,7 +4,7 @@ use super::fetch;
 use super::ratio::Ratio;
 use crate::Error;
 use ssgi::{Adaptive, Config, Method, Outputs, SampleSet, Samples, Shader};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// One configuration's measurements.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -200,4 +200,61 @@ pub fn write_results<T: serde::Serialize>(out: &Path, results: &T) -> Result<(),
 pub fn command_line() -> String {
     let command: Vec<String> = std::env::args().skip(1).collect();
     format!("ssgi {}", command.join(" "))
+}
+
+/// What every bench's results do: travel as `results.json`, and report
+/// themselves as `results.md` and charts.
+pub trait BenchResults: serde::Serialize + serde::de::DeserializeOwned {
+    /// What a results.json of this kind is, for the error when a file is not
+    /// one ("a bench", "an estimator", "a temporal").
+    const KIND: &'static str;
+    /// The command line that made them.
+    fn command_mut(&mut self) -> &mut String;
+    fn markdown(&self) -> String;
+    /// Writes the charts into `out`, returning their paths.
+    fn charts(&self, out: &Path) -> Result<Vec<PathBuf>, Error>;
+    /// One line: what was measured, given how many charts were written.
+    fn summary(&self, charts: usize) -> String;
+}
+
+/// A bench run as `ssgi bench` runs it: with `report`, the results an
+/// earlier run wrote to `out/results.json`; else `run`'s, stamped with this
+/// command line and written there. Then results.md and the charts, from
+/// those results alone.
+pub fn run_or_report<R: BenchResults>(
+    out: &Path,
+    report: bool,
+    run: impl FnOnce() -> Result<R, Error>,
+) -> Result<R, Error> {
+    let results = if report {
+        read_results(out, R::KIND)?
+    } else {
+        let mut results = run()?;
+        *results.command_mut() = command_line();
+        write_results(out, &results)?;
+        results
+    };
+    let path = out.join("results.md");
+    let md = results.markdown();
+    crate::output::write_atomic(&path, |tmp| std::fs::write(tmp, &md).map_err(|e| e.to_string()))?;
+    let charts = results.charts(out)?;
+    println!("{}; wrote results.md and {} charts to {}", results.summary(charts.len()), charts.len(), out.display());
+    Ok(results)
+}
+
+impl BenchResults for Results {
+    const KIND: &'static str = "a bench";
+    fn command_mut(&mut self) -> &mut String {
+        &mut self.command
+    }
+    fn markdown(&self) -> String {
+        super::report::markdown(self)
+    }
+    fn charts(&self, out: &Path) -> Result<Vec<PathBuf>, Error> {
+        super::charts::charts(self, out)
+    }
+    fn summary(&self, _: usize) -> String {
+        let scenes: std::collections::BTreeSet<_> = self.records.iter().map(|r| &r.scene).collect();
+        format!("{} configurations on {} scenes", self.records.len(), scenes.len())
+    }
 }

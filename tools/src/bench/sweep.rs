@@ -180,12 +180,12 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
     let (mut records, mut ratios, mut truths) = (Vec::new(), Vec::new(), Vec::new());
     for name in &options.scenes {
         let scene = Scene::load(name)?;
-        let judge = SceneJudge::new(gpu, options, name, &scene)?;
+        let judge = SceneJudge::new(gpu, options, &scene)?;
         truths.push(judge.truth.info.clone());
         let first_record = records.len();
         let mut twins = Twins::default();
         for (k, case) in all.iter().enumerate() {
-            let record = measure(gpu, options, (name, &scene), &judge, &fetch_rates, case, &mut twins)?;
+            let record = measure(gpu, options, &scene, &judge, &fetch_rates, case, &mut twins)?;
             eprintln!(
                 "[{}/{}] {name} {} samples {} scale {} filter {} ({}) upsample {} {}: {:.1} ms, rmse {:.4}",
                 k + 1,
@@ -202,7 +202,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             );
             records.push(record);
         }
-        ratios.extend(scene_ratios(gpu, options, (name, &scene), &all, &records[first_record..])?);
+        ratios.extend(scene_ratios(gpu, options, &scene, &all, &records[first_record..])?);
     }
     Ok(Results {
         command: String::new(),
@@ -230,7 +230,7 @@ struct SceneJudge {
 }
 
 impl SceneJudge {
-    fn new(gpu: &Gpu, options: &Options, name: &str, scene: &Scene) -> Result<Self, Error> {
+    fn new(gpu: &Gpu, options: &Options, scene: &Scene) -> Result<Self, Error> {
         let (w, h) = (options.width, options.height);
         // The G-buffer the ground truth starts from.
         let probe = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), Config::default(), true, w, h)?;
@@ -260,6 +260,8 @@ impl SceneJudge {
         let truth_final = [Method::Ssao, Method::Ssdo].map(truth_lighting);
         drop(probe);
         if let Some(dir) = &options.images {
+            // Named by the scene (an OBJ's file name), not by the path it was given as.
+            let name = &scene.name;
             std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
             let shade = |v: f32| if v.is_nan() { 1.0 } else { v };
             crate::output::write_png_gray(&dir.join(format!("truth-{name}-ao.png")), w, h, |i| shade(gt.ao[i]))?;
@@ -284,7 +286,7 @@ struct Twins {
 fn measure(
     gpu: &Gpu,
     options: &Options,
-    (name, scene): (&str, &Scene),
+    scene: &Scene,
     judge: &SceneJudge,
     fetch_rates: &[fetch::FetchRate],
     case: &Case,
@@ -352,7 +354,7 @@ fn measure(
     let keyed: Vec<_> = p.variants().iter().zip(gi).map(|(v, (n, ms))| (v.key, n.clone(), *ms)).collect();
     let fetch_bounds = fetch::bounds(&config, p.size(), p.compute_size(), judge.covered_fraction, &keyed, fetch_rates);
     Ok(Record {
-        scene: name.to_string(),
+        scene: scene.name.clone(),
         faces: scene.object_faces,
         method: case.method.name().into(),
         samples,
@@ -388,7 +390,7 @@ fn measure(
 fn scene_ratios(
     gpu: &Gpu,
     options: &Options,
-    (name, scene): (&str, &Scene),
+    scene: &Scene,
     all: &[Case],
     records: &[Record],
 ) -> Result<Vec<ratio::Ratio>, Error> {
@@ -406,7 +408,7 @@ fn scene_ratios(
             a: (&fa, outputs_label(&a.0, a.1)),
             b: (fb.as_ref().unwrap_or(&fa), outputs_label(&b.0, b.1)),
         };
-        for r in ratio::measure(gpu, name, &pair, passes, options.rounds)? {
+        for r in ratio::measure(gpu, &scene.name, &pair, passes, options.rounds)? {
             eprintln!(
                 "[ratio {}/{}] {} {}: {} ({} against {}, {})",
                 n + 1,

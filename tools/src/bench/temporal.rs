@@ -508,3 +508,19 @@ impl super::charts::Figure for ErrorChart<'_> {
         root.present().map_err(|e| e.to_string())
     }
 }
+
+impl super::results::BenchResults for TemporalResults {
+    const KIND: &'static str = "a temporal";
+    fn command_mut(&mut self) -> &mut String {
+        &mut self.command
+    }
+    fn markdown(&self) -> String {
+        markdown(self)
+    }
+    fn charts(&self, out: &Path) -> Result<Vec<PathBuf>, Error> {
+        charts(self, out)
+    }
+    fn summary(&self, _: usize) -> String {
+        format!("{} records", self.records.len())
+    }
+}

@@ -449,3 +449,19 @@ fn choose(results: &EstimatorResults) -> Choice {
         .min_by(|a, b| a.relative_rmse.total_cmp(&b.relative_rmse))
         .unwrap_or(results.choice)
 }
+
+impl super::results::BenchResults for EstimatorResults {
+    const KIND: &'static str = "an estimator";
+    fn command_mut(&mut self) -> &mut String {
+        &mut self.command
+    }
+    fn markdown(&self) -> String {
+        report::markdown(self)
+    }
+    fn charts(&self, out: &Path) -> Result<Vec<PathBuf>, Error> {
+        report::charts(self, out)
+    }
+    fn summary(&self, _: usize) -> String {
+        format!("{} settings judged; chosen: {:?}", self.errors.len(), self.choice)
+    }
+}
