@@ -39,9 +39,9 @@ fn adaptive(counts: &[u32], budget: f32) -> Samples {
     })
 }
 
-fn render(gpu: &Gpu, scene: &str, config: Config, w: u32, h: u32) -> SceneFrame {
+fn render(gpu: &common::TestGpu, scene: &str, config: Config, w: u32, h: u32) -> SceneFrame {
     let scene = Scene::load(scene).unwrap_or_else(|e| panic!("{e}"));
-    let frame = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene, config, true, w, h).unwrap_or_else(|e| panic!("{e}"));
+    let frame = SceneFrame::sharing(gpu, scene, config, (w, h), &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
     frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
     frame
 }

@@ -14,7 +14,7 @@ const H: u32 = 64;
 /// Largest |generic − specialised| over every output channel of `config`,
 /// in units of the larger value's f16 spacing (2^-10 relative; outputs are
 /// R32Float or Rgba16Float), so 1.0 is one f16 ulp.
-fn largest_difference(gpu: &ssgi::Gpu, g: &SyntheticGBuffer, config: Config) -> f32 {
+fn largest_difference(gpu: &common::TestGpu, g: &SyntheticGBuffer, config: Config) -> f32 {
     let specialised = synthetic::run(gpu, &DEFAULT_VARIANTS, config, g);
     let generic = synthetic::run(gpu, &DEFAULT_VARIANTS, Config { shader: Shader::Generic, ..config }, g);
     synthetic::assert_defined(&generic, &format!("generic {config:?}"));

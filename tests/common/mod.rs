@@ -6,7 +6,8 @@
 pub mod synthetic;
 
 use ssgi::reference::Image;
-use ssgi::Gpu;
+use ssgi::{Gpu, VariantCache};
+use std::sync::Arc;
 
 /// A pipeline for `config` at `size`, built against blank inputs of that
 /// size with every input given (as an app with a whole G-buffer would); the
@@ -40,9 +41,26 @@ pub fn plan(registry: &ssgi::Registry, config: &ssgi::Config) -> ssgi::passes::P
     ssgi::passes::Plan::new(registry, config).unwrap_or_else(|e| panic!("{e}"))
 }
 
-pub fn gpu() -> Gpu {
+/// A test's device, and the variants compiled on it: a test's pipelines
+/// share their variants as an app's do ([`VariantCache`]), so a matrix of
+/// configurations compiles each variant once, where lavapipe spends most of
+/// a small frame compiling. Each pipeline still has its own textures,
+/// buffers and bind groups.
+pub struct TestGpu {
+    pub gpu: Gpu,
+    pub compiled: Arc<VariantCache>,
+}
+
+impl std::ops::Deref for TestGpu {
+    type Target = Gpu;
+    fn deref(&self) -> &Gpu {
+        &self.gpu
+    }
+}
+
+pub fn gpu() -> TestGpu {
     match Gpu::new() {
-        Ok(g) => g,
+        Ok(gpu) => TestGpu { gpu, compiled: Arc::default() },
         Err(e) => panic!("{e}"),
     }
 }

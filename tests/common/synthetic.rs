@@ -4,6 +4,7 @@
 //! normals, albedo and direct light).
 
 use glam::{Mat4, Vec3, Vec4};
+use ssgi::passes::Plan;
 use ssgi::reference::Image;
 use ssgi::{Camera, Config, Gpu, Inputs, Pipeline, Registry};
 
@@ -175,11 +176,13 @@ impl SyntheticGBuffer {
 
 /// Runs `config` on the G-buffer and reads every output back; panics with the
 /// error on any failure, wgpu validation errors included.
-pub fn run(gpu: &Gpu, registry: &Registry, config: Config, g: &SyntheticGBuffer) -> Outputs {
+pub fn run(gpu: &super::TestGpu, registry: &Registry, config: Config, g: &SyntheticGBuffer) -> Outputs {
     let (w, h) = (g.width, g.height);
     let textures = g.upload(gpu);
     let inputs = textures.inputs(g.camera);
-    let pipeline = Pipeline::new(&gpu.device, &gpu.queue, registry, config, &inputs).unwrap_or_else(|e| panic!("{e}"));
+    let plan = Plan::new(registry, &config).unwrap_or_else(|e| panic!("{e}"));
+    let pipeline =
+        Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &inputs, &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     pipeline.encode(&mut encoder, &inputs).unwrap_or_else(|e| panic!("{e}"));
     gpu.queue.submit([encoder.finish()]);

@@ -8,6 +8,7 @@ use ssgi::glam::{Mat4, Quat, Vec3};
 use ssgi::passes::Plan;
 use ssgi::variant_key::Key;
 use ssgi::{AdaptiveBuffer, Camera, Config, Gpu, Inputs, Pipeline, Registry, Target, VariantCache};
+use std::sync::Arc;
 
 /// How the camera moves from frame to frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,8 +93,9 @@ pub struct SceneFrame {
     pub renderer: Renderer,
     pub pipeline: Pipeline,
     /// The variants compiled for this frame's pipelines, so that a
-    /// [`reconfigure`](Self::reconfigure) back to them compiles nothing.
-    cache: VariantCache,
+    /// [`reconfigure`](Self::reconfigure) back to them compiles nothing
+    /// (shared with other frames by [`sharing`](Self::sharing)).
+    cache: Arc<VariantCache>,
 }
 
 impl SceneFrame {
@@ -110,13 +112,44 @@ impl SceneFrame {
         if use_scene_radius {
             config.radius = scene.radius;
         }
+        Self::build(gpu, registry, scene, config, (width, height), Arc::default())
+    }
+
+    /// A frame of `scene` with the default grid and the scene's radius, as
+    /// the benches make them, whose pipelines take their compiled variants
+    /// from `cache` (and add theirs to it): the many frames of a sweep then
+    /// compile each variant once. What a frame times is unchanged: every
+    /// frame is timed after its warm-up.
+    pub fn sharing(
+        gpu: &Gpu,
+        scene: Scene,
+        config: Config,
+        size: (u32, u32),
+        cache: &Arc<VariantCache>,
+    ) -> Result<Self, Error> {
+        let config = Config { radius: scene.radius, ..config };
+        Self::build(gpu, &crate::DEFAULT_VARIANTS, scene, config, size, cache.clone())
+    }
+
+    fn build(
+        gpu: &Gpu,
+        registry: &Registry,
+        scene: Scene,
+        mut config: Config,
+        (width, height): (u32, u32),
+        cache: Arc<VariantCache>,
+    ) -> Result<Self, Error> {
         config.environment = scene.environment;
         let plan = Self::checked_plan(gpu, registry, &config, (width, height))?;
         let renderer = Renderer::new(&gpu.device, &gpu.queue, registry, &scene, width, height)?;
         let camera = scene.camera(width, height);
-        let cache = VariantCache::new();
         let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &renderer.gbuffer.inputs(camera), &cache)?;
         Ok(SceneFrame { scene, camera, frame: 0, renderer, pipeline, cache })
+    }
+
+    /// The cache of compiled variants this frame's pipelines share.
+    pub fn cache(&self) -> &Arc<VariantCache> {
+        &self.cache
     }
 
     /// `config`'s plan, once both memory checks pass before anything is

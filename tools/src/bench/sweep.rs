@@ -16,8 +16,10 @@ use crate::scenes::Scene;
 use crate::timing::time_passes;
 use crate::{Error, DEFAULT_VARIANTS};
 use glam::Vec3;
-use ssgi::{Config, Gpu, Method, Outputs, Samples, Shader};
+use ssgi::passes::Plan;
+use ssgi::{Config, Gpu, Method, Outputs, Samples, Shader, VariantCache};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Which configurations a run sweeps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -177,6 +179,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         Sweep::Shaders => shader_cases(),
         Sweep::Triangles => Vec::new(),
     };
+    let sweep = Sweeping { gpu, options, fetch_rates, compiled: Arc::default() };
     let (mut records, mut ratios, mut truths) = (Vec::new(), Vec::new(), Vec::new());
     for name in &options.scenes {
         let scene = Scene::load(name)?;
@@ -185,7 +188,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         let first_record = records.len();
         let mut twins = Twins::default();
         for (k, case) in all.iter().enumerate() {
-            let record = measure(gpu, options, &scene, &judge, &fetch_rates, case, &mut twins)?;
+            let record = sweep.measure(&scene, &judge, case, &mut twins)?;
             eprintln!(
                 "[{}/{}] {name} {} samples {} scale {} filter {} ({}) upsample {} {}: {:.1} ms, rmse {:.4}",
                 k + 1,
@@ -202,7 +205,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
             );
             records.push(record);
         }
-        ratios.extend(scene_ratios(gpu, options, &scene, &all, &records[first_record..])?);
+        ratios.extend(sweep.scene_ratios(&scene, &all, &records[first_record..])?);
     }
     Ok(Results {
         command: String::new(),
@@ -211,10 +214,19 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         height: options.height,
         frames: options.frames,
         ground_truth: truths,
-        fetch_rates,
+        fetch_rates: sweep.fetch_rates,
         records,
         ratios,
     })
+}
+
+/// What every case of a sweep is measured with: the adapter's fetch rates,
+/// and the variants compiled so far, which the sweep's frames share.
+struct Sweeping<'a> {
+    gpu: &'a Gpu,
+    options: &'a Options,
+    fetch_rates: Vec<fetch::FetchRate>,
+    compiled: Arc<VariantCache>,
 }
 
 /// A scene's truth at the sweep's size, and the composite lit by the truth's
@@ -281,149 +293,145 @@ struct Twins {
     two_d: Vec<(TwinKey, Vec<f32>)>,
 }
 
-/// One case of a scene: timed computing the lit composite alone, then judged
-/// on the same frame's full-resolution signals.
-fn measure(
-    gpu: &Gpu,
-    options: &Options,
-    scene: &Scene,
-    judge: &SceneJudge,
-    fetch_rates: &[fetch::FetchRate],
-    case: &Case,
-    twins: &mut Twins,
-) -> Result<Record, Error> {
-    let (w, h) = (options.width, options.height);
-    let config = case.config(TIMED);
-    let frame = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), config, true, w, h)?;
-    let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
-    let times = time_passes(gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), options.warmup, options.frames)?;
-    let p = &frame.pipeline;
-    // The same configuration with its full-resolution signals, for the
-    // error: a second pipeline on the G-buffer the timing left.
-    let judged_config = Config { outputs: JUDGED, ..*p.config() };
-    let judge_pipeline =
-        ssgi::Pipeline::new(&gpu.device, &gpu.queue, &DEFAULT_VARIANTS, judged_config, &frame.inputs())?;
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    judge_pipeline.encode(&mut encoder, &frame.inputs())?;
-    gpu.queue.submit([encoder.finish()]);
-    gpu.finish()?;
-    let occlusion = gpu.read_texture(judge_pipeline.occlusion().ok_or_else(|| Error::gpu("no occlusion output"))?)?;
-    let bounce = judge_pipeline.bounce().map(|b| gpu.read_texture(b)).transpose()?;
-    drop(judge_pipeline);
-    let truth = &judge.truth;
-    let values = judged(case.method, &occlusion, bounce.as_deref(), &truth.normals, &truth.covered, &scene.environment);
-    let reference = if case.method == Method::Ssao { &truth.gt.ao } else { &truth.ssdo };
-    let errors: Errors = metrics::compare(&values, reference, w, h);
-    let twin = |c: &Case| (c.method, format!("{:?}", c.samples), c.scale, c.filter, c.upsample);
-    let rmse_vs_2d = if case.shader == Shader::Generic {
-        None
-    } else if case.separable {
-        twins.two_d.iter().find(|(k, _)| *k == twin(case)).map(|(_, v)| metrics::compare(&values, v, w, h).rmse)
-    } else {
-        twins.two_d.push((twin(case), values.clone()));
-        None
-    };
-    let vs_converged = match twins.converged.iter().find(|(m, _)| *m == case.method) {
-        Some((_, c)) => metrics::compare(&values, c, w, h).rmse,
-        None => {
-            twins.converged.push((case.method, values.clone()));
-            0.0
-        }
-    };
-    let (samples, counts, budget, mean_samples) = match case.samples {
-        Samples::Uniform(n) => (SampleCount::Uniform(n), None, None, f64::from(n)),
-        Samples::Adaptive(a) => (
-            SampleCount::Adaptive,
-            Some(a.counts.counts()),
-            Some(a.budget),
-            crate::frame::read_adaptive(gpu, p)?.mean_samples_per_covered_pixel,
-        ),
-    };
-    let passes: Vec<(String, f64)> = times.passes.iter().cloned().zip(times.median_ms.iter().copied()).collect();
-    let flip = match p.lighting() {
-        Some(lighting) => {
-            let test: Vec<[f32; 3]> = gpu.read_texture(lighting)?.chunks_exact(4).map(|c| [c[0], c[1], c[2]]).collect();
-            let truth = &judge.truth_final[usize::from(case.method == Method::Ssdo)];
-            let reference: Vec<[f32; 3]> = truth.iter().zip(&test).map(|(t, x)| t.unwrap_or(*x)).collect();
-            Some(metrics::flip(&reference, &test, w, h, crate::output::PREVIEW_EXPOSURE))
-        }
-        None => None,
-    };
-    // The GI passes (after the raster pass) with the keys of their variants.
-    let gi = passes.iter().skip(times.passes.len() - p.variants().len());
-    let keyed: Vec<_> = p.variants().iter().zip(gi).map(|(v, (n, ms))| (v.key, n.clone(), *ms)).collect();
-    let fetch_bounds = fetch::bounds(&config, p.size(), p.compute_size(), judge.covered_fraction, &keyed, fetch_rates);
-    Ok(Record {
-        scene: scene.name.clone(),
-        faces: scene.object_faces,
-        method: case.method.name().into(),
-        samples,
-        counts,
-        budget,
-        mean_samples,
-        scale: case.scale,
-        filter: case.filter,
-        filter_mode: match (case.filter, case.separable) {
-            (0..=1, _) => "off".into(),
-            (_, true) => "separable".into(),
-            (_, false) => "2d".into(),
-        },
-        upsample: case.upsample,
-        shader: case.shader.name().into(),
-        outputs: TIMED.names().join(","),
-        ms: times.total_ms(&["gbuffer"]),
-        gbuffer_ms: passes.iter().find(|(n, _)| n == "gbuffer").map(|p| p.1).unwrap_or(0.0),
-        passes,
-        rmse: errors.rmse,
-        bias: errors.bias,
-        p99: errors.p99,
-        ssim: errors.ssim,
-        rmse_vs_converged: vs_converged,
-        rmse_vs_2d,
-        gpu_bytes: p.allocated_bytes(),
-        fetch_bounds,
-        flip,
-    })
-}
-
-/// The interleaved ratios of a scene's comparisons.
-fn scene_ratios(
-    gpu: &Gpu,
-    options: &Options,
-    scene: &Scene,
-    all: &[Case],
-    records: &[Record],
-) -> Result<Vec<ratio::Ratio>, Error> {
-    let (w, h) = (options.width, options.height);
-    let pairs = ratio_pairs(options.sweep, all, records);
-    let mut ratios = Vec::new();
-    for (n, (comparison, a, b, passes)) in pairs.iter().enumerate() {
-        let frame =
-            |c: &Case, outputs| SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), c.config(outputs), true, w, h);
-        let fa = frame(&a.0, a.1)?;
-        // An A / A pair times one pipeline against itself.
-        let fb = if a == b { None } else { Some(frame(&b.0, b.1)?) };
-        let pair = ratio::Pair {
-            name: comparison.clone(),
-            a: (&fa, outputs_label(&a.0, a.1)),
-            b: (fb.as_ref().unwrap_or(&fa), outputs_label(&b.0, b.1)),
+impl Sweeping<'_> {
+    /// One case of a scene: timed computing the lit composite alone, then judged
+    /// on the same frame's full-resolution signals.
+    fn measure(&self, scene: &Scene, judge: &SceneJudge, case: &Case, twins: &mut Twins) -> Result<Record, Error> {
+        let (gpu, options, fetch_rates) = (self.gpu, self.options, &self.fetch_rates);
+        let (w, h) = (options.width, options.height);
+        let config = case.config(TIMED);
+        let frame = SceneFrame::sharing(gpu, scene.clone(), config, (w, h), &self.compiled)?;
+        let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
+        let times =
+            time_passes(gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), options.warmup, options.frames)?;
+        let p = &frame.pipeline;
+        // The same configuration with its full-resolution signals, for the
+        // error: a second pipeline on the G-buffer the timing left.
+        let judged_config = Config { outputs: JUDGED, ..*p.config() };
+        let judge_plan = Plan::new(&DEFAULT_VARIANTS, &judged_config)?;
+        let judge_pipeline =
+            ssgi::Pipeline::with_cache(&gpu.device, &gpu.queue, judge_plan, &frame.inputs(), frame.cache())?;
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        judge_pipeline.encode(&mut encoder, &frame.inputs())?;
+        gpu.queue.submit([encoder.finish()]);
+        gpu.finish()?;
+        let occlusion =
+            gpu.read_texture(judge_pipeline.occlusion().ok_or_else(|| Error::gpu("no occlusion output"))?)?;
+        let bounce = judge_pipeline.bounce().map(|b| gpu.read_texture(b)).transpose()?;
+        drop(judge_pipeline);
+        let truth = &judge.truth;
+        let values =
+            judged(case.method, &occlusion, bounce.as_deref(), &truth.normals, &truth.covered, &scene.environment);
+        let reference = if case.method == Method::Ssao { &truth.gt.ao } else { &truth.ssdo };
+        let errors: Errors = metrics::compare(&values, reference, w, h);
+        let twin = |c: &Case| (c.method, format!("{:?}", c.samples), c.scale, c.filter, c.upsample);
+        let rmse_vs_2d = if case.shader == Shader::Generic {
+            None
+        } else if case.separable {
+            twins.two_d.iter().find(|(k, _)| *k == twin(case)).map(|(_, v)| metrics::compare(&values, v, w, h).rmse)
+        } else {
+            twins.two_d.push((twin(case), values.clone()));
+            None
         };
-        for r in ratio::measure(gpu, &scene.name, &pair, passes, options.rounds)? {
-            eprintln!(
-                "[ratio {}/{}] {} {}: {} ({} against {}, {})",
-                n + 1,
-                pairs.len(),
-                r.scene,
-                r.name,
-                r.spread(),
-                r.b,
-                r.a,
-                r.pass
-            );
-            ratios.push(r);
-        }
+        let vs_converged = match twins.converged.iter().find(|(m, _)| *m == case.method) {
+            Some((_, c)) => metrics::compare(&values, c, w, h).rmse,
+            None => {
+                twins.converged.push((case.method, values.clone()));
+                0.0
+            }
+        };
+        let (samples, counts, budget, mean_samples) = match case.samples {
+            Samples::Uniform(n) => (SampleCount::Uniform(n), None, None, f64::from(n)),
+            Samples::Adaptive(a) => (
+                SampleCount::Adaptive,
+                Some(a.counts.counts()),
+                Some(a.budget),
+                crate::frame::read_adaptive(gpu, p)?.mean_samples_per_covered_pixel,
+            ),
+        };
+        let passes: Vec<(String, f64)> = times.passes.iter().cloned().zip(times.median_ms.iter().copied()).collect();
+        let flip = match p.lighting() {
+            Some(lighting) => {
+                let test: Vec<[f32; 3]> =
+                    gpu.read_texture(lighting)?.chunks_exact(4).map(|c| [c[0], c[1], c[2]]).collect();
+                let truth = &judge.truth_final[usize::from(case.method == Method::Ssdo)];
+                let reference: Vec<[f32; 3]> = truth.iter().zip(&test).map(|(t, x)| t.unwrap_or(*x)).collect();
+                Some(metrics::flip(&reference, &test, w, h, crate::output::PREVIEW_EXPOSURE))
+            }
+            None => None,
+        };
+        // The GI passes (after the raster pass) with the keys of their variants.
+        let gi = passes.iter().skip(times.passes.len() - p.variants().len());
+        let keyed: Vec<_> = p.variants().iter().zip(gi).map(|(v, (n, ms))| (v.key, n.clone(), *ms)).collect();
+        let fetch_bounds =
+            fetch::bounds(&config, p.size(), p.compute_size(), judge.covered_fraction, &keyed, fetch_rates);
+        Ok(Record {
+            scene: scene.name.clone(),
+            faces: scene.object_faces,
+            method: case.method.name().into(),
+            samples,
+            counts,
+            budget,
+            mean_samples,
+            scale: case.scale,
+            filter: case.filter,
+            filter_mode: match (case.filter, case.separable) {
+                (0..=1, _) => "off".into(),
+                (_, true) => "separable".into(),
+                (_, false) => "2d".into(),
+            },
+            upsample: case.upsample,
+            shader: case.shader.name().into(),
+            outputs: TIMED.names().join(","),
+            ms: times.total_ms(&["gbuffer"]),
+            gbuffer_ms: passes.iter().find(|(n, _)| n == "gbuffer").map(|p| p.1).unwrap_or(0.0),
+            passes,
+            rmse: errors.rmse,
+            bias: errors.bias,
+            p99: errors.p99,
+            ssim: errors.ssim,
+            rmse_vs_converged: vs_converged,
+            rmse_vs_2d,
+            gpu_bytes: p.allocated_bytes(),
+            fetch_bounds,
+            flip,
+        })
     }
-    Ok(ratios)
+
+    /// The interleaved ratios of a scene's comparisons.
+    fn scene_ratios(&self, scene: &Scene, all: &[Case], records: &[Record]) -> Result<Vec<ratio::Ratio>, Error> {
+        let (gpu, options) = (self.gpu, self.options);
+        let (w, h) = (options.width, options.height);
+        let pairs = ratio_pairs(options.sweep, all, records);
+        let mut ratios = Vec::new();
+        for (n, (comparison, a, b, passes)) in pairs.iter().enumerate() {
+            let frame =
+                |c: &Case, outputs| SceneFrame::sharing(gpu, scene.clone(), c.config(outputs), (w, h), &self.compiled);
+            let fa = frame(&a.0, a.1)?;
+            // An A / A pair times one pipeline against itself.
+            let fb = if a == b { None } else { Some(frame(&b.0, b.1)?) };
+            let pair = ratio::Pair {
+                name: comparison.clone(),
+                a: (&fa, outputs_label(&a.0, a.1)),
+                b: (fb.as_ref().unwrap_or(&fa), outputs_label(&b.0, b.1)),
+            };
+            for r in ratio::measure(gpu, &scene.name, &pair, passes, options.rounds)? {
+                eprintln!(
+                    "[ratio {}/{}] {} {}: {} ({} against {}, {})",
+                    n + 1,
+                    pairs.len(),
+                    r.scene,
+                    r.name,
+                    r.spread(),
+                    r.b,
+                    r.a,
+                    r.pass
+                );
+                ratios.push(r);
+            }
+        }
+        Ok(ratios)
+    }
 }
 
 /// The GI time of the same mesh at two triangle counts (the dragon's

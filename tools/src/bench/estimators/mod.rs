@@ -21,8 +21,9 @@ use crate::ground_truth::GroundTruth;
 use crate::scenes::Scene;
 use crate::timing::time_passes;
 use crate::{Error, DEFAULT_VARIANTS};
-use ssgi::{Config, Estimator, Gpu, Method, Samples};
+use ssgi::{Config, Estimator, Gpu, Method, Samples, VariantCache};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// The occlusion pass's time an estimator may take, over the paper's.
 pub const TIME_LIMIT: f64 = 1.3;
@@ -226,10 +227,12 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<EstimatorResults, Error> {
     };
     let swept = settings(options);
     let mut truths = Vec::new();
+    // Every frame of the run shares the variants compiled so far.
+    let compiled: Arc<VariantCache> = Arc::default();
     for name in &options.scenes {
         let scene = load(options, name)?;
         let converged = |method| core::converged(method).config(JUDGED);
-        let mut frame = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), converged(Method::Ssao), true, w, h)?;
+        let mut frame = SceneFrame::sharing(gpu, scene.clone(), converged(Method::Ssao), (w, h), &compiled)?;
         frame.render(gpu)?;
         let truth = core::scene_truth(gpu, &frame, options.gt_samples, 0, &options.cache)?;
         results.ground_truth.push(truth.info.clone());
@@ -279,9 +282,8 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<EstimatorResults, Error> {
         // against itself is the A / A control.
         for method in [Method::Ssao, Method::Ssdo] {
             let paper = core::paper(method).config(TIMED);
-            let frame_of = |setting| {
-                SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), with_setting(paper, setting), true, w, h)
-            };
+            let frame_of =
+                |setting| SceneFrame::sharing(gpu, scene.clone(), with_setting(paper, setting), (w, h), &compiled);
             let point = frame_of(paper_setting())?;
             for b in &results.best {
                 let other = match b.estimator {
@@ -309,7 +311,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<EstimatorResults, Error> {
             for b in &results.best {
                 for case in &cases {
                     let config = with_setting(case.config(TIMED), (b.estimator, b.thickness, b.bias));
-                    let mut frame = SceneFrame::new(gpu, &DEFAULT_VARIANTS, scene.clone(), config, true, w, h)?;
+                    let mut frame = SceneFrame::sharing(gpu, scene.clone(), config, (w, h), &compiled)?;
                     let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
                     let times =
                         time_passes(gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), 2, options.frames)?;
