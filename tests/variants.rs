@@ -120,52 +120,31 @@ fn default_grid_configs() -> Vec<Config> {
     let temporal = [None, Some(Temporal::default()), Some(Temporal { motion_vectors: true, ..Temporal::default() })];
     let bounce = Outputs { lighting: false, occlusion: false, bounce: true };
     let outputs = [Outputs::ALL, Outputs::LIGHTING, Outputs::OCCLUSION, bounce, Outputs::NONE];
-    let mut configs = Vec::new();
-    for method in std::iter::once(Method::None).chain(g.methods.iter().copied()) {
-        for (&estimator, &samples, &filter_kernel, &scale) in itertools4(g.estimators, &samples, &filters, g.scales) {
-            let upsample_kernels = if scale > 1 { g.upsample_kernels } else { &g.upsample_kernels[..1] };
-            let filter_2d: &[bool] = if filter_kernel > 1 { &[false, true] } else { &[false] };
-            for (&upsample_kernel, &tile_size, &filter_2d) in itertools3(upsample_kernels, g.tile_sizes, filter_2d) {
-                for shader in [Shader::Specialised, Shader::Generic] {
-                    for temporal in temporal {
-                        for outputs in outputs {
-                            let config = Config {
-                                method,
-                                estimator,
-                                samples,
-                                filter_kernel,
-                                scale,
-                                upsample_kernel,
-                                tile_size,
-                                filter_2d,
-                                shader,
-                                temporal,
-                                outputs,
-                                ..Config::default()
-                            };
-                            if config.validate(&DEFAULT_VARIANTS).is_ok() {
-                                configs.push(config);
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-    configs
-}
-
-fn itertools3<'a, A, B, C>(a: &'a [A], b: &'a [B], c: &'a [C]) -> impl Iterator<Item = (&'a A, &'a B, &'a C)> {
-    a.iter().flat_map(move |x| b.iter().flat_map(move |y| c.iter().map(move |z| (x, y, z))))
-}
-
-fn itertools4<'a, A, B, C, D>(
-    a: &'a [A],
-    b: &'a [B],
-    c: &'a [C],
-    d: &'a [D],
-) -> impl Iterator<Item = (&'a A, &'a B, &'a C, &'a D)> {
-    a.iter().flat_map(move |w| itertools3(b, c, d).map(move |(x, y, z)| (w, x, y, z)))
+    // Each dimension in turn multiplies the configurations so far.
+    let expand = |configs: Vec<Config>, each: &dyn Fn(Config) -> Vec<Config>| -> Vec<Config> {
+        configs.into_iter().flat_map(each).collect()
+    };
+    let c = vec![Config::default()];
+    let c = expand(c, &|c| {
+        std::iter::once(Method::None).chain(g.methods.iter().copied()).map(|method| Config { method, ..c }).collect()
+    });
+    let c = expand(c, &|c| g.estimators.iter().map(|&estimator| Config { estimator, ..c }).collect());
+    let c = expand(c, &|c| samples.iter().map(|&samples| Config { samples, ..c }).collect());
+    let c = expand(c, &|c| filters.iter().map(|&filter_kernel| Config { filter_kernel, ..c }).collect());
+    let c = expand(c, &|c| g.scales.iter().map(|&scale| Config { scale, ..c }).collect());
+    let c = expand(c, &|c| {
+        let kernels = if c.scale > 1 { g.upsample_kernels } else { &g.upsample_kernels[..1] };
+        kernels.iter().map(|&upsample_kernel| Config { upsample_kernel, ..c }).collect()
+    });
+    let c = expand(c, &|c| g.tile_sizes.iter().map(|&tile_size| Config { tile_size, ..c }).collect());
+    let c = expand(c, &|c| {
+        let modes: &[bool] = if c.filter_kernel > 1 { &[false, true] } else { &[false] };
+        modes.iter().map(|&filter_2d| Config { filter_2d, ..c }).collect()
+    });
+    let c = expand(c, &|c| [Shader::Specialised, Shader::Generic].map(|shader| Config { shader, ..c }).into());
+    let c = expand(c, &|c| temporal.map(|temporal| Config { temporal, ..c }).into());
+    let c = expand(c, &|c| outputs.map(|outputs| Config { outputs, ..c }).into());
+    c.into_iter().filter(|c| c.validate(&DEFAULT_VARIANTS).is_ok()).collect()
 }
 
 /// No device: every plan of the default grid gives every group-0 binding of
