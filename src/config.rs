@@ -114,6 +114,7 @@ impl Shader {
 /// | occlusion and/or bounce | joint bilateral upsampling | occlusion (and SSDO's bounce) |
 /// | lighting and occlusion and/or bounce ([`Outputs::ALL`]) | upsampling, then the composite (the paper's) | all three |
 /// | nothing ([`Outputs::NONE`]) | none: the compute-resolution signals only ([`Pipeline::signal`](crate::Pipeline::signal)) | none |
+/// | the in-app resolve alone ([`Outputs::AMBIENT`]) | none: the app's own pass resolves ([`Pipeline::ambient`](crate::Pipeline::ambient)) | none |
 ///
 /// SSDO's upsampling writes its occlusion and bounce together, so asking for
 /// either gives both. At scale 1 the last compute-resolution stage writes
@@ -128,28 +129,44 @@ pub struct Outputs {
     pub occlusion: bool,
     /// Full-resolution bounce (SSDO), [`Pipeline::bounce`](crate::Pipeline::bounce).
     pub bounce: bool,
+    /// The in-app resolve, [`Pipeline::ambient`](crate::Pipeline::ambient):
+    /// a WGSL module and its bind group with which the app's own
+    /// full-resolution pass (its lighting, say) upsamples the GI at its
+    /// pixel, so that ssgi runs no full-resolution pass for it. Needs a
+    /// method; reads no albedo or direct light (the app's pass has them).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub ambient: bool,
 }
 
 impl Outputs {
     /// The lighting, the occlusion and the bounce (the paper's separate
     /// upsampling and composite).
-    pub const ALL: Outputs = Outputs { lighting: true, occlusion: true, bounce: true };
+    pub const ALL: Outputs = Outputs { lighting: true, occlusion: true, bounce: true, ambient: false };
     /// The lighting alone, through the fused resolve.
-    pub const LIGHTING: Outputs = Outputs { lighting: true, occlusion: false, bounce: false };
+    pub const LIGHTING: Outputs = Outputs { lighting: true, occlusion: false, bounce: false, ambient: false };
     /// The full-resolution occlusion alone (and SSDO's bounce, which its
     /// upsampling writes with it): no albedo or direct light needed for SSAO.
-    pub const OCCLUSION: Outputs = Outputs { lighting: false, occlusion: true, bounce: false };
+    pub const OCCLUSION: Outputs = Outputs { lighting: false, occlusion: true, bounce: false, ambient: false };
     /// No full-resolution output: the compute-resolution signals only.
-    pub const NONE: Outputs = Outputs { lighting: false, occlusion: false, bounce: false };
+    pub const NONE: Outputs = Outputs { lighting: false, occlusion: false, bounce: false, ambient: false };
+    /// The in-app resolve alone: no full-resolution pass of ssgi's; the
+    /// app's own pass includes the module ([`Pipeline::ambient`](crate::Pipeline::ambient)).
+    pub const AMBIENT: Outputs = Outputs { lighting: false, occlusion: false, bounce: false, ambient: true };
 
     /// Whether any full-resolution signal (occlusion or bounce) is asked for.
     pub fn signals(self) -> bool {
         self.occlusion || self.bounce
     }
 
-    /// The comma list `ssgi render --outputs` takes: `final`, `occlusion`, `bounce`.
+    /// Whether the lit result is asked for, from ssgi's resolve or the app's.
+    pub fn lit(self) -> bool {
+        self.lighting || self.ambient
+    }
+
+    /// The comma list `ssgi render --outputs` takes: `final`, `occlusion`,
+    /// `bounce`, `ambient`.
     pub fn names(self) -> Vec<&'static str> {
-        [(self.lighting, "final"), (self.occlusion, "occlusion"), (self.bounce, "bounce")]
+        [(self.lighting, "final"), (self.occlusion, "occlusion"), (self.bounce, "bounce"), (self.ambient, "ambient")]
             .into_iter()
             .filter_map(|(on, name)| on.then_some(name))
             .collect()
@@ -164,7 +181,7 @@ impl Default for Outputs {
 
 impl std::str::FromStr for Outputs {
     type Err = String;
-    /// A comma list of `final`, `occlusion` and `bounce`, or `none`.
+    /// A comma list of `final`, `occlusion`, `bounce` and `ambient`, or `none`.
     fn from_str(s: &str) -> Result<Self, String> {
         let mut outputs = Outputs::NONE;
         for name in s.split(',').map(str::trim) {
@@ -172,10 +189,11 @@ impl std::str::FromStr for Outputs {
                 "final" => outputs.lighting = true,
                 "occlusion" => outputs.occlusion = true,
                 "bounce" => outputs.bounce = true,
+                "ambient" => outputs.ambient = true,
                 "none" => {}
                 _ => {
                     return Err(format!(
-                        "unknown output `{name}`: expected a comma list of final, occlusion, bounce (or none)"
+                        "unknown output `{name}`: expected a comma list of final, occlusion, bounce, ambient (or none)"
                     ))
                 }
             }
@@ -332,7 +350,7 @@ pub struct Config {
     pub tile_size: u32,
     /// Bilateral filter kernel: 1 (off) or odd 3 to 9. Default 7.
     pub filter_kernel: u32,
-    /// Joint bilateral upsampling kernel: 3 or 5 (unused at scale 1). Default 3.
+    /// Joint bilateral upsampling kernel: 2 (the bilinear footprint, four texels), 3 or 5 (unused at scale 1). Default 3.
     pub upsample_kernel: u32,
     /// Depth tolerance of the filter and upsampling, relative to the view
     /// distance (finite, > 0). Default 0.05.
@@ -415,11 +433,12 @@ fn list<T: std::fmt::Display>(items: &[T]) -> String {
 
 impl Config {
     /// Whether SSDO's environment and bounce travel summed in one signal:
-    /// when the app asks for the lighting alone, which needs only their sum
-    /// (the filter and the upsampling are linear in it). Half the
-    /// compute-resolution textures, and one texture fewer read per neighbour.
+    /// when the app asks for the lit result alone (ssgi's lighting or the
+    /// in-app resolve), which needs only their sum (the filter and the
+    /// upsampling are linear in it). Half the compute-resolution textures,
+    /// and one texture fewer read per neighbour.
     pub fn ssdo_summed(&self) -> bool {
-        self.method == Method::Ssdo && self.outputs.lighting && !self.outputs.signals()
+        self.method == Method::Ssdo && self.outputs.lit() && !self.outputs.signals()
     }
 
     /// Checks every field's range, then that `registry` generated the variants
@@ -579,6 +598,22 @@ impl Config {
         }
         if specialised && self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
             return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(grid.upsample_kernels)));
+        }
+        if self.outputs.ambient {
+            if self.method == Method::None {
+                return Err(invalid(
+                    "outputs.ambient",
+                    "true with method none",
+                    "a method (ssao or ssdo): without GI the app's pass has nothing to resolve",
+                ));
+            }
+            // The in-app resolve is always specialised: the app's pass is its own code.
+            if !grid.scales.contains(&self.scale) {
+                return Err(not_in_grid("scale", self.scale, list(grid.scales)));
+            }
+            if self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
+                return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(grid.upsample_kernels)));
+            }
         }
         Ok(())
     }

@@ -83,7 +83,7 @@ pub use error::{Error, Result};
 /// The glam that [`Camera`] takes its matrices from.
 pub use glam;
 pub use gpu::Gpu;
-pub use passes::{AdaptiveBuffer, Camera, Inputs, Pipeline, Target, VariantCache};
+pub use passes::{AdaptiveBuffer, AmbientModule, Camera, Inputs, Pipeline, Target, VariantCache};
 pub use registry::Registry;
 /// Generates, at compile time, the shader variants of a grid and validates
 /// each with naga; expands to a [`Registry`] (a `static` of `&'static` data).

@@ -451,14 +451,24 @@ pub fn upsample(
             let nearest = ((nearest.x as i32).clamp(0, low_size.0 - 1), (nearest.y as i32).clamp(0, low_size.1 - 1));
             let mut sums = vec![Vec4::ZERO; signals.len()];
             let mut weight_sum = 0.0;
-            for dy in -half..=half {
-                for dx in -half..=half {
-                    let q = (nearest.0 + dx, nearest.1 + dy);
+            // Kernel 2: the bilinear footprint, weighted bilinearly; else
+            // kernel² texels around the nearest, weighted by a Gaussian.
+            let bilinear = kernel == 2;
+            let (centre, first, last) =
+                if bilinear { ((low.x.floor() as i32, low.y.floor() as i32), 0, 1) } else { (nearest, -half, half) };
+            for dy in first..=last {
+                for dx in first..=last {
+                    let q = (centre.0 + dx, centre.1 + dy);
                     let Some((quv, qd, qn)) = neighbour(f, low_depth, low_normals, q, low_size) else {
                         continue;
                     };
                     let offset = Vec2::new(q.0 as f32, q.1 as f32) - low;
-                    let spatial = (-offset.dot(offset) * inv_two_sigma2).exp();
+                    let spatial = if bilinear {
+                        let t = (Vec2::ONE - offset.abs()).max(Vec2::ZERO);
+                        t.x * t.y
+                    } else {
+                        (-offset.dot(offset) * inv_two_sigma2).exp()
+                    };
                     let wgt = spatial * f.geometry_weight(d0, n0, qd, qn);
                     for (sum, s) in sums.iter_mut().zip(signals) {
                         *sum += wgt * s.sample(quv);

@@ -15,6 +15,9 @@ pub enum Stage {
     Fragment,
     /// A compute shader (every GI pass).
     Compute,
+    /// No entry point: functions and bindings for the app to include in a
+    /// shader of its own (the in-app resolve, [`AmbientModule`](crate::AmbientModule)).
+    Module,
 }
 
 /// What a binding holds, as reflected from the validated module.

@@ -43,7 +43,7 @@ fn same_outputs(method: Method) {
     let gpu = common::gpu();
     let g = SyntheticGBuffer::new(W, H, synthetic::standard_camera(W, H));
     for (samples, filter_kernel, scale, upsample_kernel) in
-        [(10, 1, 1, 3), (50, 1, 1, 3), (20, 7, 2, 3), (30, 3, 4, 5), (40, 9, 2, 5)]
+        [(10, 1, 1, 3), (50, 1, 1, 3), (20, 7, 2, 3), (30, 3, 4, 5), (40, 9, 2, 5), (10, 5, 2, 2)]
     {
         let config = Config {
             method,

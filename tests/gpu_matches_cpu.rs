@@ -15,7 +15,7 @@ use ssgi_tools::DEFAULT_VARIANTS;
 const W: u32 = 64;
 const H: u32 = 48;
 
-fn check_scene(name: &str, method: Method, filter_2d: bool) {
+fn check_scene(name: &str, method: Method, filter_2d: bool, upsample_kernel: u32) {
     let gpu = common::gpu();
     let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
     let config = Config {
@@ -23,7 +23,7 @@ fn check_scene(name: &str, method: Method, filter_2d: bool) {
         samples: Samples::Uniform(20),
         scale: 2,
         filter_kernel: 5,
-        upsample_kernel: 3,
+        upsample_kernel,
         filter_2d,
         ..Config::default()
     };
@@ -106,7 +106,8 @@ fn check_scene(name: &str, method: Method, filter_2d: bool) {
         _ => vec![t(Target::Occlusion), t(Target::Bounce)],
     };
     let frefs: Vec<_> = filtered_gpu.iter().collect();
-    let out_cpu = reference::upsample(&f, &low_depth, &low_normals, &depth, &normals, &frefs, &background, 3, 2);
+    let out_cpu =
+        reference::upsample(&f, &low_depth, &low_normals, &depth, &normals, &frefs, &background, upsample_kernel, 2);
     for (c, g) in out_cpu.iter().zip(&out_gpu) {
         let d = diff(c, g, 4e-3);
         eprintln!("{name} {method:?} filter/upsample: mean {:.2e} max {:.2e}", d.mean, d.max);
@@ -145,8 +146,17 @@ fn check_scene(name: &str, method: Method, filter_2d: bool) {
     // The fused frame keeps SSDO's environment and bounce summed in one signal.
     let fused_signal = read(&gpu, fp.signal().unwrap_or_else(|| panic!("no signal")));
     assert!(fp.signal_bounce().is_none(), "the lighting alone keeps no separate bounce");
-    let up_cpu =
-        reference::upsample(&f, &low_depth, &low_normals, &depth, &normals, &[&fused_signal], &background, 3, 2);
+    let up_cpu = reference::upsample(
+        &f,
+        &low_depth,
+        &low_normals,
+        &depth,
+        &normals,
+        &[&fused_signal],
+        &background,
+        upsample_kernel,
+        2,
+    );
     let fused_cpu = match method {
         Method::Ssao => {
             reference::composite(&f, &depth, &normals, &albedo, &direct, Ambient::Ssao { visibility: &up_cpu[0] })
@@ -171,45 +181,65 @@ fn check_scene(name: &str, method: Method, filter_2d: bool) {
     let d = max_relative_diff(&fused_cpu, &fused);
     eprintln!("{name} {method:?} fused resolve: max relative {d:.2e}");
     assert!(d <= 4e-3, "{name} {method:?} fused resolve: max relative difference {d}");
+
+    // The in-app resolve of the same frame: the app's lighting pass with the
+    // module (tools/src/lighting), against the same CPU lighting.
+    let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
+    let app_config = Config { outputs: Outputs::AMBIENT, ..config };
+    let app_frame =
+        SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, app_config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
+    app_frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    let in_app = read(&gpu, app_frame.app_lighting().unwrap_or_else(|| panic!("no app lighting")));
+    let d = max_relative_diff(&fused_cpu, &in_app);
+    eprintln!("{name} {method:?} in-app resolve: max relative {d:.2e}");
+    assert!(d <= 4e-3, "{name} {method:?} in-app resolve: max relative difference {d}");
 }
 
 #[test]
 fn dragon_ssao() {
-    check_scene("dragon", Method::Ssao, false);
+    check_scene("dragon", Method::Ssao, false, 3);
 }
 #[test]
 fn dragon_ssdo() {
-    check_scene("dragon", Method::Ssdo, false);
+    check_scene("dragon", Method::Ssdo, false, 3);
 }
 #[test]
 fn buddha_ssao() {
-    check_scene("buddha", Method::Ssao, false);
+    check_scene("buddha", Method::Ssao, false, 3);
 }
 #[test]
 fn buddha_ssdo() {
-    check_scene("buddha", Method::Ssdo, false);
+    check_scene("buddha", Method::Ssdo, false, 3);
 }
 #[test]
 fn cornell_ssao() {
-    check_scene("cornell", Method::Ssao, false);
+    check_scene("cornell", Method::Ssao, false, 3);
 }
 #[test]
 fn cornell_ssdo() {
-    check_scene("cornell", Method::Ssdo, false);
+    check_scene("cornell", Method::Ssdo, false, 3);
 }
 #[test]
 fn boxes_ssao() {
-    check_scene("boxes", Method::Ssao, false);
+    check_scene("boxes", Method::Ssao, false, 3);
 }
 #[test]
 fn boxes_ssdo() {
-    check_scene("boxes", Method::Ssdo, false);
+    check_scene("boxes", Method::Ssdo, false, 3);
 }
 #[test]
 fn dragon_ssao_filter_2d() {
-    check_scene("dragon", Method::Ssao, true);
+    check_scene("dragon", Method::Ssao, true, 3);
 }
 #[test]
 fn cornell_ssdo_filter_2d() {
-    check_scene("cornell", Method::Ssdo, true);
+    check_scene("cornell", Method::Ssdo, true, 3);
+}
+#[test]
+fn dragon_ssao_bilinear_upsampling() {
+    check_scene("dragon", Method::Ssao, false, 2);
+}
+#[test]
+fn cornell_ssdo_bilinear_upsampling() {
+    check_scene("cornell", Method::Ssdo, false, 2);
 }

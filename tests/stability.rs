@@ -393,7 +393,7 @@ fn only_the_requested_outputs_are_built() {
         assert!(lighting.occlusion().is_none() && lighting.bounce().is_none() && lighting.lighting().is_some());
         assert!(lighting.allocated_bytes() < all.allocated_bytes());
 
-        let signals = build(method, 2, Outputs { lighting: false, occlusion: true, bounce: true });
+        let signals = build(method, 2, Outputs { occlusion: true, bounce: true, ..Outputs::NONE });
         assert_eq!(tail(&signals), ["upsample"]);
         assert!(signals.lighting().is_none() && signals.occlusion().is_some());
 

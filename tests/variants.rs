@@ -2,15 +2,21 @@
 //! formats; keys and errors; a reduced grid from another crate.
 
 use ssgi::passes::Plan;
-use ssgi::registry::PassKind;
+use ssgi::registry::{PassKind, Stage};
 use ssgi::{Adaptive, Config, Error, Method, Outputs, Samples, Shader, Temporal};
 use ssgi_tools::emit::{translate, Format};
 use ssgi_tools::DEFAULT_VARIANTS;
 
 #[test]
-fn every_default_variant_translates_to_all_five_formats() {
+fn every_default_variant_translates_to_all_five_formats_and_each_app_module_to_wgsl() {
     for v in DEFAULT_VARIANTS.variants {
         for f in Format::ALL {
+            // An app module has no entry point: it is WGSL for the app's own shader.
+            if v.stage == Stage::Module && f != Format::Wgsl {
+                let e = translate(v, f).map(|_| ()).map_err(|e| e.to_string());
+                assert!(e.as_ref().is_err_and(|e| e.contains("no entry point")), "{} {}: {e:?}", v.name, f.ext());
+                continue;
+            }
             let out = translate(v, f).unwrap_or_else(|e| panic!("{e}"));
             assert!(!out.is_empty(), "{} {}: empty output", v.name, f.ext());
         }
@@ -32,18 +38,22 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // Three signal layouts × the separable x and y passes, and the 2D kernel
     // (`filter_2d: true`); generic: one of each.
     assert_eq!(count(PassKind::Filter), 3 * 4 * 3 + 3 * 3);
-    // The separate upsampling for the two layouts that keep their signals apart.
-    assert_eq!(count(PassKind::Upsample), 2 * 2 * 2 + 2);
+    // The separate upsampling for the two layouts that keep their signals
+    // apart: 3 kernels (2, 3, 5) × 2 scales, and generic.
+    assert_eq!(count(PassKind::Upsample), 2 * 3 * 2 + 2);
     // The fused resolve (the lighting alone) for the two layouts it can
-    // read, SSAO's and SSDO's summed: 2 kernels × 2 scales, and generic.
-    assert_eq!(count(PassKind::Resolve), 2 * 2 * 2 + 2);
+    // read, SSAO's and SSDO's summed: 3 kernels × 2 scales, and generic.
+    assert_eq!(count(PassKind::Resolve), 2 * 3 * 2 + 2);
+    // The in-app resolve's modules: three layouts × (3 kernels × 2 scales,
+    // and full resolution); never generic.
+    assert_eq!(count(PassKind::Ambient), 3 * (3 * 2 + 1));
     assert_eq!(count(PassKind::Downsample), 2 + 1);
     assert_eq!(count(PassKind::FetchRate), 4);
-    // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 36 filter + 8 upsample
-    // + 8 resolve + 4 composite = 96 for the GI, 20 generic, 4 fetch rate
+    // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 36 filter + 12 upsample
+    // + 12 resolve + 4 composite + 21 in-app modules = 125 for the GI, 20 generic, 4 fetch rate
     // kernels, 120 occlusion variants of phases 1 to 4 and 6 temporal passes;
     // then the other three estimators' copies of the 156 occlusion variants.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 96 + 20 + 4 + 120 + 6 + 3 * 156);
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 125 + 20 + 4 + 120 + 6 + 3 * 156);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();
@@ -91,10 +101,13 @@ static APP: ssgi::Registry = ssgi::variants! {
 
 #[test]
 fn a_reduced_grid_generates_only_its_variants() {
-    assert_eq!(APP.variants.len(), 5);
+    assert_eq!(APP.variants.len(), 6);
     let mut keys: Vec<_> = APP.names().collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["composite_none", "composite_ssao", "filter_ssao_k5_x", "filter_ssao_k5_y", "ssao_s20"]);
+    assert_eq!(
+        keys,
+        ["ambient_ssao_full", "composite_none", "composite_ssao", "filter_ssao_k5_x", "filter_ssao_k5_y", "ssao_s20"]
+    );
     let ok =
         Config { method: Method::Ssao, samples: Samples::Uniform(20), scale: 1, filter_kernel: 5, ..Config::default() };
     assert!(ok.validate(&APP).is_ok());
@@ -118,8 +131,14 @@ fn default_grid_configs() -> Vec<Config> {
     }
     let filters: Vec<u32> = std::iter::once(1).chain(g.filter_kernels.iter().copied()).collect();
     let temporal = [None, Some(Temporal::default()), Some(Temporal { motion_vectors: true, ..Temporal::default() })];
-    let bounce = Outputs { lighting: false, occlusion: false, bounce: true };
-    let outputs = [Outputs::ALL, Outputs::LIGHTING, Outputs::OCCLUSION, bounce, Outputs::NONE];
+    let bounce = Outputs { bounce: true, ..Outputs::NONE };
+    let in_app = [
+        Outputs::AMBIENT,
+        Outputs { occlusion: true, ..Outputs::AMBIENT },
+        Outputs { lighting: true, ..Outputs::AMBIENT },
+    ];
+    let outputs =
+        [Outputs::ALL, Outputs::LIGHTING, Outputs::OCCLUSION, bounce, Outputs::NONE, in_app[0], in_app[1], in_app[2]];
     // Each dimension in turn multiplies the configurations so far.
     let expand = |configs: Vec<Config>, each: &dyn Fn(Config) -> Vec<Config>| -> Vec<Config> {
         configs.into_iter().flat_map(each).collect()
@@ -159,7 +178,7 @@ fn every_plan_of_the_default_grid_wires_every_binding_of_its_variants() {
     for config in &configs {
         let plan = Plan::new(&DEFAULT_VARIANTS, config).unwrap_or_else(|e| panic!("{config:?}: {e}"));
         assert_eq!(plan.check_wiring().map_err(|e| e.to_string()), Ok(()), "{config:?}");
-        variants.extend(plan.passes().iter().flat_map(|p| p.variants()).map(|v| v.name));
+        variants.extend(plan.passes().iter().flat_map(|p| p.variants()).chain(plan.ambient()).map(|v| v.name));
     }
     // Every screen-space variant of the grid is run by some plan, so each was checked.
     let screen_space = DEFAULT_VARIANTS

@@ -180,7 +180,7 @@ impl Parse for Grid {
                         ints(&key, value, &FILTER_KERNELS, "filter kernels are odd, from 3 to 9 (1, no filter, needs no variant)")?
                 }
                 "upsample_kernel" => {
-                    grid.upsample_kernels = ints(&key, value, &UPSAMPLE_KERNELS, "upsampling kernels are odd: 3 or 5")?
+                    grid.upsample_kernels = ints(&key, value, &UPSAMPLE_KERNELS, "upsampling kernels are 2 (the bilinear footprint), 3 or 5")?
                 }
                 "scale" => grid.scales = ints(&key, value, &SCALES, "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
                 "tile_size" => grid.tile_sizes = ints(&key, value, &TILE_SIZES, "tile sizes are 8 or 16 pixels")?,

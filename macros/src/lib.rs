@@ -87,20 +87,25 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
         let fail = |msg: String| syn::Error::new(Span::call_site(), msg);
         let expanded =
             template::expand(&templates, spec.template, &subs).map_err(|e| fail(format!("{e} (variant `{name}`)")))?;
-        let r = reflect::validate(&expanded, &name, spec.entry_point, spec.stage).map_err(fail)?;
-
-        let key = key_tokens(spec.key);
-        let template = spec.template;
-        let wgsl = &expanded.source;
-        let entry = spec.entry_point;
-        let stage = syn::Ident::new(
+        let mut r = reflect::validate(&expanded, &name, spec.entry_point, spec.stage).map_err(fail)?;
+        let (mut wgsl, mut entry, mut stage) = (
+            expanded.source.clone(),
+            spec.entry_point,
             match spec.stage {
                 naga::ShaderStage::Vertex => "Vertex",
                 naga::ShaderStage::Fragment => "Fragment",
                 _ => "Compute",
             },
-            Span::call_site(),
         );
+        // The in-app resolve is a module for the app's shader, not a pipeline of ssgi's own.
+        if matches!(spec.key, Key::Ambient { .. }) {
+            (wgsl, r) = reflect::app_module(&expanded, &name, spec.entry_point).map_err(fail)?;
+            (entry, stage) = ("", "Module");
+        }
+
+        let key = key_tokens(spec.key);
+        let template = spec.template;
+        let stage = syn::Ident::new(stage, Span::call_site());
         let [wx, wy, wz] = r.workgroup_size;
         let bindings = &r.bindings;
         variants.push(quote! {
@@ -213,6 +218,10 @@ fn key_tokens(key: Key) -> TokenStream {
         Key::Resolve { signal: s, upsampling: u } => {
             let (s, u) = (signal(s), upsampling(u));
             quote! { #k::Key::Resolve { signal: #s, upsampling: #u } }
+        }
+        Key::Ambient { signal: s, upsampling: u } => {
+            let (s, u) = (signal(s), upsampling(u));
+            quote! { #k::Key::Ambient { signal: #s, upsampling: #u } }
         }
         Key::Composite { signal: None } => quote! { #k::Key::Composite { signal: ::core::option::Option::None } },
         Key::Composite { signal: Some(s) } => {

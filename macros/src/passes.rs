@@ -83,6 +83,19 @@ fn spec(key: Key) -> Spec {
             }
             s.flags.extend(signal.stage_flags());
         }
+        Key::Ambient { signal, upsampling } => {
+            // A module of functions: validated through its fragment entry
+            // point `ssgi_validate`, which the generator then removes.
+            (s.entry_point, s.stage) = ("ssgi_validate", naga::ShaderStage::Fragment);
+            match upsampling {
+                Some(Upsampling { kernel, scale }) => {
+                    param("KERNEL", kernel.to_string());
+                    param("SCALE", format!("{scale}u"));
+                }
+                None => s.flags.push("full"),
+            }
+            s.flags.extend(signal.stage_flags());
+        }
         Key::Composite { signal } => {
             param("TILE_SIZE", format!("{TILE_SIZE}u"));
             match signal {
@@ -115,6 +128,7 @@ fn template(key: Key) -> &'static str {
         Key::Filter { .. } => "bilateral.wgsl",
         Key::Upsample { .. } => "upsample.wgsl",
         Key::Resolve { .. } => "resolve.wgsl",
+        Key::Ambient { .. } => "ambient.wgsl",
         Key::Composite { .. } => "composite.wgsl",
         Key::FetchRate { .. } => "fetch_rate.wgsl",
     }
@@ -200,6 +214,18 @@ fn keys(grid: &Grid) -> Vec<Key> {
                     out.push(Key::Upsample { signal, upsampling });
                 }
             }
+        }
+        // The in-app resolve of each specialised upsampling, and at full
+        // resolution (the app's pass is its own code: no generic module).
+        if grid.scales.contains(&1) {
+            out.push(Key::Ambient { signal, upsampling: None });
+        }
+        for &scale in &reduced {
+            out.extend(
+                grid.upsample_kernels
+                    .iter()
+                    .map(|&kernel| Key::Ambient { signal, upsampling: Some(Upsampling { kernel, scale }) }),
+            );
         }
     }
     // Composite for each signal layout, and without GI for comparison.

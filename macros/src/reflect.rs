@@ -57,25 +57,107 @@ pub fn validate(expanded: &Expanded, key: &str, entry: &str, stage: naga::Shader
     let uses = info.get_entry_point(index);
     check_uniform_layouts(&module).map_err(|e| format!("variant `{key}`: {e}"))?;
 
+    let bindings =
+        reflect_bindings(&module, |handle| !uses[handle].is_empty()).map_err(|e| format!("variant `{key}`, {e}"))?;
+    Ok(Reflection { workgroup_size: ep.workgroup_size, bindings })
+}
+
+/// The bindings of the globals that `used` keeps, as
+/// `ssgi::registry::Binding` expressions sorted by (group, binding).
+fn reflect_bindings(
+    module: &naga::Module,
+    used: impl Fn(naga::Handle<naga::GlobalVariable>) -> bool,
+) -> Result<Vec<TokenStream>, String> {
     let mut bindings = Vec::new();
     for (handle, var) in module.global_variables.iter() {
-        let (Some(binding), false) = (&var.binding, uses[handle].is_empty()) else {
+        let (Some(binding), true) = (&var.binding, used(handle)) else {
             continue;
         };
         let name = var.name.clone().unwrap_or_default();
-        let ty = binding_type(&module, var).map_err(|e| format!("variant `{key}`, binding `{name}`: {e}"))?;
+        let ty = binding_type(module, var).map_err(|e| format!("binding `{name}`: {e}"))?;
         bindings.push(((binding.group, binding.binding), name, ty));
     }
     bindings.sort_by_key(|b| b.0);
-    Ok(Reflection {
-        workgroup_size: ep.workgroup_size,
-        bindings: bindings
-            .into_iter()
-            .map(|((group, binding), name, ty)| {
-                quote! { ::ssgi::registry::Binding { group: #group, binding: #binding, name: #name, ty: #ty } }
-            })
-            .collect(),
-    })
+    Ok(bindings
+        .into_iter()
+        .map(|((group, binding), name, ty)| {
+            quote! { ::ssgi::registry::Binding { group: #group, binding: #binding, name: #name, ty: #ty } }
+        })
+        .collect())
+}
+
+/// The prefix of every module-scope name in an app module.
+const APP_PREFIX: &str = "ssgi_";
+
+/// An app module (the in-app resolve, `Key::Ambient`) from its validated
+/// template, whose entry point `entry` calls every function the app may
+/// call: only what that entry point uses is kept, every module-scope name
+/// (function, global, constant, type) gets the `ssgi_` prefix so that none
+/// clashes with the app's own, and the entry point itself is removed. The
+/// WGSL naga writes is parsed and validated once more, as the app's
+/// shader compiler will see it, and its bindings are reflected from that.
+pub fn app_module(expanded: &Expanded, key: &str, entry: &str) -> Result<(String, Reflection), String> {
+    let fail = |what: &str, e: &dyn std::error::Error| format!("variant `{key}`: {what}: {}", chain(e));
+    let mut module = naga::front::wgsl::parse_str(&expanded.source).map_err(|e| fail("does not parse", &e))?;
+    naga::compact::compact(&mut module, naga::compact::KeepUnused::No);
+    module.entry_points.retain(|ep| ep.name != entry);
+    // The template's own `ssgi_` names are the module's interface: an internal
+    // name that would become one of them is the template's error.
+    let names: Vec<String> = module.functions.iter().filter_map(|(_, f)| f.name.clone()).collect();
+    if let Some(clash) =
+        names.iter().find(|n| !n.starts_with(APP_PREFIX) && names.contains(&format!("{APP_PREFIX}{n}")))
+    {
+        return Err(format!(
+            "variant `{key}`: the internal function `{clash}` would be prefixed to `{APP_PREFIX}{clash}`, which the module already exports; rename one"
+        ));
+    }
+    let prefixed = |name: &mut Option<String>| {
+        if let Some(n) = name.as_mut().filter(|n| !n.starts_with(APP_PREFIX) && !n.starts_with("Ssgi")) {
+            *n = format!("{APP_PREFIX}{n}");
+        }
+    };
+    for (_, f) in module.functions.iter_mut() {
+        prefixed(&mut f.name);
+    }
+    for (_, g) in module.global_variables.iter_mut() {
+        prefixed(&mut g.name);
+    }
+    for (_, c) in module.constants.iter_mut() {
+        prefixed(&mut c.name);
+    }
+    for (_, o) in module.overrides.iter_mut() {
+        prefixed(&mut o.name);
+    }
+    // Types are interned: rebuild the arena with the new names.
+    let mut types = naga::UniqueArena::new();
+    for (_, ty) in module.types.iter() {
+        let mut ty = ty.clone();
+        prefixed(&mut ty.name);
+        types.insert(ty, naga::Span::UNDEFINED);
+    }
+    module.types = types;
+    let validator =
+        || naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default());
+    let info = validator().validate(&module).map_err(|e| fail("fails naga validation once prefixed", &e))?;
+    let text = naga::back::wgsl::write_string(&module, &info, naga::back::wgsl::WriterFlags::empty())
+        .map_err(|e| fail("naga cannot write it", &e))?;
+    let written = naga::front::wgsl::parse_str(&text).map_err(|e| fail("its written WGSL does not parse", &e))?;
+    validator().validate(&written).map_err(|e| fail("its written WGSL fails naga validation", &e))?;
+    // naga's writer renames on a clash; the interface must keep its names.
+    for name in names.iter().filter(|n| n.starts_with(APP_PREFIX)) {
+        if !written.functions.iter().any(|(_, f)| f.name.as_deref() == Some(name.as_str())) {
+            return Err(format!("variant `{key}`: the module's function `{name}` lost its name when written"));
+        }
+    }
+    if let Some(name) = written
+        .global_variables
+        .iter()
+        .find_map(|(_, g)| g.binding.as_ref().filter(|b| b.group != 0).and(g.name.clone()))
+    {
+        return Err(format!("variant `{key}`: binding `{name}` is not in group 0, where the app's group number goes"));
+    }
+    let bindings = reflect_bindings(&written, |_| true).map_err(|e| format!("variant `{key}`, {e}"))?;
+    Ok((text, Reflection { workgroup_size: [0; 3], bindings }))
 }
 
 fn binding_type(module: &naga::Module, var: &naga::GlobalVariable) -> Result<TokenStream, String> {

@@ -16,10 +16,11 @@ use std::collections::BTreeMap;
 /// The flags a variant may set, which `//#if` tests: the method (`none`,
 /// `ssao`, `ssdo`), `ambient` (SSDO's environment and bounce summed into one
 /// signal), `generic` and `motion` (the temporal accumulation's reprojection
-/// by motion vectors), and the occlusion estimator (`point`, `thickness`,
-/// `reach`, `march`).
-pub const FLAGS: [&str; 10] =
-    ["none", "ssao", "ssdo", "ambient", "generic", "motion", "point", "thickness", "reach", "march"];
+/// by motion vectors), the occlusion estimator (`point`, `thickness`,
+/// `reach`, `march`), and `full` (the in-app resolve at full resolution,
+/// where there is nothing to upsample).
+pub const FLAGS: [&str; 11] =
+    ["none", "ssao", "ssdo", "ambient", "generic", "motion", "point", "thickness", "reach", "march", "full"];
 
 /// Where a generated line came from, for error messages.
 #[derive(Clone, Debug)]

@@ -11,8 +11,10 @@ pub const SAMPLE_COUNTS: [u32; 5] = [10, 20, 30, 40, 50];
 pub const MAX_SAMPLES: u32 = 50;
 /// Edges of the bilateral filter's kernel (1, no filter, needs no variant).
 pub const FILTER_KERNELS: [u32; 4] = [3, 5, 7, 9];
-/// Edges of the joint bilateral upsampling's kernel.
-pub const UPSAMPLE_KERNELS: [u32; 2] = [3, 5];
+/// Edges of the joint bilateral upsampling's kernel: 2 is the bilinear
+/// footprint (the four texels around the pixel's centre, weighted
+/// bilinearly), 3 and 5 the texels around the nearest one (a Gaussian).
+pub const UPSAMPLE_KERNELS: [u32; 3] = [2, 3, 5];
 /// Resolution scales: the compute resolution is 1/scale of the frame.
 pub const SCALES: [u32; 3] = [1, 2, 4];
 /// The default tile edge in pixels at the compute resolution; also the

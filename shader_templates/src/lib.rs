@@ -27,6 +27,7 @@ macro_rules! templates {
 
 /// Every template: file name → WGSL text with `//#` directives.
 pub const TEMPLATES: &[(&str, &str)] = templates!(
+    "ambient.wgsl",
     "bilateral.wgsl",
     "classify.wgsl",
     "common.wgsl",
@@ -38,6 +39,8 @@ pub const TEMPLATES: &[(&str, &str)] = templates!(
     "generic.wgsl",
     "importance.wgsl",
     "jbu.wgsl",
+    "jbu_kernel.wgsl",
+    "lighting.wgsl",
     "neighbourhood.wgsl",
     "occlusion_inputs.wgsl",
     "resolve.wgsl",

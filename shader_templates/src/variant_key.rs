@@ -35,6 +35,8 @@ pub enum PassKind {
     Composite,
     /// Joint bilateral upsampling fused with the final lighting.
     Resolve,
+    /// The in-app resolve: a WGSL module for the app's own full-resolution pass.
+    Ambient,
     /// The texture fetch rate microbenchmark (bench only).
     FetchRate,
 }
@@ -55,6 +57,7 @@ impl PassKind {
             PassKind::Upsample => "upsample",
             PassKind::Composite => "composite",
             PassKind::Resolve => "resolve",
+            PassKind::Ambient => "ambient",
             PassKind::FetchRate => "fetch_rate",
         }
     }
@@ -228,7 +231,7 @@ impl Axis {
 /// A joint bilateral upsampling's specialisation: kernel edge and scale.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Upsampling {
-    /// Kernel edge at the compute resolution (3 or 5).
+    /// Kernel edge at the compute resolution (2, the bilinear footprint; 3 or 5).
     pub kernel: u32,
     /// The compute resolution is 1/scale of the frame (2 or 4).
     pub scale: u32,
@@ -308,6 +311,16 @@ pub enum Key {
         /// Kernel and scale; `None`: generic.
         upsampling: Option<Upsampling>,
     },
+    /// The in-app resolve: a WGSL module of functions (no entry point) that
+    /// the app's own full-resolution pass calls, upsampling the
+    /// compute-resolution signals at its pixel (see `ssgi::AmbientModule`).
+    Ambient {
+        /// The signal it reads.
+        signal: Signal,
+        /// Kernel and scale; `None`: the full resolution, nothing to upsample
+        /// (the module is never generic).
+        upsampling: Option<Upsampling>,
+    },
     /// The lighting from full-resolution signals; `None`: without GI.
     Composite {
         /// The signal it lights with.
@@ -337,6 +350,7 @@ impl Key {
             Key::Filter { .. } => PassKind::Filter,
             Key::Upsample { .. } => PassKind::Upsample,
             Key::Resolve { .. } => PassKind::Resolve,
+            Key::Ambient { .. } => PassKind::Ambient,
             Key::Composite { .. } => PassKind::Composite,
             Key::FetchRate { .. } => PassKind::FetchRate,
         }
@@ -398,6 +412,8 @@ impl fmt::Display for Key {
             }
             Key::Upsample { signal, upsampling } => jbu(f, "upsample", signal, upsampling),
             Key::Resolve { signal, upsampling } => jbu(f, "resolve", signal, upsampling),
+            Key::Ambient { signal, upsampling: None } => write!(f, "ambient_{}_full", signal.name()),
+            Key::Ambient { signal, upsampling } => jbu(f, "ambient", signal, upsampling),
             Key::Composite { signal } => write!(f, "composite_{}", signal.map_or("none", Signal::name)),
             Key::FetchRate { scattered, fetch } => write!(
                 f,

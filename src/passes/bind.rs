@@ -4,6 +4,8 @@
 use crate::registry::{BindingType, Stage, Variant};
 use crate::Error;
 
+/// The layout entry of a binding of type `ty`, as ssgi binds it (textures
+/// unfilterable, samplers non-filtering), visible to `visibility`.
 pub fn layout_entry(binding: u32, ty: BindingType, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
     let ty = match ty {
         BindingType::Uniform => wgpu::BindingType::Buffer {
@@ -42,6 +44,8 @@ fn visibility(stage: Stage) -> wgpu::ShaderStages {
         Stage::Vertex => wgpu::ShaderStages::VERTEX,
         Stage::Fragment => wgpu::ShaderStages::FRAGMENT,
         Stage::Compute => wgpu::ShaderStages::COMPUTE,
+        // The app's pass that includes it: a fragment or a compute shader.
+        Stage::Module => wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE,
     }
 }
 

@@ -16,6 +16,7 @@
 //! compiled nor dispatched.
 
 mod adaptive;
+mod ambient;
 mod bind;
 mod cache;
 mod composite;
@@ -28,7 +29,8 @@ mod temporal;
 mod uniforms;
 mod upsample;
 
-pub use bind::{bind_group, compute_pipeline, group_layout, shader_module, Resource};
+pub use ambient::{AmbientModule, PlannedModule};
+pub use bind::{bind_group, compute_pipeline, group_layout, layout_entry, shader_module, Resource};
 pub use cache::VariantCache;
 pub use uniforms::{
     adaptive_uniforms, frame_uniforms, generic_uniforms, temporal_uniforms, AdaptiveUniforms, Camera, FrameUniforms,
@@ -234,6 +236,8 @@ pub struct Pipeline {
     targets: Vec<TargetSpec>,
     /// The inputs the passes read.
     needs: InputNeeds,
+    /// The in-app resolve, with `Outputs::ambient`.
+    ambient: Option<AmbientModule>,
     textures: Vec<Texture>,
     buffers: Buffers,
 }
@@ -359,6 +363,7 @@ impl Pipeline {
         crate::memory::check(device, "the GI pipeline", sizes.full, needed, plan.config.memory_budget, 0)?;
         let config = plan.config;
         let needs = plan.inputs();
+        let ambient = plan.ambient.map(|m| AmbientModule::new(device, m));
         let passes = plan
             .passes
             .into_iter()
@@ -417,6 +422,7 @@ impl Pipeline {
             signal: plan.signal,
             targets: plan.targets,
             needs,
+            ambient,
             textures: Vec::new(),
             buffers: Buffers { all_tiles: placeholder("ssgi tile list"), adaptive: Vec::new() },
         };
@@ -620,6 +626,28 @@ impl Pipeline {
         self.target(self.signal?.1)
     }
 
+    /// The in-app resolve's module and bind group layout, with
+    /// [`Outputs::ambient`](crate::Outputs::ambient): the app's own
+    /// full-resolution pass includes [`AmbientModule::source`] and binds
+    /// [`ambient_bind_group`](Self::ambient_bind_group).
+    pub fn ambient(&self) -> Option<&AmbientModule> {
+        self.ambient.as_ref()
+    }
+
+    /// This frame's bind group of the in-app resolve (the frame uniforms,
+    /// the compute-resolution depth, normals and signals). Make it after
+    /// [`encode`](Self::encode) or [`prepare`](Self::prepare) each frame:
+    /// with temporal accumulation the signal it reads alternates between two
+    /// textures. Fails without [`Outputs::ambient`](crate::Outputs::ambient).
+    pub fn ambient_bind_group(&self) -> Result<wgpu::BindGroup, Error> {
+        let module = self.ambient.as_ref().ok_or(Error::InvalidConfig {
+            field: "outputs.ambient",
+            value: "false".into(),
+            expected: "true, for the in-app resolve's bind group".into(),
+        })?;
+        module.bind_group(&self.device, |slot| self.resource(slot, None, false))
+    }
+
     /// Full-resolution irradiance of SSDO's bounce (Rgba16Float, rgb).
     pub fn bounce(&self) -> Option<&wgpu::Texture> {
         self.target(Target::Bounce).filter(|_| self.config.outputs.signals())
@@ -722,29 +750,8 @@ impl Pipeline {
         // The warm-up runs each level's variant directly on the first tile.
         let warm_level = warm_up && matches!(pass.dispatch, Dispatch::Indirect(_));
         let adaptive = |b| self.adaptive_buffer(b);
-        let lookup = |name: &str| {
-            let slot = pass.wiring.iter().find(|(n, _)| *n == name)?.1;
-            Some(match slot {
-                Slot::Frame => Resource::Buffer(&self.frame),
-                Slot::Generic => Resource::Buffer(self.generic.as_ref()?),
-                Slot::Sampler => Resource::Sampler(&self.sampler),
-                Slot::AllTiles => Resource::Buffer(&self.buffers.all_tiles),
-                Slot::LevelTiles(_) if warm_level => Resource::Buffer(&self.buffers.all_tiles),
-                Slot::LevelTiles(level) => {
-                    let bytes = u64::from(self.sizes.list_stride) * 4;
-                    Resource::BufferRange(adaptive(AdaptiveBuffer::TileLists)?, u64::from(level) * bytes, bytes)
-                }
-                Slot::Depth => Resource::View(inputs.depth),
-                Slot::Normals => Resource::View(inputs.normals),
-                Slot::Albedo => Resource::View(inputs.albedo?),
-                Slot::DirectLight => Resource::View(inputs.direct_light?),
-                Slot::Motion => Resource::View(inputs.motion?),
-                Slot::Temporal => Resource::Buffer(self.history.as_ref()?.uniforms()),
-                Slot::Target(t) => Resource::View(&self.texture(t, false)?.view),
-                Slot::Previous(t) => Resource::View(&self.texture(t, true)?.view),
-                Slot::Buffer(b) => Resource::Buffer(adaptive(b)?),
-            })
-        };
+        let lookup =
+            |name: &str| self.resource(pass.wiring.iter().find(|(n, _)| *n == name)?.1, Some(inputs), warm_level);
         let group = bind_group(&self.device, group_layout, &[variant], lookup)?;
         for &b in &pass.clears {
             if let Some(buffer) = adaptive(b) {
@@ -774,6 +781,35 @@ impl Pipeline {
             Dispatch::Once => cpass.dispatch_workgroups(1, 1, 1),
         }
         Ok(())
+    }
+}
+
+impl Pipeline {
+    /// What `slot` binds this frame; the app's inputs from `inputs`. The
+    /// warm-up (`warm_level`) binds every level's tile list to the list of
+    /// every tile.
+    fn resource<'a>(&'a self, slot: Slot, inputs: Option<&Inputs<'a>>, warm_level: bool) -> Option<Resource<'a>> {
+        let adaptive = |b| self.adaptive_buffer(b);
+        Some(match slot {
+            Slot::Frame => Resource::Buffer(&self.frame),
+            Slot::Generic => Resource::Buffer(self.generic.as_ref()?),
+            Slot::Sampler => Resource::Sampler(&self.sampler),
+            Slot::AllTiles => Resource::Buffer(&self.buffers.all_tiles),
+            Slot::LevelTiles(_) if warm_level => Resource::Buffer(&self.buffers.all_tiles),
+            Slot::LevelTiles(level) => {
+                let bytes = u64::from(self.sizes.list_stride) * 4;
+                Resource::BufferRange(adaptive(AdaptiveBuffer::TileLists)?, u64::from(level) * bytes, bytes)
+            }
+            Slot::Depth => Resource::View(inputs?.depth),
+            Slot::Normals => Resource::View(inputs?.normals),
+            Slot::Albedo => Resource::View(inputs?.albedo?),
+            Slot::DirectLight => Resource::View(inputs?.direct_light?),
+            Slot::Motion => Resource::View(inputs?.motion?),
+            Slot::Temporal => Resource::Buffer(self.history.as_ref()?.uniforms()),
+            Slot::Target(t) => Resource::View(&self.texture(t, false)?.view),
+            Slot::Previous(t) => Resource::View(&self.texture(t, true)?.view),
+            Slot::Buffer(b) => Resource::Buffer(adaptive(b)?),
+        })
     }
 }
 

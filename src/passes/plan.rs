@@ -7,8 +7,9 @@
 //! [`Plan::new`] reads top to bottom like the frame; each pass's part (its
 //! key and its wiring) lives in the pass's own module.
 
+use super::ambient::PlannedModule;
 use super::planner::{Planner, OUTPUT};
-use super::{composite, downsample, filter, occlusion, temporal, upsample};
+use super::{ambient, composite, downsample, filter, occlusion, temporal, upsample};
 use super::{AdaptiveBuffer, Dispatch, Extent, FrameSizes, Slot, Target};
 use crate::registry::{BindingType, Registry, Variant};
 use crate::{Config, Error, Method};
@@ -75,6 +76,8 @@ pub struct Plan {
     pub(super) targets: Vec<TargetSpec>,
     /// The last compute-resolution stage's signal and bounce targets.
     pub(super) signal: Option<(Target, Target)>,
+    /// The in-app resolve ([`Outputs::ambient`](crate::Outputs::ambient)).
+    pub(super) ambient: Option<PlannedModule>,
 }
 
 impl Plan {
@@ -106,6 +109,9 @@ impl Plan {
             if reduced {
                 upsample::plan(&mut p, &geometry, filtered)?;
             }
+            if config.outputs.ambient {
+                ambient::plan(&mut p, &geometry, filtered)?;
+            }
             p.plan.signal = Some((filtered.0, filtered.1));
         }
         // The paper's separate composite, from the full-resolution outputs
@@ -117,22 +123,22 @@ impl Plan {
         Ok(p.plan)
     }
 
-    /// Every group-0 binding of every variant a pass runs has a slot in the
-    /// pass's wiring that can bind it: a uniform or storage buffer, a
+    /// Every group-0 binding of every variant a pass runs (and of the in-app
+    /// resolve's module) has a slot in the pass's wiring that can bind it: a uniform or storage buffer, a
     /// sampler, a texture the plan allocates (a storage texture in the
     /// target's own format) or one of the app's inputs. A template and its
     /// pass module out of step fail here, when the plan is made, not on a
     /// device at the first encode. Slots that a variant does not bind (the
     /// generic uniforms of a specialised variant) are allowed.
     pub fn check_wiring(&self) -> Result<(), Error> {
-        for pass in &self.passes {
-            for variant in pass.variants() {
-                for b in variant.bindings.iter().filter(|b| b.group == 0) {
-                    let slot = pass.wiring.iter().find(|(n, _)| *n == b.name).map(|&(_, s)| s);
-                    let slot = slot.ok_or(Error::UnboundResource { key: variant.name, name: b.name })?;
-                    if let Some(expected) = self.slot_mismatch(slot, b.ty) {
-                        return Err(Error::MiswiredResource { key: variant.name, name: b.name, expected });
-                    }
+        let passes = self.passes.iter().flat_map(|p| p.variants().into_iter().map(move |v| (v, &p.wiring)));
+        let module = self.ambient.iter().map(|m| (m.variant, &m.wiring));
+        for (variant, wiring) in passes.chain(module) {
+            for b in variant.bindings.iter().filter(|b| b.group == 0) {
+                let slot = wiring.iter().find(|(n, _)| *n == b.name).map(|&(_, s)| s);
+                let slot = slot.ok_or(Error::UnboundResource { key: variant.name, name: b.name })?;
+                if let Some(expected) = self.slot_mismatch(slot, b.ty) {
+                    return Err(Error::MiswiredResource { key: variant.name, name: b.name, expected });
                 }
             }
         }
@@ -168,12 +174,17 @@ impl Plan {
     }
 
     pub(super) fn empty(config: Config) -> Plan {
-        Plan { config, passes: Vec::new(), targets: Vec::new(), signal: None }
+        Plan { config, passes: Vec::new(), targets: Vec::new(), signal: None, ambient: None }
     }
 
     /// The passes in frame order.
     pub fn passes(&self) -> &[PlannedPass] {
         &self.passes
+    }
+
+    /// The in-app resolve's module, with [`Outputs::ambient`](crate::Outputs::ambient).
+    pub fn ambient(&self) -> Option<&'static Variant> {
+        self.ambient.as_ref().map(|m| m.variant)
     }
 
     /// The optional inputs the passes read, and what reads each first.

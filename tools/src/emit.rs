@@ -55,7 +55,15 @@ pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
     let (module, info) = module(variant)?;
     let fail =
         |message: String| Error::Translate { key: variant.name.to_string(), format: format.ext().into(), message };
-    let stage = naga_stage(variant.stage);
+    let stage = match (format, naga_stage(variant.stage)) {
+        (Format::Wgsl, _) => return Ok(variant.wgsl.as_bytes().to_vec()),
+        (_, Some(stage)) => stage,
+        (_, None) => {
+            let why =
+                "an app module has no entry point to translate: it is WGSL that the app includes in its own shader";
+            return Err(fail(why.into()));
+        }
+    };
     let entry = variant.entry_point.to_string();
     Ok(match format {
         Format::Wgsl => variant.wgsl.as_bytes().to_vec(),
@@ -105,10 +113,12 @@ pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
     })
 }
 
-fn naga_stage(stage: ssgi::registry::Stage) -> naga::ShaderStage {
+/// The naga stage of a variant's entry point; `None` for an app module.
+fn naga_stage(stage: ssgi::registry::Stage) -> Option<naga::ShaderStage> {
     match stage {
-        ssgi::registry::Stage::Vertex => naga::ShaderStage::Vertex,
-        ssgi::registry::Stage::Fragment => naga::ShaderStage::Fragment,
-        ssgi::registry::Stage::Compute => naga::ShaderStage::Compute,
+        ssgi::registry::Stage::Vertex => Some(naga::ShaderStage::Vertex),
+        ssgi::registry::Stage::Fragment => Some(naga::ShaderStage::Fragment),
+        ssgi::registry::Stage::Compute => Some(naga::ShaderStage::Compute),
+        ssgi::registry::Stage::Module => None,
     }
 }

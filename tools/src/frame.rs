@@ -2,6 +2,7 @@
 //! G-buffer, a [`Pipeline`] computes GI from it. The CLI, tests and benches
 //! share it.
 
+use crate::lighting::{self, Ambient, AppLighting};
 use crate::scenes::{Renderer, Scene};
 use crate::Error;
 use ssgi::glam::{Mat4, Quat, Vec3};
@@ -96,6 +97,29 @@ pub struct SceneFrame {
     /// [`reconfigure`](Self::reconfigure) back to them compiles nothing
     /// (shared with other frames by [`sharing`](Self::sharing)).
     cache: Arc<VariantCache>,
+    /// With the in-app resolve (`Outputs::ambient`): the app's lighting pass
+    /// that includes it, run after the pipeline, and its target.
+    app: Option<AppLit>,
+}
+
+/// The app's lighting pass and the texture it lights.
+struct AppLit {
+    pass: AppLighting,
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+}
+
+impl AppLit {
+    /// The lighting pass of `pipeline`'s in-app resolve at its size, if it has one.
+    fn of(gpu: &Gpu, pipeline: &Pipeline) -> Option<AppLit> {
+        let module = pipeline.ambient()?;
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC;
+        let texture = ssgi::gpu::texture_2d(&gpu.device, "app lighting", pipeline.size(), lighting::FORMAT, usage);
+        let view = texture.create_view(&Default::default());
+        Some(AppLit { pass: AppLighting::new(&gpu.device, Ambient::Gi(module), lighting::FORMAT), texture, view })
+    }
 }
 
 impl SceneFrame {
@@ -144,7 +168,14 @@ impl SceneFrame {
         let renderer = Renderer::new(&gpu.device, &gpu.queue, registry, &scene, width, height)?;
         let camera = scene.camera(width, height);
         let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &renderer.gbuffer.inputs(camera), &cache)?;
-        Ok(SceneFrame { scene, camera, frame: 0, renderer, pipeline, cache })
+        let app = AppLit::of(gpu, &pipeline);
+        Ok(SceneFrame { scene, camera, frame: 0, renderer, pipeline, cache, app })
+    }
+
+    /// With the in-app resolve: the app's lighting pass's result (Rgba16Float,
+    /// linear), the same image as [`Pipeline::lighting`]'s.
+    pub fn app_lighting(&self) -> Option<&wgpu::Texture> {
+        self.app.as_ref().map(|a| &a.texture)
     }
 
     /// The cache of compiled variants this frame's pipelines share.
@@ -178,6 +209,7 @@ impl SceneFrame {
             .map(|v| v.name)
             .collect();
         let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &self.inputs(), &self.cache)?;
+        self.app = AppLit::of(gpu, &pipeline);
         self.pipeline = pipeline;
         Ok(new)
     }
@@ -192,6 +224,7 @@ impl SceneFrame {
         Self::checked_plan(gpu, registry, self.pipeline.config(), (width, height))?;
         self.renderer.resize(width, height)?;
         self.pipeline.resize(width, height)?;
+        self.app = AppLit::of(gpu, &self.pipeline);
         Ok(())
     }
 
@@ -255,7 +288,7 @@ impl SceneFrame {
     /// the frame's size at most 256 wide.
     fn thumbnail(&self, gpu: &Gpu, width: u32, height: u32) -> Result<Thumbnail, Error> {
         let p = &self.pipeline;
-        let (texture, lit) = match (p.lighting(), p.occlusion()) {
+        let (texture, lit) = match (p.lighting().or(self.app_lighting()), p.occlusion()) {
             (Some(t), _) => (t, true),
             (None, Some(t)) => (t, false),
             (None, None) => return Err(Error::invalid("outputs", "none", "final or occlusion for a contact sheet")),
@@ -295,8 +328,20 @@ impl SceneFrame {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         self.renderer.encode(&mut encoder, &self.camera);
         gi(&self.pipeline, &mut encoder, &self.inputs())?;
+        self.encode_app_lighting(gpu, &mut encoder)?;
         gpu.queue.submit([encoder.finish()]);
         Ok(gpu.finish()?)
+    }
+}
+
+impl SceneFrame {
+    /// The app's lighting pass, with the in-app resolve (after the pipeline's passes).
+    pub fn encode_app_lighting(&self, gpu: &Gpu, encoder: &mut wgpu::CommandEncoder) -> Result<(), Error> {
+        if let Some(app) = &self.app {
+            let group = self.pipeline.ambient_bind_group()?;
+            app.pass.encode(&gpu.device, encoder, &self.inputs(), Some(&group), &app.view)?;
+        }
+        Ok(())
     }
 }
 

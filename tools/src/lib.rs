@@ -2,7 +2,8 @@
 //! embeddable `ssgi` library: the paper's scenes and OBJ loading
 //! ([`scenes`]), the G-buffer renderer and frame driver ([`frame`]), GPU
 //! timing ([`timing`]), PNG/EXR output ([`output`]), the ray-traced ground
-//! truth ([`ground_truth`]), error metrics ([`metrics`]), the bench
+//! truth ([`ground_truth`]), the app's own lighting pass with ssgi's
+//! in-app resolve ([`lighting`]), error metrics ([`metrics`]), the bench
 //! ([`bench`](mod@bench)), shader emission with naga's back ends ([`emit`]),
 //! the files of one frame ([`snapshot`]), a configuration written out as
 //! what reproduces it ([`describe`]) and the interactive viewer ([`viewer`]).
@@ -13,6 +14,7 @@ pub mod emit;
 pub mod error;
 pub mod frame;
 pub mod ground_truth;
+pub mod lighting;
 pub mod metrics;
 pub mod output;
 pub mod scenes;
@@ -31,7 +33,7 @@ pub static DEFAULT_VARIANTS: ssgi::Registry = ssgi::variants! {
     estimator: [point, thickness, reach, march],
     samples: [10, 20, 30, 40, 50],
     filter_kernel: [3, 5, 7, 9],
-    upsample_kernel: [3, 5],
+    upsample_kernel: [2, 3, 5],
     scale: [1, 2, 4],
     tile_size: [8, 16],
     adaptive: true,

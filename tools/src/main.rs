@@ -86,6 +86,12 @@ struct BenchArgs {
     /// --temporal: the errors alone, no timing.
     #[arg(long)]
     errors_only: bool,
+    /// Only the in-app resolve: the app's lighting pass with ssgi's function
+    /// against the same pass with a flat ambient, beside the standalone
+    /// resolve and both paths' GI, interleaved (default: the dragon at
+    /// 1024x768; --quick: cornell at 160x120; pass --out).
+    #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal", "estimators"])]
+    in_app: bool,
     /// Only the occlusion estimators: point, thickness, reach and march, their
     /// thickness and bias swept at the converged configuration against the
     /// ray-traced truth, the default chosen by the error, timed against
@@ -207,7 +213,7 @@ struct ConfigArgs {
     /// Bilateral filter kernel: 1 (off), 3, 5, 7 or 9.
     #[arg(long, default_value_t = 7, allow_negative_numbers = true)]
     filter: u32,
-    /// Joint bilateral upsampling kernel: 3 or 5.
+    /// Joint bilateral upsampling kernel: 2 (the bilinear footprint), 3 or 5.
     #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
     upsample: u32,
     /// Run the bilateral filter as one 2D pass instead of two separable ones.
@@ -330,7 +336,7 @@ fn emit<'a>(
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {
-    use ssgi_tools::bench::{self, estimators, run_or_report, temporal};
+    use ssgi_tools::bench::{self, estimators, in_app, run_or_report, temporal};
     if args.temporal {
         run_or_report(&args.out, args.report, || {
             let mut options = temporal::Options::full();
@@ -346,6 +352,19 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
                 options.rounds = 0;
             }
             temporal::run(&Gpu::new()?, &options)
+        })?;
+        return Ok(());
+    }
+    if args.in_app {
+        run_or_report(&args.out, args.report, || {
+            let mut options = if args.quick { in_app::Options::quick() } else { in_app::Options::full() };
+            if let Some(s) = args.scene_list() {
+                options.scenes = s;
+            }
+            if let Some((w, h)) = args.size {
+                (options.width, options.height) = (w, h);
+            }
+            in_app::run(&Gpu::new()?, &options)
         })?;
         return Ok(());
     }

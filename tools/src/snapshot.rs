@@ -106,6 +106,15 @@ pub fn write(gpu: &Gpu, frame: &SceneFrame, out: &Path, run: Run) -> Result<Summ
         })?;
     }
 
+    // The in-app resolve's image: the app's own lighting pass (tools/src/lighting).
+    if let Some(lighting) = frame.app_lighting() {
+        let data = gpu.read_texture(lighting)?;
+        buffers.push(("app_lighting", Stats::of(&data)));
+        output::write_png_rgb(&out.join("final_app.png"), width, height, |i| {
+            std::array::from_fn(|c| output::tonemap(data[4 * i + c], EXPOSURE))
+        })?;
+    }
+
     let adaptive = match pipeline.config().samples {
         Samples::Adaptive(_) => Some(write_adaptive_maps(gpu, pipeline, out)?),
         Samples::Uniform(_) => None,

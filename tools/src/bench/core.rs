@@ -72,7 +72,7 @@ impl Case {
 /// The outputs every record is timed with: the lit composite alone.
 pub(super) const TIMED: Outputs = Outputs::LIGHTING;
 /// The outputs every record is judged on.
-pub(super) const JUDGED: Outputs = Outputs { lighting: false, occlusion: true, bounce: true };
+pub(super) const JUDGED: Outputs = Outputs { occlusion: true, bounce: true, ..Outputs::NONE };
 
 pub(super) fn adaptive(counts: &[u32], budget: f32) -> Samples {
     // Counts are constants of the sweep, all valid.

@@ -1,12 +1,13 @@
 //! `ssgi bench` and `ssgi tune`, in parts: the shared core (cases, the
 //! ray-traced truth, judging), one module per experiment (the sweep, the
-//! estimators, temporal accumulation; the fetch rate and the interleaved
+//! estimators, temporal accumulation, the in-app resolve; the fetch rate and the interleaved
 //! ratios they time with), the typed results, the report and the charts.
 
 mod charts;
 mod core;
 pub mod estimators;
 pub mod fetch;
+pub mod in_app;
 pub mod ratio;
 mod report;
 mod results;

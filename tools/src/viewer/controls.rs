@@ -211,7 +211,7 @@ impl Controls {
             }
             Action::CycleScale => c.scale = next(&[1, 2, 4], c.scale),
             Action::CycleFilter => c.filter_kernel = next(&[1, 3, 5, 7, 9], c.filter_kernel),
-            Action::CycleUpsample => c.upsample_kernel = next(&[3, 5], c.upsample_kernel),
+            Action::CycleUpsample => c.upsample_kernel = next(&[2, 3, 5], c.upsample_kernel),
             Action::CycleEstimator => {
                 let at = Estimator::ALL.iter().position(|&e| e == c.estimator).map_or(0, |i| i + 1);
                 c.estimator = Estimator::ALL[at % Estimator::ALL.len()];

@@ -1,0 +1,122 @@
+//! The in-app resolve (`Outputs::ambient`): the app's own lighting pass
+//! (tools/src/lighting) with ssgi's module gives the final image that ssgi's
+//! standalone resolve gives (`Outputs::LIGHTING`), on every scene, method
+//! and resolution, within the issue's tolerance on 8-bit display values;
+//! and the module the app includes is what its documentation says.
+
+mod common;
+
+use ssgi::registry::{PassKind, Stage};
+use ssgi::{Config, Method, Outputs};
+use ssgi_tools::frame::SceneFrame;
+use ssgi_tools::output::{tonemap, PREVIEW_EXPOSURE};
+use ssgi_tools::scenes::{Scene, NAMES};
+use ssgi_tools::DEFAULT_VARIANTS;
+
+/// 8-bit display values of a lighting read-back, as final.png holds them.
+fn display(data: &[f32]) -> Vec<f32> {
+    data.chunks_exact(4)
+        .flat_map(|p| p[..3].iter().map(|&v| (tonemap(v, PREVIEW_EXPOSURE).clamp(0.0, 1.0) * 255.0 + 0.5).floor()))
+        .collect()
+}
+
+/// (mean, 99th percentile) of the absolute differences, in 8-bit steps.
+fn difference(a: &[f32], b: &[f32]) -> (f64, f32) {
+    let mut d: Vec<f32> = a.iter().zip(b).map(|(x, y)| (x - y).abs()).collect();
+    let mean = d.iter().map(|&v| f64::from(v)).sum::<f64>() / d.len() as f64;
+    d.sort_by(f32::total_cmp);
+    (mean, d[(d.len() - 1) * 99 / 100])
+}
+
+#[test]
+fn the_apps_lighting_pass_with_the_module_gives_the_standalone_resolves_final_image() {
+    let gpu = common::gpu();
+    let (w, h) = (128, 96);
+    // Every scene and method at the 3×3 kernel from half resolution; full
+    // resolution, and a quarter with the 5×5 kernel, on two scenes.
+    let mut cases: Vec<(&str, Method, u32, u32)> = Vec::new();
+    for name in NAMES {
+        for method in [Method::Ssao, Method::Ssdo] {
+            cases.push((name, method, 2, 3));
+        }
+    }
+    cases.extend([("cornell", Method::Ssdo, 1, 3), ("dragon", Method::Ssao, 1, 3), ("boxes", Method::Ssdo, 4, 5)]);
+    for (name, method, scale, upsample_kernel) in cases {
+        let scene = Scene::load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let config = Config { method, scale, upsample_kernel, ..Config::default() };
+        let lit = |outputs| {
+            let config = Config { outputs, ..config };
+            let frame = SceneFrame::sharing(&gpu, scene.clone(), config, (w, h), &gpu.compiled)
+                .unwrap_or_else(|e| panic!("{name} {method:?} x{scale}: {e}"));
+            frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+            let texture = frame.pipeline.lighting().or(frame.app_lighting());
+            let texture = texture.unwrap_or_else(|| panic!("{name}: no lighting with {outputs:?}"));
+            (gpu.read_texture(texture).unwrap_or_else(|e| panic!("{e}")), frame.pipeline.pass_names())
+        };
+        let (standalone, passes) = lit(Outputs::LIGHTING);
+        let (in_app, app_passes) = lit(Outputs::AMBIENT);
+        // No full-resolution pass of ssgi's: the last is at the compute resolution.
+        assert!(passes.contains(&"resolve") || passes.contains(&"composite"), "{passes:?}");
+        assert!(!app_passes.iter().any(|p| ["resolve", "composite", "upsample"].contains(p)), "{app_passes:?}");
+        let (mean, p99) = difference(&display(&standalone), &display(&in_app));
+        assert!(
+            mean <= 255.0 / 1000.0 && p99 <= 4.0,
+            "{name} {method:?} x{scale} k{upsample_kernel}: mean {mean} p99 {p99}"
+        );
+    }
+}
+
+#[test]
+fn every_module_exports_its_functions_with_its_bindings_in_the_apps_group() {
+    let modules: Vec<_> = DEFAULT_VARIANTS.variants.iter().filter(|v| v.key.pass() == PassKind::Ambient).collect();
+    // Three signal layouts × (full resolution + 3 kernels × 2 scales).
+    assert_eq!(modules.len(), 3 * 7);
+    for v in modules {
+        assert_eq!((v.stage, v.entry_point), (Stage::Module, ""), "{}", v.name);
+        for f in ["ssgi_signal(", "ssgi_irradiance(", "ssgi_ambient(", "ssgi_is_sky(", "ssgi_sky("] {
+            assert!(v.wgsl.contains(&format!("fn {f}")), "{}: no fn {f}", v.name);
+        }
+        let (module, _) = ssgi_tools::emit::module(v).unwrap_or_else(|e| panic!("{e}"));
+        assert!(module.entry_points.is_empty(), "{}: the validation entry point is left", v.name);
+        // Every module-scope name is the module's own, so none clashes with the app's.
+        let names = module
+            .functions
+            .iter()
+            .map(|(_, f)| f.name.clone())
+            .chain(module.global_variables.iter().map(|(_, g)| g.name.clone()))
+            .chain(module.constants.iter().map(|(_, c)| c.name.clone()))
+            .chain(module.types.iter().map(|(_, t)| t.name.clone()));
+        for name in names.flatten() {
+            assert!(name.starts_with("ssgi_") || name.starts_with("Ssgi"), "{}: `{name}` is unprefixed", v.name);
+        }
+        // The bindings move to the app's group, and only they.
+        let bindings = v.wgsl.matches("@group(0)").count();
+        assert_eq!(bindings, v.bindings.len(), "{}", v.name);
+        let moved = ssgi::AmbientModule::source_at(v, 3);
+        assert_eq!((moved.matches("@group(3)").count(), moved.matches("@group(0)").count()), (bindings, 0));
+    }
+}
+
+#[test]
+fn the_in_app_resolve_plans_no_full_resolution_pass_and_the_layout_its_outputs_need() {
+    let plan = |method, outputs| common::plan(&DEFAULT_VARIANTS, &Config { method, outputs, ..Config::default() });
+    let ssdo = plan(Method::Ssdo, Outputs::AMBIENT);
+    assert_eq!(
+        ssdo.to_string(),
+        "downsample: downsample_x2, ssdo: ssdo_ambient_s10, filter_x: filter_ssdo_ambient_k7_x, \
+         filter_y: filter_ssdo_ambient_k7_y"
+    );
+    assert_eq!(ssdo.ambient().map(|v| v.name), Some("ambient_ssdo_ambient_k3_x2"), "the summed signal");
+    let with_occlusion = plan(Method::Ssdo, Outputs { occlusion: true, ..Outputs::AMBIENT });
+    assert_eq!(with_occlusion.ambient().map(|v| v.name), Some("ambient_ssdo_k3_x2"), "the separate signals");
+    let full = common::plan(&DEFAULT_VARIANTS, &Config { scale: 1, outputs: Outputs::AMBIENT, ..Config::default() });
+    assert_eq!(full.ambient().map(|v| v.name), Some("ambient_ssdo_ambient_full"));
+    assert!(plan(Method::Ssao, Outputs::LIGHTING).ambient().is_none());
+
+    let none = ssgi::passes::Plan::new(
+        &DEFAULT_VARIANTS,
+        &Config { method: Method::None, outputs: Outputs::AMBIENT, ..Config::default() },
+    );
+    let message = none.map(|_| ()).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(message.contains("outputs.ambient") && message.contains("method"), "{message}");
+}

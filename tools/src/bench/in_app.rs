@@ -1,0 +1,357 @@
+//! `ssgi bench --in-app`: what the in-app resolve costs. An app that embeds
+//! ssgi already has a full-resolution lighting pass; with the in-app resolve
+//! ssgi's GI stops at the compute resolution and that pass calls the module's
+//! function. Its marginal cost is the app's pass with the function against
+//! the same pass with a flat ambient term (tools/src/lighting), set beside
+//! the standalone resolve that it replaces and the whole GI of both paths.
+//! Every round times all of them, interleaved (the order flips each round),
+//! and each figure is the median of its per-round ratios, with their spread.
+
+use super::core::{met, paper, Case};
+use crate::frame::SceneFrame;
+use crate::lighting::{self, Ambient, AppLighting};
+use crate::scenes::Scene;
+use crate::timing::{median, quantile, time_submission};
+use crate::Error;
+use ssgi::{Gpu, Method, Outputs, Samples, VariantCache};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// What `ssgi bench --in-app` runs.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub scenes: Vec<String>,
+    pub width: u32,
+    pub height: u32,
+    /// Interleaved rounds.
+    pub rounds: usize,
+    /// Submissions per timing, the fastest kept (an interruption only adds time).
+    pub repeats: usize,
+    pub(super) cases: Vec<Case>,
+}
+
+impl Options {
+    /// The dragon at 1024×768, paper settings: SSAO 10 and 20, SSDO 10, from
+    /// half resolution, with the 3×3 and the 2×2 upsampling, and SSAO 10
+    /// from a quarter; 15 rounds.
+    pub fn full() -> Self {
+        let ssao = paper(Method::Ssao);
+        let ssao20 = Case { samples: Samples::Uniform(20), ..ssao };
+        let ssdo = paper(Method::Ssdo);
+        Options {
+            scenes: vec!["dragon".into()],
+            width: 1024,
+            height: 768,
+            rounds: 15,
+            repeats: 3,
+            cases: vec![
+                ssao,
+                ssao20,
+                ssdo,
+                Case { scale: 4, ..ssao },
+                Case { upsample: 2, ..ssao20 },
+                Case { upsample: 2, ..ssdo },
+            ],
+        }
+    }
+
+    /// Cornell at 160×120, two cases, three rounds: the structure, not the figures.
+    pub fn quick() -> Self {
+        Options {
+            scenes: vec!["cornell".into()],
+            width: 160,
+            height: 120,
+            rounds: 3,
+            repeats: 1,
+            cases: vec![paper(Method::Ssao), Case { upsample: 2, ..paper(Method::Ssdo) }],
+        }
+    }
+}
+
+/// A median of per-round values and their interquartile range.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct Spread {
+    pub median: f64,
+    pub q1: f64,
+    pub q3: f64,
+}
+
+impl Spread {
+    fn of(values: &[f64]) -> Self {
+        let mut sorted: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        sorted.sort_by(f64::total_cmp);
+        Spread { median: quantile(&sorted, 0.5), q1: quantile(&sorted, 0.25), q3: quantile(&sorted, 0.75) }
+    }
+
+    fn text(&self) -> String {
+        format!("{:.2} ({:.2}–{:.2})", self.median, self.q1, self.q3)
+    }
+}
+
+/// One configuration on one scene.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct InAppRecord {
+    pub scene: String,
+    pub config: String,
+    pub method: String,
+    pub samples: u32,
+    pub scale: u32,
+    pub upsample: u32,
+    /// Medians over the rounds, ms: today's path, the standalone resolve
+    /// with the 3×3 upsampling (`Outputs::LIGHTING`), its GI (every pass)
+    /// and its resolve alone; and the same with this configuration's kernel.
+    pub baseline_gi_ms: f64,
+    pub baseline_resolve_ms: f64,
+    pub standalone_gi_ms: f64,
+    pub standalone_resolve_ms: f64,
+    /// The in-app path's GI up to the compute resolution (`Outputs::AMBIENT`).
+    pub chain_ms: f64,
+    /// The app's lighting pass with ssgi's function, and with a flat ambient.
+    pub app_pass_ms: f64,
+    pub flat_pass_ms: f64,
+    /// Per round: (app pass − flat pass) / today's resolve.
+    pub marginal_over_resolve: Spread,
+    /// Per round: (chain + app pass − flat pass) / today's GI.
+    pub gi_over_standalone: Spread,
+    /// Per round: this kernel's standalone resolve / today's.
+    pub standalone_over_baseline: Spread,
+    /// Per round: app pass − flat pass, ms.
+    pub marginal_ms: Spread,
+}
+
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct InAppResults {
+    pub command: String,
+    pub device: String,
+    pub width: u32,
+    pub height: u32,
+    pub rounds: usize,
+    pub repeats: usize,
+    pub records: Vec<InAppRecord>,
+}
+
+/// The fastest of `repeats` submissions of `encode`, ms.
+fn best_of(
+    gpu: &Gpu,
+    repeats: usize,
+    mut encode: impl FnMut(&mut wgpu::CommandEncoder) -> Result<(), Error>,
+) -> Result<f64, Error> {
+    let mut best = f64::INFINITY;
+    for _ in 0..repeats.max(1) {
+        let mut result = Ok(());
+        let ms = time_submission(gpu, |e| {
+            result = encode(e);
+            Ok(())
+        })?;
+        result?;
+        best = best.min(ms);
+    }
+    Ok(best)
+}
+
+/// Ms of each GI pass of `frame`, one submission each.
+fn passes_ms(gpu: &Gpu, frame: &SceneFrame, repeats: usize) -> Result<Vec<f64>, Error> {
+    let inputs = frame.inputs();
+    frame.pipeline.prepare(&inputs)?;
+    (0..frame.pipeline.pass_names().len())
+        .map(|i| best_of(gpu, repeats, |e| Ok(frame.pipeline.encode_pass(e, &inputs, i)?)))
+        .collect()
+}
+
+/// One round's timings, ms.
+struct Round {
+    baseline: Vec<f64>,
+    standalone: Vec<f64>,
+    chain: Vec<f64>,
+    app: f64,
+    flat: f64,
+}
+
+pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
+    let cache = Arc::new(VariantCache::new());
+    let size = (options.width, options.height);
+    let mut records = Vec::new();
+    for name in &options.scenes {
+        let scene = Scene::load(name)?;
+        for case in &options.cases {
+            let frame = |outputs| SceneFrame::sharing(gpu, scene.clone(), case.config(outputs), size, &cache);
+            let (standalone, in_app) = (frame(Outputs::LIGHTING)?, frame(Outputs::AMBIENT)?);
+            // Today's path: the 3×3 standalone resolve (the frame above when that is the case's).
+            let today = Case { upsample: 3, ..*case };
+            let other = (case.upsample != 3)
+                .then(|| SceneFrame::sharing(gpu, scene.clone(), today.config(Outputs::LIGHTING), size, &cache))
+                .transpose()?;
+            let baseline = other.as_ref().unwrap_or(&standalone);
+            let env = in_app.pipeline.config().environment;
+            let mean = |a: [f32; 3], b: [f32; 3]| std::array::from_fn(|c| 0.5 * (a[c] + b[c]));
+            let irradiance = mean(env.sky, env.ground).map(|v| std::f32::consts::PI * v);
+            let flat = AppLighting::new(&gpu.device, Ambient::Flat { irradiance, sky: env.sky }, lighting::FORMAT);
+            let flat_target = ssgi::gpu::texture_2d(
+                &gpu.device,
+                "flat lighting",
+                size,
+                lighting::FORMAT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            );
+            let flat_view = flat_target.create_view(&Default::default());
+            for f in [baseline, &standalone, &in_app] {
+                f.warm_up(gpu)?;
+                f.render(gpu)?;
+            }
+            let inputs = in_app.inputs();
+            let time_flat =
+                || best_of(gpu, options.repeats, |e| flat.encode(&gpu.device, e, &inputs, None, &flat_view));
+            let time_app = || best_of(gpu, options.repeats, |e| in_app.encode_app_lighting(gpu, e));
+            time_flat()?;
+            let mut rounds = Vec::with_capacity(options.rounds);
+            for round in 0..options.rounds {
+                // A (standalone) then B (in-app: chain, app pass, flat pass), or B then A.
+                let in_app_round = || -> Result<(Vec<f64>, f64, f64), Error> {
+                    let chain = passes_ms(gpu, &in_app, options.repeats)?;
+                    let (app, flat) = if round % 4 < 2 {
+                        (time_app()?, time_flat()?)
+                    } else {
+                        let flat = time_flat()?;
+                        (time_app()?, flat)
+                    };
+                    Ok((chain, app, flat))
+                };
+                let standalone_round = || -> Result<(Vec<f64>, Vec<f64>), Error> {
+                    let s = passes_ms(gpu, &standalone, options.repeats)?;
+                    let b = if other.is_some() { passes_ms(gpu, baseline, options.repeats)? } else { s.clone() };
+                    Ok((b, s))
+                };
+                let ((baseline_ms, standalone_ms), (chain, app, flat)) = if round % 2 == 0 {
+                    let s = standalone_round()?;
+                    (s, in_app_round()?)
+                } else {
+                    let b = in_app_round()?;
+                    (standalone_round()?, b)
+                };
+                rounds.push(Round { baseline: baseline_ms, standalone: standalone_ms, chain, app, flat });
+            }
+            let names = standalone.pipeline.pass_names();
+            let resolve = names.iter().position(|&n| n == "resolve").ok_or_else(|| {
+                Error::invalid("case", case.label(), "a reduced scale, whose lighting is the standalone resolve")
+            })?;
+            // The baseline's passes are the same, with the 3×3 resolve.
+            let per_round = |f: &dyn Fn(&Round) -> f64| rounds.iter().map(f).collect::<Vec<f64>>();
+            let total = |v: &[f64]| v.iter().sum::<f64>();
+            let med = |f: &dyn Fn(&Round) -> f64| median(&per_round(f));
+            records.push(InAppRecord {
+                scene: scene.name.clone(),
+                config: case.label(),
+                method: case.method.name().to_string(),
+                samples: case.samples.counts().first().copied().unwrap_or(0),
+                scale: case.scale,
+                upsample: case.upsample,
+                baseline_gi_ms: med(&|r| total(&r.baseline)),
+                baseline_resolve_ms: med(&|r| r.baseline[resolve]),
+                standalone_gi_ms: med(&|r| total(&r.standalone)),
+                standalone_resolve_ms: med(&|r| r.standalone[resolve]),
+                chain_ms: med(&|r| total(&r.chain)),
+                app_pass_ms: med(&|r| r.app),
+                flat_pass_ms: med(&|r| r.flat),
+                marginal_over_resolve: Spread::of(&per_round(&|r| (r.app - r.flat) / r.baseline[resolve])),
+                gi_over_standalone: Spread::of(&per_round(&|r| {
+                    (total(&r.chain) + r.app - r.flat) / total(&r.baseline)
+                })),
+                standalone_over_baseline: Spread::of(&per_round(&|r| r.standalone[resolve] / r.baseline[resolve])),
+                marginal_ms: Spread::of(&per_round(&|r| r.app - r.flat)),
+            });
+            eprintln!("in-app resolve: {} {} done", scene.name, case.label());
+        }
+    }
+    Ok(InAppResults {
+        command: String::new(),
+        device: gpu.describe(),
+        width: options.width,
+        height: options.height,
+        rounds: options.rounds,
+        repeats: options.repeats,
+        records,
+    })
+}
+
+/// The issue's targets: the in-app resolve adds at most a quarter of the
+/// standalone resolve; the GI with it is at most half the standalone GI for
+/// SSAO 20 and SSDO 10.
+const MARGINAL_TARGET: f64 = 0.25;
+const GI_TARGET: f64 = 0.5;
+
+fn gi_target_applies(r: &InAppRecord) -> bool {
+    r.scale == 2 && ((r.method == "ssao" && r.samples == 20) || (r.method == "ssdo" && r.samples == 10))
+}
+
+/// The standalone resolve's target against today's 3×3 one.
+const STANDALONE_TARGET: f64 = 0.55;
+
+pub fn markdown(results: &InAppResults) -> String {
+    let mut md = format!(
+        "# The in-app resolve: its marginal cost\n\n`{}`\n\n{}, {}×{}, {} interleaved rounds, each timing the fastest of {} submissions. \
+         ms are medians over the rounds; ratios are medians of the per-round ratios (interquartile range). \
+         Today's path is the standalone resolve with the 3×3 upsampling, timed in the same rounds.\n\n",
+        results.command, results.device, results.width, results.height, results.rounds, results.repeats
+    );
+    md.push_str(
+        "| scene | configuration | today's GI | today's resolve | in-app chain | app pass with GI | app pass flat | marginal ms | marginal / today's resolve (target ≤ 0.25) | GI in-app / today's (target ≤ 0.5 for SSAO 20, SSDO 10) | standalone resolve / today's (target ≤ 0.55) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in &results.records {
+        let gi_target = if gi_target_applies(r) {
+            format!(", {}", met(r.gi_over_standalone.median <= GI_TARGET))
+        } else {
+            String::new()
+        };
+        let standalone = if r.upsample == 3 {
+            "1 (it is today's)".to_string()
+        } else {
+            format!(
+                "{} ({:.1} ms), {}",
+                r.standalone_over_baseline.text(),
+                r.standalone_resolve_ms,
+                met(r.standalone_over_baseline.median <= STANDALONE_TARGET)
+            )
+        };
+        md.push_str(&format!(
+            "| {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {}, {} | {}{} | {} |\n",
+            r.scene,
+            r.config,
+            r.baseline_gi_ms,
+            r.baseline_resolve_ms,
+            r.chain_ms,
+            r.app_pass_ms,
+            r.flat_pass_ms,
+            r.marginal_ms.text(),
+            r.marginal_over_resolve.text(),
+            met(r.marginal_over_resolve.median <= MARGINAL_TARGET),
+            r.gi_over_standalone.text(),
+            gi_target,
+            standalone
+        ));
+    }
+    md.push_str(
+        "\nThe standalone path is `Outputs::LIGHTING` (its last pass the fused resolve); the in-app path is \
+         `Outputs::AMBIENT` (GI up to the compute resolution) plus the app's own lighting pass \
+         (tools/src/lighting/lighting.wgsl) with ssgi's module appended. The flat pass is the same lighting \
+         pass with a flat ambient term (flat_ambient.wgsl): the app's pass without GI. The marginal cost is the \
+         difference of the two: what GI adds to the app's pass.\n",
+    );
+    md
+}
+
+impl super::results::BenchResults for InAppResults {
+    const KIND: &'static str = "an in-app resolve";
+    fn command_mut(&mut self) -> &mut String {
+        &mut self.command
+    }
+    fn markdown(&self) -> String {
+        markdown(self)
+    }
+    fn charts(&self, _: &Path) -> Result<Vec<PathBuf>, Error> {
+        Ok(Vec::new())
+    }
+    fn summary(&self, _: usize) -> String {
+        format!("{} configurations", self.records.len())
+    }
+}

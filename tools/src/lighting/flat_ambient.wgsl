@@ -1,0 +1,24 @@
+// The lighting pass without GI, for timing what ssgi's function adds to it:
+// the in-app resolve's functions, with a flat ambient term and a flat sky
+// from one uniform, which is what an app without GI would light with.
+
+struct FlatAmbient {
+    // Irradiance of the flat ambient (rgb).
+    irradiance: vec4<f32>,
+    // Radiance of the sky (rgb).
+    sky: vec4<f32>,
+}
+
+@group(1) @binding(0) var<uniform> flat_ambient: FlatAmbient;
+
+fn ssgi_is_sky(depth: f32) -> bool {
+    return depth >= 1.0;
+}
+
+fn ssgi_sky(pixel: vec2<u32>) -> vec3<f32> {
+    return flat_ambient.sky.rgb;
+}
+
+fn ssgi_ambient(pixel: vec2<u32>, depth: f32, normal: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
+    return albedo * (0.31830989 * flat_ambient.irradiance.rgb);
+}
