@@ -21,6 +21,10 @@ const TILE_SIZE: u32 = 8u; //#param
 @group(0) @binding(9) var full_normal_tex: texture_2d<f32>;
 @group(0) @binding(10) var depth_out: texture_storage_2d<r32float, write>;
 @group(0) @binding(11) var normal_out: texture_storage_2d<rgba16float, write>;
+// The joint bilateral upsampling's guides in one texel (jbu_kernel.wgsl):
+// view distance (0 on the background) and the decoded normal, so that each
+// of its neighbours costs one fetch, no division and no normalisation.
+@group(0) @binding(13) var guides_out: texture_storage_2d<rgba32float, write>;
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -53,6 +57,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     let q = min(origin + vec2<u32>(best % SCALE, best / SCALE), full_max);
-    textureStore(depth_out, id.xy, vec4<f32>(depths[best], 0.0, 0.0, 1.0));
-    textureStore(normal_out, id.xy, textureLoad(full_normal_tex, q, 0));
+    let depth = depths[best];
+    let normal = textureLoad(full_normal_tex, q, 0);
+    textureStore(depth_out, id.xy, vec4<f32>(depth, 0.0, 0.0, 1.0));
+    textureStore(normal_out, id.xy, normal);
+    // The normal at the input's precision (normal_out rounds it to f16: for
+    // an f16 G-buffer the two decode the same).
+    let distance = select(view_distance(frame, depth), 0.0, is_background(frame, depth));
+    textureStore(guides_out, id.xy, vec4<f32>(distance, decode_normal(normal.xyz)));
 }

@@ -24,6 +24,9 @@ const SCALE: u32 = 2u; //#param
 //#endif
 
 //#include neighbourhood.wgsl
+// The compute-resolution guides, packed by the downsampling: view distance
+// (0 on the background) and decoded normal.
+@group(0) @binding(15) var guides_tex: texture_2d<f32>;
 
 struct Upsampled {
     signal: vec4<f32>,
@@ -64,6 +67,8 @@ fn jbu_upsample(pixel: vec2<i32>, depth: f32, n0: vec3<f32>) -> Upsampled {
     // Kernel 2 is the bilinear footprint: the four texels around the pixel's
     // centre, weighted bilinearly (and by the geometry). Any other kernel is
     // the KERNEL² texels around the nearest one, weighted by a Gaussian.
+    // (textureGather of the footprint measured no faster here: llvmpipe
+    // gathers texel by texel.)
     let bilinear = KERNEL == 2;
     let centre = select(nearest, vec2<i32>(floor(low)), bilinear);
     let first = select(-half_kernel, 0, bilinear);
@@ -75,19 +80,19 @@ fn jbu_upsample(pixel: vec2<i32>, depth: f32, n0: vec3<f32>) -> Upsampled {
                 continue;
             }
             let quv = (vec2<f32>(q) + 0.5) * texel;
-            let qd = textureSampleLevel(depth_tex, point_sampler, quv, 0.0).r;
-            if (is_background(frame, qd)) {
+            let guide = textureSampleLevel(guides_tex, point_sampler, quv, 0.0);
+            if (!(guide.x > 0.0)) {
                 continue;
             }
-            let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
             let offset = vec2<f32>(q) - low;
-            let geometry = geometry_log2_weight(frame, d0, scale0, n0, view_distance(frame, qd), qn);
-            var spatial = dot(offset, offset) * spatial_log2;
+            let geometry = geometry_log2_weight(frame, d0, scale0, n0, guide.x, guide.yzw);
+            var w = 0.0;
             if (bilinear) {
                 let t = max(vec2<f32>(1.0) - abs(offset), vec2<f32>(0.0));
-                spatial = log2(t.x * t.y);
+                w = t.x * t.y * bilateral_weight(geometry);
+            } else {
+                w = bilateral_weight(dot(offset, offset) * spatial_log2 + geometry);
             }
-            let w = bilateral_weight(spatial + geometry);
             //#if ssao
             sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).r;
             //#endif
@@ -127,3 +132,4 @@ fn jbu_upsample(pixel: vec2<i32>, depth: f32, n0: vec3<f32>) -> Upsampled {
     }
     return up;
 }
+

@@ -130,3 +130,9 @@ pub use registry::Registry;
 /// ```
 pub use ssgi_macros::variants;
 pub use wgpu;
+
+/// The README's Rust blocks, compiled as doctests so that its embedding
+/// snippet stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -5,7 +5,7 @@
 //! the app pays for the neighbourhood alone: the pixel's own reads and its
 //! store are the app pass's, already paid.
 
-use super::planner::{Planner, StageTargets};
+use super::planner::{Planner, StageTargets, GUIDES};
 use super::{Resource, Slot};
 use crate::registry::{Key, Variant};
 use crate::variant_key::Upsampling;
@@ -32,6 +32,7 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], signal
         ("ssgi_point_sampler", Slot::Sampler),
         ("ssgi_depth_tex", geometry[0].1),
         ("ssgi_normal_tex", geometry[1].1),
+        ("ssgi_guides_tex", GUIDES.1),
         ("ssgi_signal_in", Slot::Target(signal.0)),
     ];
     if p.separate_bounce() {

@@ -79,6 +79,10 @@ pub enum Target {
     LowDepth,
     /// Normals at the compute resolution (scale > 1).
     LowNormals,
+    /// The joint bilateral upsampling's guides at the compute resolution
+    /// (scale > 1): view distance (0 on the background) and decoded normal,
+    /// Rgba32Float, one fetch a neighbour.
+    LowGuides,
     /// The importance map, one texel per tile (adaptive; -1 where a tile shows no geometry).
     Importance,
     /// The occlusion pass's output (SSAO visibility, or SSDO's environment term).
@@ -114,6 +118,7 @@ impl Target {
         match self {
             Target::LowDepth => "low_depth",
             Target::LowNormals => "low_normals",
+            Target::LowGuides => "low_guides",
             Target::Importance => "importance",
             Target::Raw => "raw",
             Target::RawBounce => "raw_bounce",

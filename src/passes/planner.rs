@@ -113,6 +113,9 @@ pub(super) const COMMON: [(&str, Slot); 3] =
 pub(super) const FULL_GEOMETRY: [(&str, Slot); 2] =
     [("full_depth_tex", Slot::Depth), ("full_normal_tex", Slot::Normals)];
 
+/// The joint bilateral upsampling's packed guides (written by the downsampling).
+pub(super) const GUIDES: (&str, Slot) = ("guides_tex", Slot::Target(Target::LowGuides));
+
 /// A pass that reads stage `from` and writes stage `to`: the common
 /// bindings, the geometry, `extra`, and the signals in and out.
 pub(super) fn stage_wiring(

@@ -3,7 +3,7 @@
 //! straight into the lighting (resolve.wgsl, the fused resolve) when it asks
 //! for the lighting alone.
 
-use super::planner::{stage_wiring, Planner, StageTargets, COMMON, FULL_GEOMETRY, OUTPUT};
+use super::planner::{stage_wiring, Planner, StageTargets, COMMON, FULL_GEOMETRY, GUIDES, OUTPUT};
 use super::{Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
 use crate::Error;
@@ -13,12 +13,14 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], from: 
     let (signal, upsampling) = (p.signal(), p.upsampling());
     if p.config.outputs.signals() {
         p.stage(OUTPUT);
-        let wiring = stage_wiring(p, geometry, from, OUTPUT, &FULL_GEOMETRY);
+        let extra = [FULL_GEOMETRY[0], FULL_GEOMETRY[1], GUIDES];
+        let wiring = stage_wiring(p, geometry, from, OUTPUT, &extra);
         p.pass(Some("upsample"), Key::Upsample { signal, upsampling }, wiring, Dispatch::Texels(Extent::Full))?;
     } else if p.config.outputs.lighting {
         p.texture(Target::Lighting, wgpu::TextureFormat::Rgba16Float, Extent::Full);
         let mut wiring: Vec<_> = COMMON.iter().chain(geometry).chain(&FULL_GEOMETRY).copied().collect();
         wiring.extend([
+            GUIDES,
             ("albedo_tex", Slot::Albedo),
             ("direct_tex", Slot::DirectLight),
             ("signal_in", Slot::Target(from.0)),

@@ -45,7 +45,8 @@ pub fn render_args(scene: &str, config: &Config, (width, height): (u32, u32), sc
         args.push("--shader generic".into());
     }
     if config.outputs != ssgi::Outputs::ALL {
-        args.push(format!("--outputs {}", config.outputs.names().join(",")));
+        let names = config.outputs.names();
+        args.push(format!("--outputs {}", if names.is_empty() { "none".to_string() } else { names.join(",") }));
     }
     if let Some(t) = config.temporal {
         args.push(format!("--temporal on --max-history {}", t.max_history));

@@ -52,6 +52,10 @@ struct BenchArgs {
     /// and 11,102 faces, interleaved.
     #[arg(long, conflicts_with = "filters")]
     triangles: bool,
+    /// Only the upsampling kernels (2x2 bilinear footprint, 3x3, 5x5) at the
+    /// paper's settings, judged against the truth and timed side by side.
+    #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles"])]
+    upsampling: bool,
     #[arg(long, default_value = "bench/out")]
     out: PathBuf,
     /// Scenes to sweep (default: all four; --quick: cornell, boxes).
@@ -395,10 +399,11 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
         } else {
             bench::Options::full(args.cache.clone())
         };
-        options.sweep = match (args.filters, args.shaders, args.triangles) {
-            (true, _, _) => bench::Sweep::Filters,
-            (_, true, _) => bench::Sweep::Shaders,
-            (_, _, true) => bench::Sweep::Triangles,
+        options.sweep = match (args.filters, args.shaders, args.triangles, args.upsampling) {
+            (true, ..) => bench::Sweep::Filters,
+            (_, true, ..) => bench::Sweep::Shaders,
+            (_, _, true, _) => bench::Sweep::Triangles,
+            (.., true) => bench::Sweep::Upsampling,
             _ => bench::Sweep::All,
         };
         if let Some(s) = args.scene_list() {

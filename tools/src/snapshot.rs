@@ -106,11 +106,17 @@ pub fn write(gpu: &Gpu, frame: &SceneFrame, out: &Path, run: Run) -> Result<Summ
         })?;
     }
 
-    // The in-app resolve's image: the app's own lighting pass (tools/src/lighting).
+    // The in-app resolve's image: the app's own lighting pass (tools/src/lighting),
+    // run here for a frame whose owner (the viewer) lights in its display pass.
+    // It is final.png, unless ssgi's own lighting was asked for beside it.
     if let Some(lighting) = frame.app_lighting() {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        frame.encode_app_lighting(gpu, &mut encoder)?;
+        gpu.queue.submit([encoder.finish()]);
         let data = gpu.read_texture(lighting)?;
         buffers.push(("app_lighting", Stats::of(&data)));
-        output::write_png_rgb(&out.join("final_app.png"), width, height, |i| {
+        let name = if pipeline.lighting().is_some() { "final_app.png" } else { "final.png" };
+        output::write_png_rgb(&out.join(name), width, height, |i| {
             std::array::from_fn(|c| output::tonemap(data[4 * i + c], EXPOSURE))
         })?;
     }

@@ -133,9 +133,16 @@ fn the_scripted_viewer_shows_every_buffer_resizes_and_matches_render() {
     let twenty: Vec<&&serde_json::Value> =
         compiles.iter().filter(|e| e["detail"].as_str().is_some_and(|d| d.starts_with("SSDO, 20 samples"))).collect();
     assert_eq!(twenty.len(), 2, "{compiles:?}");
-    assert_eq!(variants(twenty[0]), ["ssdo_s20"], "the first switch to 20 samples compiles its variant alone");
+    // The final image is shown: SSDO's summed signal, for the in-app resolve.
+    assert_eq!(variants(twenty[0]), ["ssdo_ambient_s20"], "the first switch to 20 samples compiles its variant alone");
     assert!(variants(twenty[1]).is_empty(), "the second switch to 20 samples compiled {:?}", variants(twenty[1]));
-    assert!(stdout.contains("compiled ssdo_s20 in"), "{stdout}");
+    assert!(stdout.contains("compiled ssdo_ambient_s20 in"), "{stdout}");
+    // Showing the final image runs no full-resolution pass of ssgi's: the display pass lights it.
+    let shown_final = frames["frames"].as_array().and_then(|f| f.iter().find(|f| f["buffer"] == "final")).cloned();
+    let passes = shown_final.map(|f| f["passes"].clone()).unwrap_or_default();
+    for pass in ["resolve", "composite", "upsample"] {
+        assert!(!passes.to_string().contains(pass), "the final image ran {pass}: {passes}");
+    }
 
     // The screenshot's final image is `ssgi render`'s for the printed configuration.
     let summary = json(&out.join("samples20").join("summary.json"));

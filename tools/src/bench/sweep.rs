@@ -35,6 +35,9 @@ pub enum Sweep {
     /// Only the GI time against the triangle count: the same dragon at
     /// 201,031 and at 11,102 faces, framed alike, interleaved.
     Triangles,
+    /// Only the upsampling kernels at the paper's settings: the 2×2 bilinear
+    /// footprint, 3×3 and 5×5, judged against the truth and timed side by side.
+    Upsampling,
 }
 
 /// What to sweep.
@@ -116,6 +119,16 @@ fn shader_cases() -> Vec<Case> {
     out
 }
 
+/// The upsampling comparison: each kernel at the paper's settings.
+fn upsampling_cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    for method in [Method::Ssao, Method::Ssdo] {
+        out.push(converged(method));
+        out.extend([2, 3, 5].map(|upsample| Case { upsample, ..paper(method) }));
+    }
+    out
+}
+
 /// The filter comparison: each kernel in 2D, then separable.
 fn filter_cases() -> Vec<Case> {
     let mut out = Vec::new();
@@ -178,6 +191,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<Results, Error> {
         Sweep::Filters => filter_cases(),
         Sweep::Shaders => shader_cases(),
         Sweep::Triangles => Vec::new(),
+        Sweep::Upsampling => upsampling_cases(),
     };
     let sweep = Sweeping { gpu, options, fetch_rates, compiled: Arc::default() };
     let (mut records, mut ratios, mut truths) = (Vec::new(), Vec::new(), Vec::new());
@@ -518,6 +532,19 @@ fn ratio_pairs(sweep: Sweep, cases: &[Case], records: &[Record]) -> Vec<(String,
             }
         }
         Sweep::Triangles => {}
+        Sweep::Upsampling => {
+            for method in [Method::Ssao, Method::Ssdo] {
+                let base = paper(method);
+                for upsample in [2, 5] {
+                    out.push((
+                        format!("{}: {upsample}x{upsample} / 3x3 upsampling", method.name()),
+                        timed(base),
+                        timed(Case { upsample, ..base }),
+                        vec!["GI", "resolve"],
+                    ));
+                }
+            }
+        }
         Sweep::Filters => {
             for pair in cases.windows(2).filter(|p| !p[0].separable && p[1].separable && p[0].filter == p[1].filter) {
                 out.push((

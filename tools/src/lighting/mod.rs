@@ -12,6 +12,44 @@ use ssgi::registry::BindingType;
 use ssgi::{AmbientModule, Inputs};
 use wgpu::util::DeviceExt;
 
+/// The lighting (`fn app_radiance(pixel: vec2<u32>) -> vec4<f32>`, its
+/// G-buffer in group 0), to follow the ambient module (group 1).
+pub const SOURCE: &str = include_str!("lighting.wgsl");
+
+/// The layout of the lighting's G-buffer (group 0): depth, normals, albedo, direct light.
+pub fn gbuffer_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let visibility = wgpu::ShaderStages::FRAGMENT;
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("app lighting g-buffer"),
+        entries: &(0..4).map(|b| layout_entry(b, BindingType::Texture, visibility)).collect::<Vec<_>>(),
+    })
+}
+
+/// The G-buffer group of `inputs` (albedo and direct light required).
+pub fn gbuffer_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    inputs: &Inputs,
+) -> Result<wgpu::BindGroup, Error> {
+    let missing = |what| Error::invalid("inputs", format!("no {what}"), "albedo and direct light for the lighting");
+    let views = [
+        inputs.depth,
+        inputs.normals,
+        inputs.albedo.ok_or_else(|| missing("albedo"))?,
+        inputs.direct_light.ok_or_else(|| missing("direct light"))?,
+    ];
+    let entries: Vec<_> = views
+        .iter()
+        .enumerate()
+        .map(|(b, view)| wgpu::BindGroupEntry { binding: b as u32, resource: wgpu::BindingResource::TextureView(view) })
+        .collect();
+    Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("app lighting g-buffer"),
+        layout,
+        entries: &entries,
+    }))
+}
+
 /// The lighting's format: the pipeline's own lighting target's.
 pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
@@ -33,12 +71,9 @@ pub struct AppLighting {
 
 impl AppLighting {
     pub fn new(device: &wgpu::Device, ambient: Ambient, format: wgpu::TextureFormat) -> Self {
-        let own = include_str!("lighting.wgsl");
+        let own = format!("{SOURCE}\n{}", include_str!("lighting_pass.wgsl"));
         let visibility = wgpu::ShaderStages::FRAGMENT;
-        let gbuffer_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("app lighting g-buffer"),
-            entries: &(0..4).map(|b| layout_entry(b, BindingType::Texture, visibility)).collect::<Vec<_>>(),
-        });
+        let gbuffer_layout = gbuffer_layout(device);
         let (source, ambient_layout, flat) = match ambient {
             // The include step: the module first, its bindings in group 1.
             Ambient::Gi(module) => (format!("{}\n{own}", module.source(1)), module.bind_group_layout().clone(), None),
@@ -105,26 +140,7 @@ impl AppLighting {
         ambient: Option<&wgpu::BindGroup>,
         target: &wgpu::TextureView,
     ) -> Result<(), Error> {
-        let missing = |what| Error::invalid("inputs", format!("no {what}"), "albedo and direct light for the lighting");
-        let views = [
-            inputs.depth,
-            inputs.normals,
-            inputs.albedo.ok_or_else(|| missing("albedo"))?,
-            inputs.direct_light.ok_or_else(|| missing("direct light"))?,
-        ];
-        let entries: Vec<_> = views
-            .iter()
-            .enumerate()
-            .map(|(b, view)| wgpu::BindGroupEntry {
-                binding: b as u32,
-                resource: wgpu::BindingResource::TextureView(view),
-            })
-            .collect();
-        let gbuffer = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("app lighting g-buffer"),
-            layout: &self.gbuffer_layout,
-            entries: &entries,
-        });
+        let gbuffer = gbuffer_group(device, &self.gbuffer_layout, inputs)?;
         let ambient = ambient.or(self.flat.as_ref()).ok_or_else(|| {
             Error::invalid("ambient", "no bind group", "the in-app resolve's bind group (Pipeline::ambient_bind_group)")
         })?;

@@ -2,7 +2,7 @@
 //! key pressed in the window and a `key` line of a script go through the
 //! same [`Action::for_key`], so a script replays exactly what a user does.
 
-use ssgi::{Adaptive, Config, Estimator, Method, Samples, Temporal};
+use ssgi::{Adaptive, Config, Estimator, Method, Outputs, Samples, Temporal};
 
 /// The buffer the window shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -234,7 +234,23 @@ impl Controls {
             Action::ToggleText => self.text = !self.text,
             Action::Screenshot | Action::PrintConfig | Action::ResetCamera | Action::Quit => {}
         }
+        c.outputs = outputs_for(self.buffer, c.method, c.outputs);
         c
+    }
+}
+
+/// What the pipeline computes while `buffer` is shown: the final image
+/// through the in-app resolve (the display pass lights it, so there is no
+/// full-resolution pass of ssgi's), the occlusion and bounce through the
+/// upsampling; the other buffers keep `current`.
+pub fn outputs_for(buffer: Buffer, method: Method, current: Outputs) -> Outputs {
+    match buffer {
+        // Without GI the composite lights the environment alone.
+        Buffer::Final if method == Method::None => Outputs::LIGHTING,
+        Buffer::Final => Outputs::AMBIENT,
+        Buffer::Occlusion | Buffer::Bounce => Outputs { occlusion: true, bounce: true, ..Outputs::NONE },
+        _ if method == Method::None && current.ambient => Outputs::LIGHTING,
+        _ => current,
     }
 }
 

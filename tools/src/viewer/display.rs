@@ -1,7 +1,9 @@
 //! What the window shows: one render pass into the surface texture that
 //! maps the chosen buffer to display values (display.wgsl) and draws the
 //! text over it. No copy besides that pass: the buffers are read where the
-//! pipeline and the G-buffer left them.
+//! pipeline and the G-buffer left them. The final image is lit in that pass
+//! itself (display_final.wgsl): the app's lighting with ssgi's in-app
+//! resolve, so ssgi stops at the compute resolution.
 
 use super::controls::Buffer;
 use crate::frame::SceneFrame;
@@ -12,7 +14,9 @@ use wgpu_text::glyph_brush::ab_glyph::FontRef;
 use wgpu_text::glyph_brush::{Section, Text};
 use wgpu_text::{BrushBuilder, TextBrush};
 
-const SHADER: &str = include_str!("display.wgsl");
+const SHADER: &str = concat!(include_str!("display_common.wgsl"), include_str!("display.wgsl"));
+/// The final image's pass, after the ambient module and the app's lighting.
+const FINAL_SHADER: &str = concat!(include_str!("display_common.wgsl"), include_str!("display_final.wgsl"));
 // Monospaced, so that the table of pass times lines up.
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSansMono.ttf");
 /// Text height in pixels.
@@ -50,6 +54,72 @@ pub struct Display {
     tile_map: Option<wgpu::Texture>,
     /// A 1×1 texture for buffers the configuration does not have.
     empty: wgpu::Texture,
+    /// The final image's pass, for the in-app resolve it was built with.
+    lit: Option<LitDisplay>,
+    format: wgpu::TextureFormat,
+}
+
+/// The display pass that lights the final image with one ambient module.
+struct LitDisplay {
+    /// The module's variant name: a new one (a new configuration) rebuilds it.
+    module: &'static str,
+    pipeline: wgpu::RenderPipeline,
+    gbuffer_layout: wgpu::BindGroupLayout,
+    view_layout: wgpu::BindGroupLayout,
+}
+
+impl LitDisplay {
+    fn new(device: &wgpu::Device, ambient: &ssgi::AmbientModule, format: wgpu::TextureFormat) -> Self {
+        let source = format!("{}\n{}\n{FINAL_SHADER}", ambient.source(1), crate::lighting::SOURCE);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("viewer final display"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let gbuffer_layout = crate::lighting::gbuffer_layout(device);
+        let uniform = ssgi::registry::BindingType::Uniform;
+        let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("viewer final display"),
+            entries: &[ssgi::passes::layout_entry(0, uniform, wgpu::ShaderStages::FRAGMENT)],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("viewer final display"),
+            bind_group_layouts: &[Some(&gbuffer_layout), Some(ambient.bind_group_layout()), Some(&view_layout)],
+            immediate_size: 0,
+        });
+        let pipeline = render_pipeline(device, "viewer final display", &layout, &module, format);
+        LitDisplay { module: ambient.name(), pipeline, gbuffer_layout, view_layout }
+    }
+}
+
+/// A full-window pipeline of `module`'s `vs_main` and `fs_main` into `format`.
+fn render_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(format.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 impl Display {
@@ -90,27 +160,7 @@ impl Display {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("viewer display"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = render_pipeline(device, "viewer display", &pipeline_layout, &module, format);
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("viewer display uniforms"),
             size: std::mem::size_of::<ViewUniforms>() as u64,
@@ -127,7 +177,17 @@ impl Display {
             wgpu::TextureFormat::R32Float,
             wgpu::TextureUsages::TEXTURE_BINDING,
         );
-        Ok(Display { pipeline, layout, uniforms, srgb_target: format.is_srgb(), brush, tile_map: None, empty })
+        Ok(Display {
+            pipeline,
+            layout,
+            uniforms,
+            srgb_target: format.is_srgb(),
+            brush,
+            tile_map: None,
+            empty,
+            lit: None,
+            format,
+        })
     }
 
     /// The text's projection for a window of `width` × `height`.
@@ -147,7 +207,15 @@ impl Display {
         buffer: Buffer,
         lines: &[String],
     ) -> Result<(), Error> {
-        let (texture, mut view, note) = self.source(gpu, frame, buffer)?;
+        // The final image with the in-app resolve: lit in this pass.
+        let lit_groups = match (buffer, frame.pipeline.ambient()) {
+            (Buffer::Final, Some(ambient)) => Some(self.lit_groups(gpu, frame, ambient)?),
+            _ => None,
+        };
+        let (texture, mut view, note) = match lit_groups {
+            Some(_) => (self.empty.clone(), ViewUniforms { exposure: EXPOSURE, ..Default::default() }, None),
+            None => self.source(gpu, frame, buffer)?,
+        };
         view.srgb_target = u32::from(self.srgb_target);
         gpu.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&view));
         let source = texture.create_view(&Default::default());
@@ -183,11 +251,43 @@ impl Display {
             })],
             ..Default::default()
         });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &group, &[]);
+        match (&lit_groups, &self.lit) {
+            (Some(groups), Some(lit)) => {
+                pass.set_pipeline(&lit.pipeline);
+                for (i, g) in groups.iter().enumerate() {
+                    pass.set_bind_group(i as u32, g, &[]);
+                }
+            }
+            _ => {
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &group, &[]);
+            }
+        }
         pass.draw(0..3, 0..1);
         self.brush.draw(&mut pass);
         Ok(())
+    }
+
+    /// The final image's pass for `frame`'s in-app resolve (built when its
+    /// module changes), and its three bind groups: the G-buffer, this
+    /// frame's ambient group, the view.
+    fn lit_groups(
+        &mut self,
+        gpu: &Gpu,
+        frame: &SceneFrame,
+        ambient: &ssgi::AmbientModule,
+    ) -> Result<[wgpu::BindGroup; 3], Error> {
+        if self.lit.as_ref().is_none_or(|l| l.module != ambient.name()) {
+            self.lit = Some(LitDisplay::new(&gpu.device, ambient, self.format));
+        }
+        let Some(lit) = &self.lit else { return Err(Error::gpu("the final display pass was not built")) };
+        let gbuffer = crate::lighting::gbuffer_group(&gpu.device, &lit.gbuffer_layout, &frame.inputs())?;
+        let view = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("viewer final display"),
+            layout: &lit.view_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: self.uniforms.as_entire_binding() }],
+        });
+        Ok([gbuffer, frame.pipeline.ambient_bind_group()?, view])
     }
 
     /// The texture that holds `buffer`, how to show it, and a note when

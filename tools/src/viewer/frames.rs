@@ -20,6 +20,9 @@ pub struct FrameRecord {
     /// The display pass, present and the wait for them.
     pub display_ms: f64,
     pub buffer: &'static str,
+    /// The GI passes it ran (with the final image shown, none at full
+    /// resolution: the display pass lights it with the in-app resolve).
+    pub passes: Vec<&'static str>,
     /// Variants compiled before this frame (its configuration's first frame).
     pub compiled: usize,
     pub config: String,

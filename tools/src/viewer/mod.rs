@@ -24,7 +24,7 @@ use crate::scenes::Scene;
 use crate::snapshot::Run;
 use crate::timing::{self, median};
 use crate::{Error, DEFAULT_VARIANTS};
-use controls::{Action, Controls};
+use controls::{Action, Buffer, Controls};
 use display::{Capture, Display};
 use orbit::Orbit;
 use script::Step;
@@ -235,8 +235,10 @@ impl Viewer {
         let orbit = Orbit::new(scene.eye, scene.target);
         let scene_name = options.scene.clone();
         let start = Instant::now();
-        let frame =
-            SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, options.config, options.scene_radius, width, height)?;
+        // The pipeline computes what the buffer shown needs: the final image first.
+        let outputs = controls::outputs_for(Buffer::Final, options.config.method, options.config.outputs);
+        let config = Config { outputs, ..options.config };
+        let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, options.scene_radius, width, height)?;
         frame.warm_up(&gpu)?;
         let display = Display::new(&gpu.device, format, (width, height))?;
         let controls = Controls::new(*frame.pipeline.config());
@@ -467,6 +469,7 @@ impl Viewer {
             gi_ms: times[1..].iter().sum(),
             display_ms: (end - display_start).as_secs_f64() * 1e3,
             buffer: self.controls.buffer.name(),
+            passes: self.frame.pipeline.pass_names(),
             compiled: std::mem::take(&mut self.compiled),
             config: controls::summary(self.frame.pipeline.config()),
         });
