@@ -250,9 +250,11 @@ struct ConfigArgs {
     #[arg(long, allow_negative_numbers = true)]
     memory_budget_mib: Option<u64>,
     /// The full-resolution outputs to compute, a comma list of `final`,
-    /// `occlusion`, `bounce`: `--outputs final` runs the fused resolve
-    /// (upsampling and composite in one pass) and writes final.png alone of
-    /// the GI images.
+    /// `occlusion`, `bounce`, `ambient`: `--outputs final` runs the fused
+    /// resolve (upsampling and composite in one pass) and writes final.png
+    /// alone of the GI images; `--outputs ambient` the in-app resolve (ssgi
+    /// up to the compute resolution, then the tools' own lighting pass with
+    /// ssgi's module: final.png, or final_app.png beside `final`).
     #[arg(long, default_value = "final,occlusion,bounce", value_parser = str::parse::<ssgi::Outputs>)]
     outputs: ssgi::Outputs,
     /// Temporal accumulation: `on` or `off` (default: on with more than one frame).
@@ -312,7 +314,7 @@ fn list_variants() {
 fn emit_variants(out: &Path, formats: &[Format]) -> Result<(), Error> {
     let written = emit(DEFAULT_VARIANTS.variants.iter(), out, formats)?;
     println!(
-        "wrote {written} files ({} variants x {} formats) to {}",
+        "wrote {written} files ({} variants x {} formats, the in-app modules as WGSL alone) to {}",
         DEFAULT_VARIANTS.variants.len(),
         formats.len(),
         out.display()
@@ -329,7 +331,9 @@ fn emit<'a>(
     std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.to_path_buf(), source })?;
     let mut written = 0;
     for v in variants {
-        for &f in formats {
+        // An in-app module is WGSL for the app's own shader: it has no entry point to translate.
+        let module = v.stage == ssgi::registry::Stage::Module;
+        for &f in formats.iter().filter(|&&f| !module || f == Format::Wgsl) {
             let bytes = ssgi_tools::emit::translate(v, f)?;
             let path = out.join(format!("{}.{}", v.name, f.ext()));
             output::write_atomic(&path, |tmp| std::fs::write(tmp, &bytes).map_err(|e| e.to_string()))?;

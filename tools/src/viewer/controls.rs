@@ -98,7 +98,7 @@ pub const KEYS: [(&str, &str); 20] = [
     ("[ ]", "adaptive budget -5 / +5 samples per pixel"),
     ("s", "scale: 1, 1/2, 1/4"),
     ("f", "filter kernel: off, 3, 5, 7, 9"),
-    ("u", "upsampling kernel: 3, 5"),
+    ("u", "upsampling kernel: 2 (bilinear footprint), 3, 5"),
     ("t", "temporal accumulation on/off"),
     ("e", "estimator: point, thickness, reach, march"),
     ("Tab", "next buffer (Shift+Tab: previous)"),
