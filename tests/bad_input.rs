@@ -158,9 +158,10 @@ fn outputs_parse_from_the_cli_list_and_unknown_names_are_errors() {
     assert_eq!("final".parse::<Outputs>(), Ok(Outputs::LIGHTING));
     assert_eq!("final,occlusion,bounce".parse::<Outputs>(), Ok(Outputs::ALL));
     assert_eq!("none".parse::<Outputs>(), Ok(Outputs::NONE));
+    assert_eq!("ambient".parse::<Outputs>(), Ok(Outputs::AMBIENT));
     assert_eq!(Outputs::ALL.names(), ["final", "occlusion", "bounce"]);
-    let err = "final,ambient".parse::<Outputs>().err().unwrap_or_default();
-    assert!(err.contains("unknown output `ambient`") && err.contains("final, occlusion, bounce"), "{err}");
+    let err = "final,halo".parse::<Outputs>().err().unwrap_or_default();
+    assert!(err.contains("unknown output `halo`") && err.contains("final, occlusion, bounce, ambient"), "{err}");
 }
 
 #[test]

@@ -18,18 +18,19 @@ fn base(method: Method) -> Config {
 }
 
 /// Every output a pipeline may end in: the paper's separate upsampling and
-/// composite, and the fused resolve (the lighting alone).
-const OUTPUTS: [Outputs; 2] = [Outputs::ALL, Outputs::LIGHTING];
+/// composite, the fused resolve (the lighting alone), and the in-app resolve
+/// (the app's own lighting pass with ssgi's module).
+const OUTPUTS: [Outputs; 3] = [Outputs::ALL, Outputs::LIGHTING, Outputs::AMBIENT];
 
-/// Samples 10 and 50 × every filter kernel × both upsampling kernels × both
-/// kinds of resolve, at one scale.
+/// Samples 10 and 50 × every filter kernel × the upsampling kernels × the
+/// three kinds of resolve, at one scale.
 fn matrix(method: Method, scale: u32) {
     let gpu = common::gpu();
     let g = SyntheticGBuffer::new(W, H, synthetic::standard_camera(W, H));
     for samples in [10, 50] {
         for (i, filter_kernel) in [1, 3, 5, 7, 9].into_iter().enumerate() {
             for outputs in OUTPUTS {
-                let upsample_kernel = if i % 2 == 0 { 3 } else { 5 };
+                let upsample_kernel = [3, 5, 2][i % 3];
                 let config = Config {
                     samples: Samples::Uniform(samples),
                     filter_kernel,

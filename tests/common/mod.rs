@@ -49,6 +49,23 @@ pub fn plan(registry: &ssgi::Registry, config: &ssgi::Config) -> ssgi::passes::P
 pub struct TestGpu {
     pub gpu: Gpu,
     pub compiled: Arc<VariantCache>,
+    /// The app's lighting pass (tools/src/lighting) per in-app module, built once.
+    pub app_lighting: std::sync::Mutex<Vec<(&'static str, Arc<ssgi_tools::lighting::AppLighting>)>>,
+}
+
+impl TestGpu {
+    /// The app's lighting pass that includes `module`, from the ones built so far.
+    pub fn app_lighting(&self, module: &ssgi::AmbientModule) -> Arc<ssgi_tools::lighting::AppLighting> {
+        let mut built = self.app_lighting.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, l)) = built.iter().find(|(name, _)| *name == module.name()) {
+            return l.clone();
+        }
+        let ambient = ssgi_tools::lighting::Ambient::Gi(module);
+        let lighting =
+            Arc::new(ssgi_tools::lighting::AppLighting::new(&self.device, ambient, ssgi_tools::lighting::FORMAT));
+        built.push((module.name(), lighting.clone()));
+        lighting
+    }
 }
 
 impl std::ops::Deref for TestGpu {
@@ -60,7 +77,7 @@ impl std::ops::Deref for TestGpu {
 
 pub fn gpu() -> TestGpu {
     match Gpu::new() {
-        Ok(gpu) => TestGpu { gpu, compiled: Arc::default() },
+        Ok(gpu) => TestGpu { gpu, compiled: Arc::default(), app_lighting: Default::default() },
         Err(e) => panic!("{e}"),
     }
 }

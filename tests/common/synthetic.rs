@@ -121,6 +121,8 @@ pub struct Outputs {
     pub occlusion: Option<Image>,
     pub bounce: Option<Image>,
     pub lighting: Option<Image>,
+    /// With the in-app resolve: the app's lighting pass (tools/src/lighting) with the module.
+    pub app_lighting: Option<Image>,
     pub raw: Option<Image>,
     pub filtered: Option<Image>,
 }
@@ -185,6 +187,16 @@ pub fn run(gpu: &super::TestGpu, registry: &Registry, config: Config, g: &Synthe
         Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &inputs, &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     pipeline.encode(&mut encoder, &inputs).unwrap_or_else(|e| panic!("{e}"));
+    // The in-app resolve: the app's own lighting pass, after ssgi's.
+    let app_target = pipeline.ambient().map(|module| {
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        let target = ssgi::gpu::texture_2d(&gpu.device, "app lighting", (w, h), ssgi_tools::lighting::FORMAT, usage);
+        let group = pipeline.ambient_bind_group().unwrap_or_else(|e| panic!("{e}"));
+        let view = target.create_view(&Default::default());
+        let lighting = gpu.app_lighting(module);
+        lighting.encode(&gpu.device, &mut encoder, &inputs, Some(&group), &view).unwrap_or_else(|e| panic!("{e}"));
+        target
+    });
     gpu.queue.submit([encoder.finish()]);
     gpu.finish().unwrap_or_else(|e| panic!("{config:?} at {w}x{h}: {e}"));
     let read = |t: Option<&wgpu::Texture>| t.map(|t| super::read(gpu, t));
@@ -192,6 +204,7 @@ pub fn run(gpu: &super::TestGpu, registry: &Registry, config: Config, g: &Synthe
         occlusion: read(pipeline.occlusion()),
         bounce: read(pipeline.bounce()),
         lighting: read(pipeline.lighting()),
+        app_lighting: read(app_target.as_ref()),
         raw: read(pipeline.target(ssgi::Target::Raw)),
         filtered: read(pipeline.target(ssgi::Target::Filtered)),
     }
@@ -224,4 +237,5 @@ pub fn assert_defined(out: &Outputs, what: &str) {
     check(&out.occlusion, "occlusion (irradiance)", 0.0, f32::MAX, &[0, 1, 2]);
     check(&out.bounce, "bounce", 0.0, f32::MAX, &[0, 1, 2]);
     check(&out.lighting, "lighting", 0.0, f32::MAX, &[0, 1, 2]);
+    check(&out.app_lighting, "the app's lighting with the in-app resolve", 0.0, f32::MAX, &[0, 1, 2]);
 }

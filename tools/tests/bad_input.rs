@@ -187,12 +187,12 @@ fn a_driver_that_refuses_the_allocation_is_out_of_memory() {
 fn an_unknown_output_on_the_command_line_writes_nothing() {
     let dir = std::env::temp_dir().join(format!("ssgi-bad-outputs-{}", std::process::id()));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_ssgi"))
-        .args(["render", "--scene", "cornell", "--size", "8x8", "--outputs", "final,ambient", "--out"])
+        .args(["render", "--scene", "cornell", "--size", "8x8", "--outputs", "final,halo", "--out"])
         .arg(&dir)
         .output()
         .unwrap_or_else(|e| panic!("{e}"));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("unknown output `ambient`"), "{stderr}");
+    assert!(stderr.contains("unknown output `halo`"), "{stderr}");
     assert!(!dir.exists(), "{} was created", dir.display());
 }

@@ -8,7 +8,11 @@ use crate::ground_truth::{self, GroundTruth, Setup, Tracer};
 use crate::metrics::{self, Errors};
 use crate::Error;
 use glam::Vec3;
-use ssgi::{Adaptive, Config, Gpu, Method, Outputs, SampleSet, Samples, Shader};
+use ssgi::constants::TEMPORAL_PHASES;
+use ssgi::passes::Plan;
+use ssgi::{
+    Adaptive, Config, Gpu, Inputs, Method, Outputs, Pipeline, SampleSet, Samples, Shader, Temporal, VariantCache,
+};
 use std::path::Path;
 
 /// A configuration of the sweep.
@@ -137,6 +141,46 @@ pub(super) fn judged(
             }
         })
         .collect()
+}
+
+/// The converged screen-space reference of the frame `inputs` shows, as
+/// `config` lights it (its radius and environment): 250 samples a pixel (the
+/// five 50-sample phases of a still camera, averaged by the temporal
+/// accumulation), full resolution, unfiltered; its full-resolution
+/// occlusion and bounce. One 50-sample frame is not converged per pixel (its
+/// own noise is of the order of the sampling errors it judges) and shares
+/// its sample pattern with uniform sampling, so it would favour the
+/// configurations that repeat that pattern.
+pub(super) fn converged_signals(
+    gpu: &Gpu,
+    inputs: &Inputs,
+    config: Config,
+    cache: &VariantCache,
+) -> Result<(Vec<f32>, Option<Vec<f32>>), Error> {
+    let still = Temporal { max_history: TEMPORAL_PHASES, ..Temporal::default() };
+    let config = Config { temporal: Some(still), ..converged(config.method).config(JUDGED).with_scene_of(&config) };
+    let plan = Plan::new(&crate::DEFAULT_VARIANTS, &config)?;
+    let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, inputs, cache)?;
+    for phase in 0..TEMPORAL_PHASES {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        pipeline.encode(&mut encoder, &Inputs { frame: phase, ..*inputs })?;
+        gpu.queue.submit([encoder.finish()]);
+        gpu.finish()?;
+    }
+    let occlusion = gpu.read_texture(pipeline.occlusion().ok_or_else(|| Error::gpu("no occlusion output"))?)?;
+    let bounce = pipeline.bounce().map(|b| gpu.read_texture(b)).transpose()?;
+    Ok((occlusion, bounce))
+}
+
+trait SceneOf {
+    /// This configuration with `other`'s scene-dependent settings (radius, environment).
+    fn with_scene_of(self, other: &Config) -> Config;
+}
+
+impl SceneOf for Config {
+    fn with_scene_of(self, other: &Config) -> Config {
+        Config { radius: other.radius, environment: other.environment, ..self }
+    }
 }
 
 pub(super) fn progress_bar(len: u64, label: String) -> indicatif::ProgressBar {

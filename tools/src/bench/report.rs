@@ -95,7 +95,7 @@ pub fn markdown(results: &Results) -> String {
     md.push_str(&shader_comparison(results));
     md.push_str(&fetch_limit(results));
 
-    md.push_str("## All configurations\n\n| scene | method | samples | mean spp | scale | filter | upsample | shader | GI ms | RMSE | bias | p99 | SSIM | FLIP (final image) | RMSE vs converged | GPU MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    md.push_str("## All configurations\n\n\"RMSE vs converged\" is the sampling error: the RMSE to the converged screen-space result of the same frame, 250 samples a pixel (the five 50-sample phases of a still camera averaged), full resolution, unfiltered.\n\n| scene | method | samples | mean spp | scale | filter | upsample | shader | GI ms | RMSE | bias | p99 | SSIM | FLIP (final image) | RMSE vs converged | GPU MB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in &results.records {
         let samples = match r.budget {
             Some(b) => format!("adaptive {:?} budget {b}", r.counts.clone().unwrap_or_default()),

@@ -4,8 +4,8 @@
 //! them; and its focused sweeps (filters, shaders, triangles).
 
 use super::core::{
-    adaptive, converged, judged, outputs_label, paper, paper_adaptive, scene_truth, Case, SceneTruth, Timed, JUDGED,
-    TIMED,
+    adaptive, converged, converged_signals, judged, outputs_label, paper, paper_adaptive, scene_truth, Case,
+    SceneTruth, Timed, JUDGED, TIMED,
 };
 use super::results::{Record, Results, SampleCount};
 use super::{fetch, ratio};
@@ -347,12 +347,17 @@ impl Sweeping<'_> {
             twins.two_d.push((twin(case), values.clone()));
             None
         };
+        // The sampling error: against the 250-sample converged result, made
+        // once a scene and method, beside its first (converged) record.
+        if !twins.converged.iter().any(|(m, _)| *m == case.method) {
+            let (occlusion, bounce) = converged_signals(gpu, &frame.inputs(), *p.config(), frame.cache())?;
+            let reference =
+                judged(case.method, &occlusion, bounce.as_deref(), &truth.normals, &truth.covered, &scene.environment);
+            twins.converged.push((case.method, reference));
+        }
         let vs_converged = match twins.converged.iter().find(|(m, _)| *m == case.method) {
             Some((_, c)) => metrics::compare(&values, c, w, h).rmse,
-            None => {
-                twins.converged.push((case.method, values.clone()));
-                0.0
-            }
+            None => f32::NAN,
         };
         let (samples, counts, budget, mean_samples) = match case.samples {
             Samples::Uniform(n) => (SampleCount::Uniform(n), None, None, f64::from(n)),

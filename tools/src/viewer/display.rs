@@ -86,40 +86,9 @@ impl LitDisplay {
             bind_group_layouts: &[Some(&gbuffer_layout), Some(ambient.bind_group_layout()), Some(&view_layout)],
             immediate_size: 0,
         });
-        let pipeline = render_pipeline(device, "viewer final display", &layout, &module, format);
+        let pipeline = crate::lighting::full_screen_pipeline(device, "viewer final display", &layout, &module, format);
         LitDisplay { module: ambient.name(), pipeline, gbuffer_layout, view_layout }
     }
-}
-
-/// A full-window pipeline of `module`'s `vs_main` and `fs_main` into `format`.
-fn render_pipeline(
-    device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::PipelineLayout,
-    module: &wgpu::ShaderModule,
-    format: wgpu::TextureFormat,
-) -> wgpu::RenderPipeline {
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: Default::default(),
-        depth_stencil: None,
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
-            targets: &[Some(format.into())],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
 }
 
 impl Display {
@@ -160,7 +129,8 @@ impl Display {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = render_pipeline(device, "viewer display", &pipeline_layout, &module, format);
+        let pipeline =
+            crate::lighting::full_screen_pipeline(device, "viewer display", &pipeline_layout, &module, format);
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("viewer display uniforms"),
             size: std::mem::size_of::<ViewUniforms>() as u64,
@@ -241,16 +211,7 @@ impl Display {
         self.brush
             .queue(&gpu.device, &gpu.queue, [&shadow, &light])
             .map_err(|e| Error::Window(format!("laying out the text: {e}")))?;
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("viewer display"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
-            })],
-            ..Default::default()
-        });
+        let mut pass = crate::lighting::full_screen_pass(encoder, "viewer display", target);
         match (&lit_groups, &self.lit) {
             (Some(groups), Some(lit)) => {
                 pass.set_pipeline(&lit.pipeline);
