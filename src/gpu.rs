@@ -139,6 +139,19 @@ impl Gpu {
             wgpu::TextureFormat::Rgba32Float => (16, 4, wgpu::TextureAspect::All),
             other => return Err(Error::Gpu(format!("read-back of {other:?} is not supported"))),
         };
+        // WebGL-level adapters (wgpu's GL backend on llvmpipe, say) cannot
+        // copy depth: say so before the copy fails validation.
+        let depth_copies = wgpu::DownlevelFlags::DEPTH_TEXTURE_AND_BUFFER_COPIES;
+        if aspect == wgpu::TextureAspect::DepthOnly
+            && !self.adapter.get_downlevel_capabilities().flags.contains(depth_copies)
+        {
+            let info = self.adapter.get_info();
+            return Err(Error::Gpu(format!(
+                "reading back a depth texture needs depth-to-buffer copies, which {} ({:?}) lacks: use a Vulkan adapter \
+                 (on Debian, install mesa-vulkan-drivers for lavapipe, or run scripts/setup.sh)",
+                info.name, info.backend
+            )));
+        }
         let (w, h) = (texture.width(), texture.height());
         let row = w * bytes_per_texel;
         let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
