@@ -20,12 +20,30 @@ fn main(
         return;
     }
     let p = world_position(frame, uv, depth);
-    let basis = tangent_frame(decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz));
+    let n = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
     let angle = pixel_rotation(pixel);
-    let c = cos(angle);
-    let s = sin(angle);
     let radius = frame.radius;
     let bias = frame.bias * radius;
+    //#if bitmask
+    // Slices spread over a half turn from the pixel's rotation; each slice's
+    // weight is its projected normal's length.
+    let v = toward_eye(uv, p);
+    let jitter = bitmask_jitter(pixel);
+    let slices = bitmask_slices();
+    var open = 0.0;
+    var total = 0.0;
+    for (var j = 0u; j < slices; j++) {
+        let phi = (f32(j) + angle * 0.159154943) * (3.14159265 / f32(slices));
+        let reach = 0.1 + 0.9 * fract(jitter + f32(j) * 0.618033989);
+        let m = bitmask_slice(p, n, v, uv, depth, pixel, phi, reach, radius, bias).measure;
+        open += m.z * m.x;
+        total += m.z * m.y;
+    }
+    textureStore(occlusion_out, pixel, vec4<f32>(clamp(open / total, 0.0, 1.0), 0.0, 0.0, 1.0));
+    //#else
+    let basis = tangent_frame(n);
+    let c = cos(angle);
+    let s = sin(angle);
 
     var occlusion = 0.0;
     //#unroll SAMPLE_COUNT
@@ -36,4 +54,5 @@ fn main(
     //#endunroll
     let visibility = clamp(1.0 - occlusion / f32(SAMPLE_COUNT), 0.0, 1.0);
     textureStore(occlusion_out, pixel, vec4<f32>(visibility, 0.0, 0.0, 1.0));
+    //#endif
 }

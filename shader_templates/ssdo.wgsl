@@ -54,12 +54,35 @@ fn main(
     }
     let p = world_position(frame, uv, depth);
     let n = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
-    let basis = tangent_frame(n);
     let angle = pixel_rotation(pixel);
-    let c = cos(angle);
-    let s = sin(angle);
     let radius = frame.radius;
     let bias = frame.bias * radius;
+    //#if bitmask
+    // As in ssao.wgsl; the environment and the bounce are irradiance: π times
+    // their weighted share of the slices' total measure.
+    let v = toward_eye(uv, p);
+    let jitter = bitmask_jitter(pixel);
+    let slices = bitmask_slices();
+    var open = 0.0;
+    var total = 0.0;
+    var environment = vec3<f32>(0.0);
+    var bounce = vec3<f32>(0.0);
+    for (var j = 0u; j < slices; j++) {
+        let phi = (f32(j) + angle * 0.159154943) * (3.14159265 / f32(slices));
+        let reach = 0.1 + 0.9 * fract(jitter + f32(j) * 0.618033989);
+        let part = bitmask_slice(p, n, v, uv, depth, pixel, phi, reach, radius, bias);
+        open += part.measure.z * part.measure.x;
+        total += part.measure.z * part.measure.y;
+        environment += part.measure.z * part.environment;
+        bounce += part.measure.z * part.bounce;
+    }
+    let inv_total = 1.0 / total;
+    let visibility = vec4<f32>(environment * (3.14159265 * inv_total), clamp(open * inv_total, 0.0, 1.0));
+    bounce *= 3.14159265 * inv_total;
+    //#else
+    let basis = tangent_frame(n);
+    let c = cos(angle);
+    let s = sin(angle);
     let area = 3.14159265 * radius * radius / f32(SAMPLE_COUNT);
 
     var environment = vec3<f32>(0.0);
@@ -78,6 +101,7 @@ fn main(
     //#endunroll
     let inv_n = 1.0 / f32(SAMPLE_COUNT);
     let visibility = vec4<f32>(environment * (3.14159265 * inv_n), clamp(open * inv_n, 0.0, 1.0));
+    //#endif
     //#if ambient
     textureStore(visibility_out, pixel, visibility + vec4<f32>(bounce * frame.bounce_strength, 0.0));
     //#else

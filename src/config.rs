@@ -338,7 +338,7 @@ pub struct Config {
     /// paper's is [`Estimator::Point`]).
     #[cfg_attr(feature = "serde", serde(default))]
     pub estimator: Estimator,
-    /// The `thickness` and `march` estimators' assumed thickness of what
+    /// The `thickness`, `march` and `bitmask` estimators' assumed thickness of what
     /// the depth buffer shows, a fraction of the radius, (0, 64]. Default 0.5.
     #[cfg_attr(feature = "serde", serde(default = "default_thickness"))]
     pub thickness: f32,
@@ -523,6 +523,14 @@ impl Config {
             }
             if !(t.normal_threshold >= -1.0 && t.normal_threshold < 1.0) {
                 return Err(invalid("temporal.normal_threshold", t.normal_threshold, "a cosine in [-1, 1)"));
+            }
+            // Its frames take subsets of a Halton set; the bitmask has none.
+            if !self.estimator.uses_halton_set() && self.method != Method::None {
+                return Err(invalid(
+                    "temporal",
+                    format!("on with the {} estimator", self.estimator),
+                    "off, or an estimator with a Halton set (point, thickness, reach or march)",
+                ));
             }
         }
 

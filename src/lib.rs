@@ -97,7 +97,7 @@ pub use registry::Registry;
 /// |---|---|---|
 /// | `method` | `[ssao]`, `[ssdo]` or both | **required** |
 /// | `samples` | sample counts from 10, 20, 30, 40, 50 | **required** |
-/// | `estimator` | occlusion estimators from `point`, `thickness`, `reach`, `march` (see [`Estimator`]); variant names carry a suffix (`_point`, `_thick`, `_reach`) except the default's | the default alone: `[march]` |
+/// | `estimator` | occlusion estimators from `point`, `thickness`, `reach`, `march`, `bitmask` (see [`Estimator`]); variant names carry a suffix (`_point`, `_thick`, `_reach`, `_bitmask`) except the default's; the bitmask has no temporal phases | the default alone: `[march]` |
 /// | `filter_kernel` | odd kernel edges from 3, 5, 7, 9 | no filter variants: the grid runs `filter_kernel: 1` (no filter) only; `1` itself is not listed |
 /// | `upsample_kernel` | 3, 5 | none; **required** when `scale` lists 2 or 4 |
 /// | `scale` | 1, 2, 4 (full, 1/2, 1/4 resolution) | `[1]` |

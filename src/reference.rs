@@ -8,6 +8,8 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod bitmask;
+
 use crate::halton;
 use crate::passes::{FrameUniforms, TemporalUniforms};
 use crate::Estimator;
@@ -227,6 +229,8 @@ fn sample_occluder(f: &Frame, depth: &Image, p: Vec3, s: Vec3, reach: f32, pixel
             };
             (uv, w, d)
         }
+        // ssao_with and ssdo_with take the bitmask's own path (bitmask.rs).
+        Estimator::Bitmask => unreachable!("the bitmask estimator has no segments"),
         Estimator::March => {
             // Steps of at most R / MARCH_STEPS along the segment, `reach` × R long.
             let (clip_p, clip_s) = (f.view_proj * p.extend(1.0), f.view_proj * s.extend(1.0));
@@ -284,6 +288,11 @@ pub fn ssao_with(f: &Frame, depth: &Image, normals: &Image, set: &[halton::Hemis
     let mut out = Image::new(depth.width, depth.height, 1);
     for y in 0..depth.height {
         for x in 0..depth.width {
+            if f.estimator == Estimator::Bitmask {
+                let open = bitmask::pixel(f, depth, normals, None, samples as u32, (x, y)).map_or(1.0, |p| p.0);
+                out.store(x, y, Vec4::splat(open));
+                continue;
+            }
             let Some(px) = pixel_setup(f, depth, normals, x, y) else {
                 out.store(x, y, Vec4::ONE);
                 continue;
@@ -321,6 +330,17 @@ pub fn ssdo_with(
     let mut bounce_out = Image::new(depth.width, depth.height, 4);
     for y in 0..depth.height {
         for x in 0..depth.width {
+            if f.estimator == Estimator::Bitmask {
+                let Some((open, env, bounce)) = bitmask::pixel(f, depth, normals, Some(direct), n_f as u32, (x, y))
+                else {
+                    vis.store(x, y, Vec4::new(0.0, 0.0, 0.0, 1.0));
+                    bounce_out.store(x, y, Vec4::ZERO);
+                    continue;
+                };
+                vis.store(x, y, env.extend(open));
+                bounce_out.store(x, y, (bounce * f.bounce_strength).extend(1.0));
+                continue;
+            }
             let Some(px) = pixel_setup(f, depth, normals, x, y) else {
                 vis.store(x, y, Vec4::new(0.0, 0.0, 0.0, 1.0));
                 bounce_out.store(x, y, Vec4::ZERO);

@@ -108,6 +108,29 @@ fn march_ssdo_matches_reference() {
     check("dragon", Method::Ssdo, Estimator::March);
 }
 
+#[test]
+fn bitmask_ssao_matches_reference() {
+    check("cornell", Method::Ssao, Estimator::Bitmask);
+    check("boxes", Method::Ssao, Estimator::Bitmask);
+}
+
+#[test]
+fn bitmask_ssdo_matches_reference() {
+    check("cornell", Method::Ssdo, Estimator::Bitmask);
+    check("dragon", Method::Ssdo, Estimator::Bitmask);
+}
+
+/// The bitmask has no Halton set for temporal accumulation to take subsets
+/// of: asking for both is refused by name, not left to a missing variant.
+#[test]
+fn temporal_accumulation_with_the_bitmask_is_refused_by_name() {
+    let config =
+        Config { estimator: Estimator::Bitmask, temporal: Some(ssgi::Temporal::default()), ..Config::default() };
+    let Err(err) = config.validate(&DEFAULT_VARIANTS) else { panic!("temporal with the bitmask was accepted") };
+    assert!(matches!(err, Error::InvalidConfig { field: "temporal", .. }), "{err}");
+    assert!(err.to_string().contains("bitmask") && err.to_string().contains("Halton"), "{err}");
+}
+
 /// The thinnest and thickest thickness the configuration allows, with bias
 /// 0 and the largest bias: finite outputs that still match the reference.
 #[test]

@@ -30,9 +30,10 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // (`temporal: true`; phase 0 is uniform sampling's), and one generic
     // variant per tile size. SSDO twice: its environment and bounce
     // separate, and summed (`ssdo_ambient`). All of it once per estimator
-    // (`estimator: [point, thickness, reach, march]`).
-    assert_eq!(count(PassKind::Ssao), 4 * (5 * 10 + 2));
-    assert_eq!(count(PassKind::Ssdo), 4 * 2 * (5 * 10 + 2));
+    // (`estimator: [point, thickness, reach, march, bitmask]`), except that
+    // the bitmask, which has no Halton set, has no temporal phases.
+    assert_eq!(count(PassKind::Ssao), 4 * (5 * 10 + 2) + (5 * 2 + 2));
+    assert_eq!(count(PassKind::Ssdo), 2 * (4 * (5 * 10 + 2) + (5 * 2 + 2)));
     // The temporal pass: three signal layouts, by cameras or motion vectors.
     assert_eq!(count(PassKind::Temporal), 3 * 2);
     // Three signal layouts × the separable x and y passes, and the 2D kernel
@@ -52,8 +53,9 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 36 filter + 12 upsample
     // + 12 resolve + 4 composite + 21 in-app modules = 125 for the GI, 20 generic, 4 fetch rate
     // kernels, 120 occlusion variants of phases 1 to 4 and 6 temporal passes;
-    // then the other three estimators' copies of the 156 occlusion variants.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 125 + 20 + 4 + 120 + 6 + 3 * 156);
+    // then the other three Halton estimators' copies of the 156 occlusion
+    // variants, and the bitmask's 36 (30 specialised, 6 generic; phase 0).
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 125 + 20 + 4 + 120 + 6 + 3 * 156 + 36);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();

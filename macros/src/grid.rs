@@ -148,14 +148,14 @@ impl Parse for Grid {
                 }
                 "estimator" => {
                     let Value::Idents(items) = value else {
-                        return Err(syn::Error::new(key.span(), "`estimator` takes a list of `point`, `thickness`, `reach`, `march`"));
+                        return Err(syn::Error::new(key.span(), "`estimator` takes a list of `point`, `thickness`, `reach`, `march`, `bitmask`"));
                     };
                     grid.estimators.clear();
                     for e in items {
                         let Some(estimator) = Estimator::from_name(&e.to_string()) else {
                             return Err(syn::Error::new(
                                 e.span(),
-                                format!("unknown estimator `{e}`: expected `point`, `thickness`, `reach` or `march`"),
+                                format!("unknown estimator `{e}`: expected `point`, `thickness`, `reach`, `march` or `bitmask`"),
                             ));
                         };
                         if grid.estimators.contains(&estimator) {
@@ -164,7 +164,7 @@ impl Parse for Grid {
                         grid.estimators.push(estimator);
                     }
                     if grid.estimators.is_empty() {
-                        return Err(syn::Error::new(key.span(), "`estimator` is empty: list `point`, `thickness`, `reach` or `march`"));
+                        return Err(syn::Error::new(key.span(), "`estimator` is empty: list `point`, `thickness`, `reach`, `march` or `bitmask`"));
                     }
                 }
                 "samples" => {

@@ -172,9 +172,10 @@ fn keys(grid: &Grid) -> Vec<Key> {
     }
     for signal in signals(grid) {
         for &tile in &grid.tile_sizes {
-            // Phase 0 is uniform sampling's set; temporal accumulation adds the others.
-            let phases = if grid.temporal { TEMPORAL_PHASES } else { 1 };
             for &estimator in &grid.estimators {
+                // Phase 0 is uniform sampling's set; temporal accumulation
+                // adds the others, which the bitmask (no Halton set) lacks.
+                let phases = if grid.temporal && estimator.uses_halton_set() { TEMPORAL_PHASES } else { 1 };
                 for phase in 0..phases {
                     out.extend(grid.samples.iter().map(|&n| Key::Occlusion {
                         signal,

@@ -17,10 +17,10 @@ use std::collections::BTreeMap;
 /// `ssao`, `ssdo`), `ambient` (SSDO's environment and bounce summed into one
 /// signal), `generic` and `motion` (the temporal accumulation's reprojection
 /// by motion vectors), the occlusion estimator (`point`, `thickness`,
-/// `reach`, `march`), and `full` (the in-app resolve at full resolution,
+/// `reach`, `march`, `bitmask`), and `full` (the in-app resolve at full resolution,
 /// where there is nothing to upsample).
-pub const FLAGS: [&str; 11] =
-    ["none", "ssao", "ssdo", "ambient", "generic", "motion", "point", "thickness", "reach", "march", "full"];
+pub const FLAGS: [&str; 12] =
+    ["none", "ssao", "ssdo", "ambient", "generic", "motion", "point", "thickness", "reach", "march", "bitmask", "full"];
 
 /// Where a generated line came from, for error messages.
 #[derive(Clone, Debug)]

@@ -37,6 +37,11 @@ pub const MAX_HISTORY: u32 = 255;
 /// than half the radius tests its midpoint and its end, a shorter one its
 /// end alone.
 pub const MARCH_STEPS: u32 = 2;
+/// The `bitmask` estimator marches each slice this many steps on either
+/// side of the pixel, evenly spaced out to the slice's reach. Chosen by the
+/// truth (docs/estimators.md): 6 steps over fewer slices beat 3, 4 and 12
+/// at equal fetches (Bevy's High and Ultra presets march 3).
+pub const BITMASK_STEPS: u32 = 6;
 /// Fetches per invocation of the fetch rate microbenchmark.
 pub const FETCH_RATE_FETCHES: u32 = 32;
 
@@ -52,8 +57,9 @@ pub fn one_of(values: &[u32]) -> String {
 }
 
 /// The constants a template may declare with `//#param`, as WGSL literals.
-pub const WGSL: [(&str, u32); 5] = [
+pub const WGSL: [(&str, u32); 6] = [
     ("MARCH_STEPS", MARCH_STEPS),
+    ("BITMASK_STEPS", BITMASK_STEPS),
     ("HISTOGRAM_BINS", HISTOGRAM_BINS),
     ("MAX_LEVELS", MAX_LEVELS),
     ("MAX_SAMPLES", MAX_SAMPLES),

@@ -5,7 +5,7 @@
 //! variant's name (`ssao_s10`, `filter_ssdo_k7_x`, `resolve_ssdo_ambient_k3_x2`),
 //! which `ssgi variants list` prints and file names use.
 
-use crate::constants::{MARCH_STEPS, TILE_SIZE};
+use crate::constants::{BITMASK_STEPS, MARCH_STEPS, TILE_SIZE};
 use std::fmt;
 
 /// Which pass a variant implements.
@@ -135,11 +135,22 @@ pub enum Estimator {
     /// one step tests its sample point alone ([`Estimator::depth_fetches`]).
     #[default]
     March,
+    /// The visibility bitmask (Therrien, Levesque and Gilet 2023): in place
+    /// of the Halton segments, [`Estimator::bitmask_slices`] planes through
+    /// the pixel's eye ray, each marched [`BITMASK_STEPS`] times on either
+    /// side; each depth sample occupies the sectors, of 32 across the
+    /// slice's half circle above the surface, between its front and its
+    /// back (`thickness` × radius behind), and the mask is read with the
+    /// sectors' cosine weights. SSDO's bounce comes from the sectors each
+    /// sample newly occupies. Each slice reaches its own fraction of the
+    /// radius in [0.1, 1), as each of the truth's rays does.
+    Bitmask,
 }
 
 impl Estimator {
     /// Every estimator, in the grid's order.
-    pub const ALL: [Estimator; 4] = [Estimator::Point, Estimator::Thickness, Estimator::Reach, Estimator::March];
+    pub const ALL: [Estimator; 5] =
+        [Estimator::Point, Estimator::Thickness, Estimator::Reach, Estimator::March, Estimator::Bitmask];
 
     /// The name in grids, the command line and results.
     pub fn name(self) -> &'static str {
@@ -148,23 +159,48 @@ impl Estimator {
             Estimator::Thickness => "thickness",
             Estimator::Reach => "reach",
             Estimator::March => "march",
+            Estimator::Bitmask => "bitmask",
         }
     }
 
     /// Whether it reads the `thickness` setting.
     pub fn uses_thickness(self) -> bool {
-        matches!(self, Estimator::Thickness | Estimator::March)
+        matches!(self, Estimator::Thickness | Estimator::March | Estimator::Bitmask)
     }
 
     /// Depth fetches for a sample whose segment is `reach` × the radius long
     /// (a [`HemisphereSample`](crate::halton::HemisphereSample)'s `radius`):
     /// march steps by at most radius / [`MARCH_STEPS`], the others test the
     /// sample point alone. estimator.wgsl computes the same count.
+    /// The bitmask has no segments: see [`Estimator::pixel_depth_fetches`].
     pub fn depth_fetches(self, reach: f32) -> u32 {
         match self {
             Estimator::March => ((reach * MARCH_STEPS as f32).ceil() as u32).max(1),
             _ => 1,
         }
+    }
+
+    /// Depth fetches of one pixel at `samples` samples, at most (an
+    /// off-screen step fetches nothing): the Halton set's segments, or the
+    /// bitmask's slices × 2 × [`BITMASK_STEPS`].
+    pub fn pixel_depth_fetches(self, samples: u32) -> u32 {
+        match self {
+            Estimator::Bitmask => Estimator::bitmask_slices(samples) * 2 * BITMASK_STEPS,
+            _ => crate::halton::hemisphere_samples(samples).iter().map(|s| self.depth_fetches(s.radius)).sum(),
+        }
+    }
+
+    /// The bitmask's slices at `samples` samples: as many depth fetches,
+    /// rounded, at 2 × [`BITMASK_STEPS`] a slice (10 → 1, 20 → 2, 30 → 3,
+    /// 40 → 3, 50 → 4). estimator.wgsl computes the same count.
+    pub fn bitmask_slices(samples: u32) -> u32 {
+        ((samples + BITMASK_STEPS) / (2 * BITMASK_STEPS)).max(1)
+    }
+
+    /// Whether its variants bake the Halton set (and so the temporal
+    /// subsets): every estimator but the bitmask.
+    pub fn uses_halton_set(self) -> bool {
+        self != Estimator::Bitmask
     }
 
     /// The estimator of a name.
@@ -184,6 +220,7 @@ impl Estimator {
             Estimator::Thickness => "_thick",
             Estimator::Reach => "_reach",
             Estimator::March => "",
+            Estimator::Bitmask => "_bitmask",
         }
     }
 }
@@ -197,7 +234,7 @@ impl fmt::Display for Estimator {
 impl std::str::FromStr for Estimator {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        Estimator::from_name(s).ok_or_else(|| format!("`{s}`: expected point, thickness, reach or march"))
+        Estimator::from_name(s).ok_or_else(|| format!("`{s}`: expected point, thickness, reach, march or bitmask"))
     }
 }
 

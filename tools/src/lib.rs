@@ -30,7 +30,7 @@ pub use error::{Error, Result};
 /// rate microbenchmark (for the bench) and the scene renderer's raster passes.
 pub static DEFAULT_VARIANTS: ssgi::Registry = ssgi::variants! {
     method: [ssao, ssdo],
-    estimator: [point, thickness, reach, march],
+    estimator: [point, thickness, reach, march, bitmask],
     samples: [10, 20, 30, 40, 50],
     filter_kernel: [3, 5, 7, 9],
     upsample_kernel: [2, 3, 5],

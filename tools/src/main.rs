@@ -96,7 +96,7 @@ struct BenchArgs {
     /// 1024x768; --quick: cornell at 160x120; pass --out).
     #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal", "estimators"])]
     in_app: bool,
-    /// Only the occlusion estimators: point, thickness, reach and march, their
+    /// Only the occlusion estimators: point, thickness, reach, march and bitmask, their
     /// thickness and bias swept at the converged configuration against the
     /// ray-traced truth, the default chosen by the error, timed against
     /// point (default size 512x384; pass --out).

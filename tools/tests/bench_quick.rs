@@ -151,6 +151,35 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `ssgi bench --quick --scene` on an OBJ given by a path with folders,
+/// relative (to the working directory) and absolute: the truth pictures are
+/// named by the scene (its file name), not by the path.
+#[test]
+fn bench_takes_a_mesh_by_a_path_with_folders() {
+    let dir = std::env::temp_dir().join(format!("ssgi-bench-path-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let absolute = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/CornellBox-Original.obj");
+    for (run, path) in [("relative", "assets/CornellBox-Original.obj"), ("absolute", absolute)] {
+        let (out, cache) = (dir.join(run), dir.join("cache"));
+        let out_s = out.to_string_lossy().into_owned();
+        let cache_s = cache.to_string_lossy().into_owned();
+        let args = ["bench", "--quick", "--scene", path, "--size", "48x36", "--gt-samples", "16"];
+        let output = Command::new(env!("CARGO_BIN_EXE_ssgi"))
+            .args(args)
+            .args(["--out", &out_s, "--cache", &cache_s])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("NODEVICE_SELECT", "1")
+            .output()
+            .unwrap_or_else(|e| panic!("running ssgi: {e}"));
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(0), "{run} path {path}: {stderr}");
+        for truth in ["truth-CornellBox-Original.obj-ao.png", "truth-CornellBox-Original.obj-ssdo.png"] {
+            assert!(out.join(truth).is_file(), "{run} path {path}: no {truth} in {out_s}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `ssgi bench --estimators --quick` on any OBJ file (here one the
 /// estimators were not tuned on, standing on a ground plane): every setting
 /// judged for both methods, a choice from them, the truth's noise checked
@@ -168,10 +197,10 @@ fn estimator_bench_runs_on_any_obj() {
     assert_eq!(code, 0, "stdout: {stdout}\nstderr: {stderr}");
     let text = std::fs::read_to_string(out.join("results.json")).unwrap_or_else(|e| panic!("results.json: {e}"));
     let results: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("results.json: {e}"));
-    // Point and reach at 2 biases, thickness and march at 2 thicknesses × 2
-    // biases, both methods.
+    // Point and reach at 2 biases, thickness, march and bitmask at 2
+    // thicknesses × 2 biases, both methods.
     let errors = field(&results, "errors").as_array().cloned().unwrap_or_default();
-    assert_eq!(errors.len(), 2 * (2 * 2 + 2 * 2 * 2), "{text}");
+    assert_eq!(errors.len(), 2 * (2 * 2 + 3 * 2 * 2), "{text}");
     for e in &errors {
         assert_eq!(field(e, "scene"), scene, "{e}");
         let rmse = field(e, "rmse").as_f64().unwrap_or(-1.0);
@@ -179,16 +208,16 @@ fn estimator_bench_runs_on_any_obj() {
         assert!(field(e, "mean_error").as_f64().is_some_and(|b| b.abs() <= rmse + 1e-6), "bias: {e}");
     }
     let estimator = field(field(&results, "choice"), "estimator").as_str().unwrap_or("");
-    assert!(["point", "thickness", "reach", "march"].contains(&estimator), "{text}");
+    assert!(["point", "thickness", "reach", "march", "bitmask"].contains(&estimator), "{text}");
     // Each estimator's best setting, timed against point and over the sample counts.
-    assert_eq!(field(&results, "best").as_array().map(Vec::len), Some(4), "{text}");
+    assert_eq!(field(&results, "best").as_array().map(Vec::len), Some(5), "{text}");
     let ratios = field(&results, "ratios").as_array().map(Vec::len);
     assert_eq!(
         ratios,
-        Some(4 * 2 * 2),
+        Some(5 * 2 * 2),
         "each estimator against point (point: the A / A control) × two methods × (pass, GI)"
     );
-    assert_eq!(field(&results, "timed").as_array().map(Vec::len), Some(4 * 2 * 4), "{text}");
+    assert_eq!(field(&results, "timed").as_array().map(Vec::len), Some(5 * 2 * 4), "{text}");
     let check = &field(&results, "truth_checks")[0];
     assert_eq!(field(check, "reference_samples"), 4 * 64, "{check}");
     for i in 0..2 {

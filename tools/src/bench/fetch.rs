@@ -225,8 +225,7 @@ pub fn bounds(
                 (depth * (s * s) + normal, compute)
             }
             Key::Occlusion { estimator, .. } if samples.is_finite() => {
-                let set = ssgi::halton::hemisphere_samples(samples as u32);
-                let depths: u32 = set.iter().map(|s| estimator.depth_fetches(s.radius)).sum();
+                let depths = estimator.pixel_depth_fetches(samples as u32);
                 (pass(normal + Fetches { scattered32: f64::from(depths), ..Default::default() }), compute)
             }
             Key::Filter { axis: Axis::Both, .. } => (signal(1.0) + pass(normal + neighbour * (k * k)), compute),

@@ -71,7 +71,8 @@ pub enum Action {
     CycleUpsample,
     /// Temporal accumulation on or off.
     ToggleTemporal,
-    /// point → thickness → reach → march → point.
+    /// point → thickness → reach → march → bitmask (without temporal
+    /// accumulation) → point.
     CycleEstimator,
     /// Show this buffer.
     Show(Buffer),
@@ -100,7 +101,7 @@ pub const KEYS: [(&str, &str); 20] = [
     ("f", "filter kernel: off, 3, 5, 7, 9"),
     ("u", "upsampling kernel: 2 (bilinear footprint), 3, 5"),
     ("t", "temporal accumulation on/off"),
-    ("e", "estimator: point, thickness, reach, march"),
+    ("e", "estimator: point, thickness, reach, march, bitmask"),
     ("Tab", "next buffer (Shift+Tab: previous)"),
     ("F1 .. F7", "final, occlusion, bounce, normals, depth, importance, tiles"),
     ("p", "screenshot: the files of ssgi render, and screen.png"),
@@ -213,8 +214,11 @@ impl Controls {
             Action::CycleFilter => c.filter_kernel = next(&[1, 3, 5, 7, 9], c.filter_kernel),
             Action::CycleUpsample => c.upsample_kernel = next(&[2, 3, 5], c.upsample_kernel),
             Action::CycleEstimator => {
-                let at = Estimator::ALL.iter().position(|&e| e == c.estimator).map_or(0, |i| i + 1);
-                c.estimator = Estimator::ALL[at % Estimator::ALL.len()];
+                // Temporal accumulation takes subsets of a Halton set, which the bitmask lacks.
+                let usable: Vec<Estimator> =
+                    Estimator::ALL.into_iter().filter(|e| c.temporal.is_none() || e.uses_halton_set()).collect();
+                let at = usable.iter().position(|&e| e == c.estimator).map_or(0, |i| i + 1);
+                c.estimator = usable[at % usable.len()];
             }
             Action::ToggleTemporal => {
                 c.temporal = match c.temporal {
@@ -318,5 +322,25 @@ mod tests {
         assert_eq!(c.config.filter_kernel, start.filter_kernel);
         c.configured(Action::NextBuffer(-1));
         assert_eq!(c.buffer, Buffer::Tiles);
+    }
+
+    /// `e` visits every estimator, and skips the bitmask while temporal
+    /// accumulation (which needs a Halton set) is on.
+    #[test]
+    fn the_estimator_key_skips_what_temporal_accumulation_cannot_run() {
+        let visited = |temporal| {
+            let mut c = Controls::new(Config { temporal, ..Config::default() });
+            (0..Estimator::ALL.len())
+                .map(|_| {
+                    c.config = c.configured(Action::CycleEstimator);
+                    c.config.estimator
+                })
+                .collect::<Vec<_>>()
+        };
+        let all = visited(None);
+        assert!(Estimator::ALL.iter().all(|e| all.contains(e)), "{all:?}");
+        let with_temporal = visited(Some(ssgi::Temporal::default()));
+        assert!(!with_temporal.contains(&Estimator::Bitmask), "{with_temporal:?}");
+        assert!(with_temporal.contains(&Estimator::Point), "{with_temporal:?}");
     }
 }

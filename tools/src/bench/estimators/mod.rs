@@ -1,5 +1,5 @@
 //! `ssgi bench --estimators`: the occlusion estimators (point, thickness,
-//! reach, march) against the ray-traced truth. Per scene and method it
+//! reach, march, bitmask) against the ray-traced truth. Per scene and method it
 //! sweeps each estimator's thickness and bias at the converged configuration
 //! (50 samples, full resolution, unfiltered), where the error is the
 //! method's own; times each estimator's occlusion pass against point's,

@@ -175,13 +175,14 @@ pub fn charts(r: &EstimatorResults, out: &Path) -> Result<Vec<PathBuf>, Error> {
     Ok(written)
 }
 
-/// The paper's setting, then point, thickness, reach and march at their best.
-const COLORS: [plotters::style::RGBColor; 5] = [
+/// The paper's setting, then each estimator at its best.
+const COLORS: [plotters::style::RGBColor; 6] = [
     plotters::style::RGBColor(120, 120, 120),
     plotters::style::RGBColor(31, 119, 180),
     plotters::style::RGBColor(214, 39, 40),
     plotters::style::RGBColor(44, 160, 44),
     plotters::style::RGBColor(148, 103, 189),
+    plotters::style::RGBColor(255, 127, 14),
 ];
 
 struct Bars<'a> {
