@@ -234,8 +234,8 @@ mod tests {
         let expected = (sky * 5.0 + ground) * (PI / 6.0);
         for samples in [10, 50] {
             for (x, y) in [(4, 4), (24, 16), (43, 27)] {
-                let (open, env, bounce) =
-                    pixel(&f, &depth, &normals, Some(&direct), samples, (x, y)).expect("the floor covers the frame");
+                let (open, env, bounce) = pixel(&f, &depth, &normals, Some(&direct), samples, (x, y))
+                    .unwrap_or_else(|| panic!("the floor covers the frame"));
                 // No sector occupied: open and total measures are the same sums.
                 assert!((open - 1.0).abs() <= 1e-6, "{samples} samples at ({x}, {y}): {open}");
                 let off = (env - expected).abs().max_element() / expected.max_element();
