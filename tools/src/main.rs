@@ -257,7 +257,8 @@ struct ConfigArgs {
     /// ssgi's module: final.png, or final_app.png beside `final`).
     #[arg(long, default_value = "final,occlusion,bounce", value_parser = str::parse::<ssgi::Outputs>)]
     outputs: ssgi::Outputs,
-    /// Temporal accumulation: `on` or `off` (default: on with more than one frame).
+    /// Temporal accumulation: `on` or `off` (default: on with more than one
+    /// frame, except with the bitmask estimator, which has no temporal subsets).
     #[arg(long)]
     temporal: Option<OnOff>,
     /// Temporal accumulation: longest history in frames, 1 to 255.
@@ -506,7 +507,12 @@ impl ConfigArgs {
             memory_budget: self.memory_budget_mib.map(|m| m << 20),
             shader: self.shader,
             outputs: self.outputs,
-            temporal: match self.temporal.unwrap_or(temporal_default) {
+            // Unasked, off with an estimator that has no Halton set to take subsets of.
+            temporal: match self.temporal.unwrap_or(if self.estimator.uses_halton_set() {
+                temporal_default
+            } else {
+                OnOff::Off
+            }) {
                 OnOff::On => Some(ssgi::Temporal { max_history: self.max_history, ..ssgi::Temporal::default() }),
                 OnOff::Off => None,
             },

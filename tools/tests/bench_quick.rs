@@ -81,11 +81,14 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
             assert_eq!(r["rounds"], 3, "{r}");
         }
     }
-    // The converged configuration is the reference of the speed-ups.
+    // The converged configuration is judged, like every other, against the
+    // 250-sample reference (the five 50-sample phases), not against itself:
+    // its own sampling error is measured, not zero.
     for scene in scenes {
         let converged =
             records.iter().find(|r| r["scene"] == scene && r["samples"] == 50 && r["scale"] == 1 && r["filter"] == 1);
-        assert!(converged.is_some_and(|r| r["rmse_vs_converged"] == 0.0), "{scene}: converged record");
+        let error = converged.and_then(|r| r["rmse_vs_converged"].as_f64());
+        assert!(error.is_some_and(|e| e > 0.0 && e < 0.2), "{scene}: converged record's sampling error {error:?}");
     }
     // Each generic record has a specialised twin that computes the same thing.
     let same = |a: &serde_json::Value, b: &serde_json::Value| {
