@@ -189,23 +189,34 @@ mod tests {
         assert_eq!(sectors(1.0, 0.5), 0, "an empty span");
     }
 
-    /// The depth and normals of a camera looking down at the plane y = 0.
-    fn floor(camera: &Camera, w: u32, h: u32) -> (Image, Image) {
-        let inv = (camera.proj * camera.view).inverse();
+    /// The depth and normals that `camera` sees of the floor y = 0 and,
+    /// with `wall` = Some(x), of the wall x = x above it (the floor ends
+    /// there); ray-cast per pixel centre, the background at depth 1.
+    fn ray_cast(camera: &Camera, (w, h): (u32, u32), wall: Option<f32>) -> (Image, Image) {
+        let view_proj = camera.proj * camera.view;
+        let inv = view_proj.inverse();
         let (mut depth, mut normals) = (Image::new(w, h, 1), Image::new(w, h, 4));
         for y in 0..h {
             for x in 0..w {
                 let uv = uv_of(x, y, Vec2::new(w as f32, h as f32));
-                let ndc = |z: f32| Vec4::new(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, z, 1.0);
-                let (near, far) = ((inv * ndc(0.0)).truncate() / (inv * ndc(0.0)).w, {
-                    let p = inv * ndc(0.5);
+                let at = |z: f32| {
+                    let p = inv * Vec4::new(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, z, 1.0);
                     p.truncate() / p.w
-                });
-                let t = -near.y / (far.y - near.y);
-                let hit = near + (far - near) * t;
-                let clip = camera.proj * camera.view * hit.extend(1.0);
-                depth.store(x, y, Vec4::splat(clip.z / clip.w));
-                normals.store(x, y, Vec4::new(0.0, 1.0, 0.0, 0.0));
+                };
+                let (o, dir) = (at(0.0), (at(0.5) - at(0.0)).normalize());
+                let mut hit = (f32::INFINITY, Vec3::Y);
+                if dir.y < 0.0 && wall.is_none_or(|wx| (o + dir * (-o.y / dir.y)).x <= wx) {
+                    hit = (-o.y / dir.y, Vec3::Y);
+                }
+                if let Some(wx) = wall.filter(|_| dir.x > 0.0) {
+                    let t = (wx - o.x) / dir.x;
+                    if (o + dir * t).y >= 0.0 && t < hit.0 {
+                        hit = (t, -Vec3::X);
+                    }
+                }
+                let clip = view_proj * (o + dir * hit.0).extend(1.0);
+                depth.store(x, y, Vec4::splat(if hit.0.is_finite() { clip.z / clip.w } else { 1.0 }));
+                normals.store(x, y, hit.1.extend(0.0));
             }
         }
         (depth, normals)
@@ -223,7 +234,7 @@ mod tests {
         };
         let config = Config { radius: 1.0, thickness: 4.0, ..Config::default() };
         let f = Frame::new(&frame_uniforms(&config, &camera, (w, h), (w, h))).with_estimator(Estimator::Bitmask);
-        let (depth, normals) = floor(&camera, w, h);
+        let (depth, normals) = ray_cast(&camera, (w, h), None);
         let direct = Image::new(w, h, 4);
         let sky = f.environment_radiance(Vec3::Y);
         let ground = f.environment_radiance(-Vec3::Y);
@@ -275,33 +286,8 @@ mod tests {
             view: Mat4::look_at_rh(Vec3::new(-2.0, 1.5, 0.3), Vec3::new(1.0, 0.0, 0.0), Vec3::Y),
             proj: Mat4::perspective_rh(0.9, w as f32 / h as f32, 0.1, 100.0),
         };
-        let view_proj = camera.proj * camera.view;
-        let inv = view_proj.inverse();
-        let (mut depth, mut normals) = (Image::new(w, h, 1), Image::new(w, h, 4));
-        for y in 0..h {
-            for x in 0..w {
-                let uv = uv_of(x, y, Vec2::new(w as f32, h as f32));
-                let at = |z: f32| {
-                    let p = inv * Vec4::new(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, z, 1.0);
-                    p.truncate() / p.w
-                };
-                let (o, dir) = (at(0.0), (at(0.5) - at(0.0)).normalize());
-                // The floor y = 0 up to the wall x = 1, and the wall above it.
-                let mut hit = (f32::INFINITY, Vec3::Y);
-                if dir.y < 0.0 && (o + dir * (-o.y / dir.y)).x <= 1.0 {
-                    hit = (-o.y / dir.y, Vec3::Y);
-                }
-                if dir.x > 0.0 {
-                    let t = (1.0 - o.x) / dir.x;
-                    if (o + dir * t).y >= 0.0 && t < hit.0 {
-                        hit = (t, -Vec3::X);
-                    }
-                }
-                let clip = view_proj * (o + dir * hit.0).extend(1.0);
-                depth.store(x, y, Vec4::splat(if hit.0.is_finite() { clip.z / clip.w } else { 1.0 }));
-                normals.store(x, y, hit.1.extend(0.0));
-            }
-        }
+        // The floor up to the wall x = 1, and the wall above it.
+        let (depth, normals) = ray_cast(&camera, (w, h), Some(1.0));
         let config = Config { radius: 1.0, thickness: 64.0, ..Config::default() };
         let f = Frame::new(&frame_uniforms(&config, &camera, (w, h), (w, h))).with_estimator(Estimator::Bitmask);
         let visibility = super::super::ssao(&f, &depth, &normals, 50);
