@@ -203,8 +203,7 @@ fn bitmask_slice(
                 // the pixel, over the new sectors' measure (their count at
                 // the cosine weight of the occupied span's middle).
                 let nq = decode_normal(textureSampleLevel(normal_tex, point_sampler, q_uv, 0.0).xyz);
-                let raw = textureSampleLevel(direct_tex, point_sampler, q_uv, 0.0).rgb;
-                let radiance = select(vec3<f32>(0.0), clamp(raw, vec3<f32>(0.0), vec3<f32>(65504.0)), raw == raw);
+                let radiance = occluder_radiance(q_uv);
                 let mid = 0.5 * (clamp(a, -1.57079633, 1.57079633) + clamp(b, -1.57079633, 1.57079633));
                 let weight = cos(mid) * abs(sin(mid + atan2(na, nv)));
                 if (dot(nq, delta) < 0.0) {

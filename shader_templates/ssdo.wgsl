@@ -19,6 +19,14 @@
 @group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
 //#endif
 
+// Direct radiance of the visible surface at `uv`, the light it bounces:
+// non-finite or negative direct light in the app's buffer bounces as 0.
+fn occluder_radiance(uv: vec2<f32>) -> vec3<f32> {
+    let raw = textureSampleLevel(direct_tex, point_sampler, uv, 0.0).rgb;
+    return select(vec3<f32>(0.0), clamp(raw, vec3<f32>(0.0), vec3<f32>(65504.0)), raw == raw);
+}
+
+//#if !bitmask
 // Irradiance at p (normal n) from the occluder seen at `uv`: its direct
 // radiance times the form factor of a disc of the sample's share of the
 // hemisphere area, capped at that share's projected solid angle (π / N) so
@@ -26,9 +34,7 @@
 fn occluder_bounce(p: vec3<f32>, n: vec3<f32>, uv: vec2<f32>, depth: f32, area: f32) -> vec3<f32> {
     let q = world_position(frame, uv, depth);
     let nq = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
-    let raw = textureSampleLevel(direct_tex, point_sampler, uv, 0.0).rgb;
-    // Non-finite or negative direct light in the app's buffer bounces as 0.
-    let radiance = select(vec3<f32>(0.0), clamp(raw, vec3<f32>(0.0), vec3<f32>(65504.0)), raw == raw);
+    let radiance = occluder_radiance(uv);
     let v = p - q;
     let d2 = max(dot(v, v), 1.0e-12);
     let dir = v * inverseSqrt(d2);
@@ -36,6 +42,7 @@ fn occluder_bounce(p: vec3<f32>, n: vec3<f32>, uv: vec2<f32>, depth: f32, area: 
     let bounded = min(ff, 3.14159265 / f32(SAMPLE_COUNT));
     return radiance * select(0.0, bounded, bounded == bounded);
 }
+//#endif
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(

@@ -310,6 +310,13 @@ pub fn ssao_with(f: &Frame, depth: &Image, normals: &Image, set: &[halton::Hemis
     out
 }
 
+/// `occluder_radiance` in ssdo.wgsl: the direct light the surface at `uv`
+/// bounces, non-finite or negative light as 0.
+fn occluder_radiance(direct: &Image, uv: Vec2) -> Vec3 {
+    let raw = direct.sample(uv).truncate();
+    Vec3::select(raw.cmpeq(raw), raw.clamp(Vec3::ZERO, Vec3::splat(65504.0)), Vec3::ZERO)
+}
+
 /// SSDO at the compute resolution: (visibility: rgb environment irradiance,
 /// a open fraction; bounce: rgb irradiance).
 pub fn ssdo(f: &Frame, depth: &Image, normals: &Image, direct: &Image, samples: u32) -> (Image, Image) {
@@ -355,9 +362,7 @@ pub fn ssdo_with(
                 if occ > 0.0 {
                     let q = f.world_position(uv, d);
                     let nq = decode_normal(normals.sample(uv).truncate());
-                    let raw = direct.sample(uv).truncate();
-                    let radiance =
-                        Vec3::select(raw.cmpeq(raw), raw.clamp(Vec3::ZERO, Vec3::splat(65504.0)), Vec3::ZERO);
+                    let radiance = occluder_radiance(direct, uv);
                     let v = px.p - q;
                     let d2 = v.dot(v).max(1.0e-12);
                     let dir = v / d2.sqrt();

@@ -1,7 +1,7 @@
 //! The visibility bitmask estimator on the CPU: the `//#if bitmask` half of
 //! estimator.wgsl, ssao.wgsl and ssdo.wgsl, operation for operation.
 
-use super::{decode_normal, hash_u32, pixel_rotation, uv_of, Frame, Image};
+use super::{decode_normal, hash_u32, occluder_radiance, pixel_rotation, uv_of, Frame, Image};
 use crate::constants::BITMASK_STEPS;
 use crate::Estimator;
 use glam::{Vec2, Vec3};
@@ -101,9 +101,7 @@ fn slice(at: &At, angle: f32, reach: f32) -> Slice {
                 let new = occupied & !mask;
                 if new != 0 {
                     let nq = decode_normal(at.normals.sample(q_uv).truncate());
-                    let raw = direct.sample(q_uv).truncate();
-                    let radiance =
-                        Vec3::select(raw.cmpeq(raw), raw.clamp(Vec3::ZERO, Vec3::splat(65504.0)), Vec3::ZERO);
+                    let radiance = occluder_radiance(direct, q_uv);
                     let mid = 0.5 * (a.clamp(-FRAC_PI_2, FRAC_PI_2) + b.clamp(-FRAC_PI_2, FRAC_PI_2));
                     let weight = mid.cos() * (mid + na.atan2(nv)).sin().abs();
                     if nq.dot(delta) < 0.0 {
