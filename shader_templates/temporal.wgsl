@@ -12,7 +12,8 @@
 // disagrees shows another surface (disocclusion). Where less than a quarter
 // of the footprint survives, or the point was off screen or behind the
 // previous camera, the average starts afresh. Every test is written so that
-// NaN rejects.
+// NaN rejects. How long a history may grow depends on how far the view of
+// the point turned (`view_angle`, below).
 //
 // History texels: signal (and SSDO's bounce) in 32-bit float, so that a long
 // running average does not lose its small updates; geometry as (history
@@ -142,7 +143,22 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#endif
 
     // A running average whose history is capped at `max_history` frames: the
-    // exact mean until then, an exponential average after.
+    // exact mean until then, an exponential average after. Screen-space
+    // occlusion at a point changes with the view, so the cap shrinks to
+    // `view_angle / turn` frames when the direction from the eye to the point
+    // turned since the last frame (a still camera keeps the whole history),
+    // but not below 2: without averaging, the subset that changes every frame
+    // flickers more than uniform sampling's fixed one.
+    let to_now = normalize(p - temporal.eye);
+    let to_then = normalize(p - temporal.previous_eye);
+    let across = cross(to_then, to_now); // `length` is a local here
+    let turn = atan2(sqrt(dot(across, across)), dot(to_then, to_now));
+    let allowed = select(
+        temporal.max_history,
+        temporal.view_angle / turn,
+        turn * temporal.max_history > temporal.view_angle,
+    );
+    let cap = clamp(allowed, min(2.0, temporal.max_history), temporal.max_history);
     var out_length = 1.0;
     var blended = current;
     //#if ssdo
@@ -150,7 +166,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#endif
     if (accepted) {
         let inv = 1.0 / weight;
-        out_length = min(length * inv, temporal.max_history - 1.0) + 1.0;
+        out_length = min(length * inv, cap - 1.0) + 1.0;
         let a = 1.0 / out_length;
         blended = mix(history * inv, current, a);
         //#if ssdo

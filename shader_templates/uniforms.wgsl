@@ -48,6 +48,13 @@ struct TemporalUniforms {
     depth_tolerance: f32,
     // Smallest cosine between a history texel's normal and the pixel's.
     normal_threshold: f32,
+    // This frame's eye (world space).
+    eye: vec3<f32>,
+    // The view angle a history may span (radians, may be infinite).
+    view_angle: f32,
+    // The previous frame's eye (world space).
+    previous_eye: vec3<f32>,
+    pad: f32,
 }
 
 // The adaptive path's settings, shared by importance.wgsl and classify.wgsl.

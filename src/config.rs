@@ -271,6 +271,7 @@ impl Default for Adaptive {
 /// with `temporal: true`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default))]
 pub struct Temporal {
     /// Longest history in frames, 1 (no accumulation) to 255: the running
     /// average is the exact mean up to it, an exponential average with weight
@@ -283,6 +284,14 @@ pub struct Temporal {
     /// ... and the cosine between its normal and the pixel's is above this,
     /// in [-1, 1). Default 0.8.
     pub normal_threshold: f32,
+    /// The view angle a history may span, degrees, > 0 (infinity: no limit).
+    /// Screen-space occlusion at a fixed point changes as the view turns, so
+    /// a point whose direction from the eye turned by θ since the last frame
+    /// keeps at most `view_angle / θ` frames of history, and at least 2 (or
+    /// `max_history` if less): a still camera keeps all `max_history`, a
+    /// 1°/frame orbit about 2. The turn is the camera's alone, also with
+    /// motion vectors. Default 2.
+    pub view_angle: f32,
     /// Reproject with the app's motion vectors ([`Inputs::motion`](crate::Inputs::motion),
     /// for moving objects) instead of the two cameras (static geometry). Default false.
     pub motion_vectors: bool,
@@ -290,7 +299,7 @@ pub struct Temporal {
 
 impl Default for Temporal {
     fn default() -> Self {
-        Self { max_history: 10, depth_tolerance: 0.1, normal_threshold: 0.8, motion_vectors: false }
+        Self { max_history: 10, depth_tolerance: 0.1, normal_threshold: 0.8, view_angle: 2.0, motion_vectors: false }
     }
 }
 
@@ -523,6 +532,9 @@ impl Config {
             }
             if !(t.normal_threshold >= -1.0 && t.normal_threshold < 1.0) {
                 return Err(invalid("temporal.normal_threshold", t.normal_threshold, "a cosine in [-1, 1)"));
+            }
+            if t.view_angle.is_nan() || t.view_angle <= 0.0 {
+                return Err(invalid("temporal.view_angle", t.view_angle, "degrees > 0 (infinity: no limit)"));
             }
             // Its frames take subsets of a Halton set; the bitmask has none.
             if !self.estimator.uses_halton_set() && self.method != Method::None {

@@ -748,11 +748,16 @@ pub fn temporal(
                 }
             }
             let accepted = weight > 0.25 && sums.iter().all(|&v| finite(v)) && length < 3.0e38;
+            let to_now = (p - Vec3::from(t.eye)).normalize();
+            let to_then = (p - Vec3::from(t.previous_eye)).normalize();
+            let turn = to_then.cross(to_now).length().atan2(to_then.dot(to_now));
+            let allowed = if turn * t.max_history > t.view_angle { t.view_angle / turn } else { t.max_history };
+            let cap = allowed.clamp(t.max_history.min(2.0), t.max_history);
             let mut out_length = 1.0;
             let mut blended = now.clone();
             if accepted {
                 let inv = 1.0 / weight;
-                out_length = (length * inv).min(t.max_history - 1.0) + 1.0;
+                out_length = (length * inv).min(cap - 1.0) + 1.0;
                 let a = 1.0 / out_length;
                 for (b, (sum, v)) in blended.iter_mut().zip(sums.iter().zip(&now)) {
                     *b = (*sum * inv).lerp(*v, a);

@@ -25,6 +25,11 @@ fn configuration_errors_name_the_field_and_the_range() {
     assert!(bad(Config { radius: f32::NAN, ..ok }).contains("`radius` = NaN"));
     assert!(bad(Config { bias: 1.0, ..ok }).contains("`bias`"));
     assert!(bad(Config { depth_sigma: 0.0, ..ok }).contains("`depth_sigma`"));
+    for view_angle in [0.0, -1.0, f32::NAN] {
+        let temporal = Some(ssgi::Temporal { view_angle, ..Default::default() });
+        let message = bad(Config { temporal, ..ok });
+        assert!(message.contains("`temporal.view_angle`") && message.contains("degrees > 0"), "{message}");
+    }
 }
 
 #[test]

@@ -221,7 +221,9 @@ fn a_depth_step_uncovered_by_a_moving_camera_is_rejected() {
     // A sideways step uncovers the floor behind the box's left side.
     let moved = synthetic::camera(Vec3::new(-0.3, 2.0, 5.0), Vec3::new(-0.8, 0.6, 0.0), base.proj);
     for method in [Method::Ssao, Method::Ssdo] {
-        let seq = Sequence::new(&gpu, config(method, 10, 1, 5), &[base, moved]);
+        // The view's turn would cap the history too: this test is of the rejection alone.
+        let unlimited = Temporal { view_angle: f32::INFINITY, ..Temporal::default() };
+        let seq = Sequence::new(&gpu, Config { temporal: Some(unlimited), ..config(method, 10, 1, 5) }, &[base, moved]);
         let (disoccluded, stable) = classify(&seq.frames[0].0, &seq.frames[1].0);
         assert!(
             disoccluded.len() > 100 && stable.len() > 5000,
@@ -256,7 +258,7 @@ fn reference_of(
     let p = &seq.pipeline;
     let camera = &seq.frames[(frame as usize).min(seq.frames.len() - 1)].0.camera;
     let f = Frame::new(&p.frame_uniforms(camera));
-    let t = temporal_uniforms(&p.config().temporal.unwrap_or_default(), Some(previous_camera));
+    let t = temporal_uniforms(&p.config().temporal.unwrap_or_default(), Some(previous_camera), camera);
     let reduced = p.config().scale > 1;
     let (depth, normals) = if reduced {
         (seq.current(gpu, Target::LowDepth), seq.current(gpu, Target::LowNormals))
@@ -283,8 +285,11 @@ fn reference_of(
 fn the_gpu_pass_matches_the_cpu_reference_on_an_orbit() {
     let gpu = gpu();
     let cameras: Vec<Camera> = (0..3).map(|k| orbit_camera(4.0 * k as f32)).collect();
+    // A view angle of 12° over 4° turns: a cap of about 3 frames, reached at
+    // frame 2, so that some pixels are capped by the turn and some not.
+    let turning = Temporal { view_angle: 12.0, ..Temporal::default() };
     for (method, scale) in [(Method::Ssdo, 2), (Method::Ssao, 1)] {
-        let seq = Sequence::new(&gpu, config(method, 10, scale, 5), &cameras);
+        let seq = Sequence::new(&gpu, Config { temporal: Some(turning), ..config(method, 10, scale, 5) }, &cameras);
         for frame in 0..3u32 {
             seq.render(&gpu, frame as usize, frame);
         }
@@ -300,7 +305,9 @@ fn the_gpu_pass_matches_the_cpu_reference_on_an_orbit() {
             differing.len(),
             a.len()
         );
-        assert!(a.iter().filter(|&&l| l >= 2.5).count() * 2 > a.len(), "{method:?}: most pixels should keep a history");
+        assert!(a.iter().filter(|&&l| l >= 2.0).count() * 2 > a.len(), "{method:?}: most pixels should keep a history");
+        let capped = a.iter().filter(|&&l| l > 1.0 && l.fract() != 0.0).count();
+        assert!(capped * 10 > a.len(), "{method:?}: only {capped} of {} pixels capped by the view's turn", a.len());
         let mut targets = vec![Target::Accumulated];
         if method == Method::Ssdo {
             targets.push(Target::AccumulatedBounce);
@@ -326,6 +333,63 @@ fn the_gpu_pass_matches_the_cpu_reference_on_an_orbit() {
             assert!(loose * 200 < a.len(), "{method:?} {target:?}: {loose} pixels differ by more than 1e-4");
         }
     }
+}
+
+#[test]
+fn a_turning_view_caps_the_history_and_a_still_one_does_not() {
+    let gpu = gpu();
+    // Six frames at 1° a frame about the box's centre: a pixel keeps
+    // view angle / θ frames, at least 2 and at most 6, θ the turn of its
+    // point's direction from the eye over the last frame (computed here
+    // from the G-buffer).
+    let cameras: Vec<Camera> = (0..6).map(|k| orbit_camera(k as f32)).collect();
+    let last = &cameras[5];
+    let (eye, previous_eye) = (last.view.inverse().w_axis.truncate(), cameras[4].view.inverse().w_axis.truncate());
+    let inverse = (last.proj * last.view).inverse();
+    for view_angle in [2.0f32, 4.0, f32::INFINITY] {
+        let temporal = Temporal { view_angle, ..Temporal::default() };
+        let seq = Sequence::new(&gpu, Config { temporal: Some(temporal), ..config(Method::Ssao, 10, 1, 5) }, &cameras);
+        for frame in 0..6u32 {
+            seq.render(&gpu, frame as usize, frame);
+        }
+        let g = &seq.frames[5].0;
+        let (mut near, mut covered, mut capped) = (0usize, 0usize, 0usize);
+        for (i, &l) in seq.lengths(&gpu).iter().enumerate() {
+            if g.is_background(i) {
+                continue;
+            }
+            let (x, y) = ((i as u32 % W) as f32 + 0.5, (i as u32 / W) as f32 + 0.5);
+            let ndc = glam::Vec4::new(x / W as f32 * 2.0 - 1.0, 1.0 - y / H as f32 * 2.0, g.texels[i].depth, 1.0);
+            let p = inverse * ndc;
+            let p = p.truncate() / p.w;
+            let turn = (p - previous_eye).normalize().angle_between((p - eye).normalize()).to_degrees();
+            let expected = (view_angle / turn).clamp(2.0, 6.0);
+            covered += 1;
+            near += usize::from((l - expected).abs() < 0.05);
+            capped += usize::from(expected < 6.0);
+        }
+        // Disocclusions and the box's edges start afresh; the rest follow the turn.
+        assert!(
+            near * 10 > covered * 9,
+            "view angle {view_angle}: {near} of {covered} pixels keep view angle / θ frames"
+        );
+        assert_eq!(capped == 0, view_angle == f32::INFINITY, "view angle {view_angle}: {capped} of {covered} capped");
+    }
+    // The floor of 2 frames does not lift a cap of 1 (no accumulation).
+    let none = Temporal { max_history: 1, ..Temporal::default() };
+    let seq = Sequence::new(&gpu, Config { temporal: Some(none), ..config(Method::Ssao, 10, 1, 5) }, &cameras);
+    for frame in 0..3u32 {
+        seq.render(&gpu, frame as usize, frame);
+    }
+    assert!(seq.lengths(&gpu).iter().all(|&l| l <= 1.0), "max_history 1 accumulated");
+    // A still camera keeps the whole history whatever the view angle.
+    let tight = Temporal { view_angle: 1e-3, ..Temporal::default() };
+    let seq = Sequence::new(&gpu, Config { temporal: Some(tight), ..config(Method::Ssao, 10, 1, 5) }, &[cameras[0]]);
+    for frame in 0..4u32 {
+        seq.render(&gpu, 0, frame);
+    }
+    let lengths = seq.lengths(&gpu);
+    assert!(lengths.iter().all(|&l| l == 0.0 || l == 4.0), "a still camera's history was cut short");
 }
 
 #[test]
@@ -357,9 +421,12 @@ fn motion_vectors_of_the_camera_motion_reproject_as_the_cameras_do() {
     );
     let view = texture.create_view(&Default::default());
 
-    let by_cameras = Sequence::new(&gpu, config(Method::Ssao, 10, 1, 5), &cameras);
-    let with_motion = Temporal { motion_vectors: true, ..Temporal::default() };
-    let motion_config = Config { temporal: Some(with_motion), ..config(Method::Ssao, 10, 1, 5) };
+    // Both reproject; the view's turn, the cameras' in both, would only shorten the histories compared.
+    let unlimited = Temporal { view_angle: f32::INFINITY, ..Temporal::default() };
+    let camera_config = Config { temporal: Some(unlimited), ..config(Method::Ssao, 10, 1, 5) };
+    let by_cameras = Sequence::new(&gpu, camera_config, &cameras);
+    let with_motion = Temporal { motion_vectors: true, ..unlimited };
+    let motion_config = Config { temporal: Some(with_motion), ..camera_config };
     let by_motion = Sequence::with_motion(&gpu, motion_config, &cameras, Some(&view));
     // Without the motion input the pipeline says what it needs.
     let missing =
@@ -421,7 +488,7 @@ fn extreme_frame_indices_and_non_finite_cameras_start_afresh_and_stay_finite() {
     let signal = Image { width: W, height: H, channels: 1, data: vec![0.5; (W * H) as usize] };
     let geometry = Image { width: W, height: H, channels: 4, data: [3.0, 5.0, 0.0, 1.0].repeat((W * H) as usize) };
     let f = Frame::new(&ssgi::passes::frame_uniforms(&Config::default(), &camera, (W, H), (W, H)));
-    let mut t = temporal_uniforms(&Temporal::default(), Some(&camera));
+    let mut t = temporal_uniforms(&Temporal::default(), Some(&camera), &camera);
     t.previous_view_proj = [[f32::NAN; 4]; 4];
     let history = History { signals: vec![&signal], geometry: &geometry };
     let (out, geometry_out) = reference::temporal(&f, &t, &depth, &normals, &[&signal], &history, None);

@@ -106,6 +106,16 @@ pub struct TemporalUniforms {
     pub depth_tolerance: f32,
     /// Smallest cosine between a history texel's normal and the pixel's.
     pub normal_threshold: f32,
+    /// This frame's eye, world space.
+    pub eye: [f32; 3],
+    /// The view angle a history may span (radians, may be infinite): a point
+    /// whose direction from the eye turned by θ since the last frame keeps at
+    /// most `view_angle / θ` frames.
+    pub view_angle: f32,
+    /// The previous frame's eye, world space.
+    pub previous_eye: [f32; 3],
+    /// Pads the struct to 16 bytes.
+    pub pad: f32,
 }
 
 /// A uniform struct's layout: its WGSL name, size and (member, offset) pairs.
@@ -152,5 +162,15 @@ pub const LAYOUTS: [Layout; 4] = [
     }),
     layout!(AdaptiveUniforms { normal_weight, depth_weight, budget, pad, tiles, list_stride, levels, counts }),
     layout!(GenericUniforms { sample_count, filter_kernel, upsample_kernel, scale, samples }),
-    layout!(TemporalUniforms { previous_view_proj, history_valid, max_history, depth_tolerance, normal_threshold }),
+    layout!(TemporalUniforms {
+        previous_view_proj,
+        history_valid,
+        max_history,
+        depth_tolerance,
+        normal_threshold,
+        eye,
+        view_angle,
+        previous_eye,
+        pad,
+    }),
 ];

@@ -103,7 +103,7 @@ impl History {
         self.frames.fetch_add(1, Ordering::Relaxed);
         let mut last = self.camera.lock().unwrap_or_else(|e| e.into_inner());
         let previous = if self.written.swap(true, Ordering::Relaxed) { last.as_ref() } else { None };
-        let values = temporal_uniforms(temporal, previous);
+        let values = temporal_uniforms(temporal, previous, &camera);
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&values));
         *last = Some(camera);
     }

@@ -37,6 +37,11 @@ impl Camera {
         let p32 = self.proj.w_axis.z;
         (1.0 / p32, p22 / p32)
     }
+
+    /// The eye, world space.
+    pub fn eye(&self) -> Vec3 {
+        self.view.inverse().w_axis.truncate()
+    }
 }
 
 /// The frame's uniforms for `config` and `camera` at the `full` and `compute` resolutions.
@@ -108,9 +113,9 @@ pub fn generic_uniforms(config: &Config, samples: u32, phase: u32) -> GenericUni
     u
 }
 
-/// The temporal accumulation's uniforms for a frame whose history was
-/// rendered with `previous` (`None`: no history to read).
-pub fn temporal_uniforms(temporal: &Temporal, previous: Option<&Camera>) -> TemporalUniforms {
+/// The temporal accumulation's uniforms for a frame seen by `camera` whose
+/// history was rendered with `previous` (`None`: no history to read).
+pub fn temporal_uniforms(temporal: &Temporal, previous: Option<&Camera>, camera: &Camera) -> TemporalUniforms {
     let previous_view_proj = previous.map(|c| c.proj * c.view).filter(|m| m.is_finite());
     TemporalUniforms {
         previous_view_proj: previous_view_proj.unwrap_or(Mat4::ZERO).to_cols_array_2d(),
@@ -118,5 +123,9 @@ pub fn temporal_uniforms(temporal: &Temporal, previous: Option<&Camera>) -> Temp
         max_history: temporal.max_history as f32,
         depth_tolerance: temporal.depth_tolerance,
         normal_threshold: temporal.normal_threshold,
+        eye: camera.eye().to_array(),
+        view_angle: temporal.view_angle.to_radians(),
+        previous_eye: previous.map_or(Vec3::ZERO, Camera::eye).to_array(),
+        pad: 0.0,
     }
 }

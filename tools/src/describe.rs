@@ -50,6 +50,9 @@ pub fn render_args(scene: &str, config: &Config, (width, height): (u32, u32), sc
     }
     if let Some(t) = config.temporal {
         args.push(format!("--temporal on --max-history {}", t.max_history));
+        if t.view_angle != ssgi::Temporal::default().view_angle {
+            args.push(format!("--view-angle {}", t.view_angle));
+        }
     }
     args.join(" ")
 }

@@ -17,7 +17,7 @@ pub enum Error {
     #[error("{path}: {message}")]
     Output { path: PathBuf, message: String },
 
-    #[error("unknown scene `{0}`: expected dragon, buddha, cornell, boxes, or a path to an .obj or .obj.gz file")]
+    #[error("unknown scene `{0}`: expected dragon, buddha, cornell, boxes, cornell-moving, or a path to an .obj or .obj.gz file")]
     UnknownScene(String),
 
     /// The viewer's window or its surface.

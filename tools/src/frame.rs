@@ -91,6 +91,8 @@ pub struct SceneFrame {
     pub camera: Camera,
     /// The frame index the pipeline's inputs carry (temporal accumulation's subset).
     pub frame: u32,
+    /// The scene's time in frames: where a moving part is.
+    pub time: u32,
     pub renderer: Renderer,
     pub pipeline: Pipeline,
     /// The variants compiled for this frame's pipelines, so that a
@@ -169,7 +171,7 @@ impl SceneFrame {
         let camera = scene.camera(width, height);
         let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &renderer.gbuffer.inputs(camera), &cache)?;
         let app = AppLit::of(gpu, &pipeline);
-        Ok(SceneFrame { scene, camera, frame: 0, renderer, pipeline, cache, app })
+        Ok(SceneFrame { scene, camera, frame: 0, time: 0, renderer, pipeline, cache, app })
     }
 
     /// With the in-app resolve: the app's lighting pass's result (Rgba16Float,
@@ -258,7 +260,7 @@ impl SceneFrame {
         let (mut figures, mut sheet) = (Vec::new(), Vec::new());
         for index in 0..frames {
             self.camera = path.camera(&self.scene, width, height, index);
-            self.frame = index;
+            (self.frame, self.time) = (index, index);
             let start = std::time::Instant::now();
             self.render(gpu)?;
             let ms = start.elapsed().as_secs_f64() * 1e3;
@@ -326,7 +328,7 @@ impl SceneFrame {
         gi: fn(&Pipeline, &mut wgpu::CommandEncoder, &Inputs) -> Result<(), ssgi::Error>,
     ) -> Result<(), Error> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        self.renderer.encode(&mut encoder, &self.camera);
+        self.renderer.encode_at(&mut encoder, &self.camera, self.time);
         gi(&self.pipeline, &mut encoder, &self.inputs())?;
         self.encode_app_lighting(gpu, &mut encoder)?;
         gpu.queue.submit([encoder.finish()]);

@@ -117,6 +117,9 @@ pub struct Setup<'a> {
     /// Which independent set of rays (0: the bench's truth; another seed
     /// gives a truth whose noise is independent of it).
     pub seed: u32,
+    /// Traces one pixel in `stride` × `stride` (the centre one of each
+    /// block; the others are NaN, as the background): 1 traces every pixel.
+    pub stride: u32,
 }
 
 fn luminance(c: Vec3) -> f32 {
@@ -162,7 +165,8 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
                 .map(|x| {
                     let i = y * w + x;
                     let d = setup.depth[i];
-                    if d == far || !d.is_finite() {
+                    let (sx, sy) = (x as u32 % setup.stride, y as u32 % setup.stride);
+                    if d == far || !d.is_finite() || sx != setup.stride / 2 || sy != setup.stride / 2 {
                         return (f32::NAN, [f32::NAN; 3], 0.0, 0.0);
                     }
                     let ndc = Vec4::new(
@@ -264,6 +268,9 @@ pub fn cache_key(setup: &Setup) -> String {
     bits(&setup.camera.view.to_cols_array(), &mut hasher);
     bits(&setup.camera.proj.to_cols_array(), &mut hasher);
     (setup.width, setup.height, setup.samples, setup.seed).hash(&mut hasher);
+    if setup.stride != 1 {
+        setup.stride.hash(&mut hasher);
+    }
     bits(setup.depth, &mut hasher);
     bits(setup.normals, &mut hasher);
     bits(&[setup.radius], &mut hasher);

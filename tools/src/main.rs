@@ -64,7 +64,8 @@ struct BenchArgs {
     /// Frame size (default 1024x768; --quick: 160x120).
     #[arg(long, value_parser = ssgi::config::parse_size)]
     size: Option<(u32, u32)>,
-    /// Rays per pixel of the ground truth (default 1024; --quick: 64; --estimators: 2048).
+    /// Rays per pixel of the ground truth (default 1024; --quick: 64; --estimators: 2048;
+    /// --temporal: 256, at one pixel in 4 × 4, 0 for none).
     #[arg(long, allow_negative_numbers = true)]
     gt_samples: Option<u32>,
     /// Where ground truths are cached, keyed by everything they depend on.
@@ -74,16 +75,22 @@ struct BenchArgs {
     #[arg(long)]
     report: bool,
     /// Only temporal accumulation: 10 samples a frame against uniform 10, 20
-    /// and 50, frame by frame on a static and an orbiting camera (default
-    /// --out bench/lavapipe-temporal is not implied: pass it).
+    /// and 50, frame by frame on a still camera and orbits, each frame judged
+    /// against the converged result, a ray-traced truth and for flicker
+    /// (default --out bench/lavapipe-temporal is not implied: pass it).
     #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "quick"])]
     temporal: bool,
-    /// --temporal: frames of the orbit.
-    #[arg(long, default_value_t = 40, allow_negative_numbers = true)]
-    orbit_frames: u32,
-    /// --temporal: degrees the orbit turns a frame.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    orbit_degrees: f32,
+    /// --temporal: frames of each orbit (default 20).
+    #[arg(long, allow_negative_numbers = true)]
+    orbit_frames: Option<u32>,
+    /// --temporal: the orbits, degrees each turns a frame (default 0.25,1,3).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    orbit_degrees: Vec<f32>,
+    /// --temporal: the accumulation's view angles compared, degrees, `inf`
+    /// for no limit; the first is timed and judged (default: the library's
+    /// default, then inf).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    view_angles: Vec<f32>,
     /// --temporal: the accumulation's longest history, frames.
     #[arg(long, default_value_t = ssgi::Temporal::default().max_history, allow_negative_numbers = true)]
     max_history: u32,
@@ -185,7 +192,8 @@ struct ViewArgs {
 /// and the GI configuration.
 #[derive(Args)]
 struct FrameArgs {
-    /// dragon, buddha, cornell, boxes, or a path to an .obj / .obj.gz file.
+    /// dragon, buddha, cornell, boxes, cornell-moving (its short block
+    /// slides), or a path to an .obj / .obj.gz file.
     #[arg(long, default_value = "dragon")]
     scene: String,
     /// Frame (or window) size, WIDTHxHEIGHT, physical pixels.
@@ -264,6 +272,11 @@ struct ConfigArgs {
     /// Temporal accumulation: longest history in frames, 1 to 255.
     #[arg(long, default_value_t = ssgi::Temporal::default().max_history, allow_negative_numbers = true)]
     max_history: u32,
+    /// Temporal accumulation: the view angle a history may span, degrees
+    /// (`inf`: no limit); a point whose view turned by θ a frame keeps at
+    /// most view-angle / θ frames.
+    #[arg(long, default_value_t = ssgi::Temporal::default().view_angle, allow_negative_numbers = true)]
+    view_angle: f32,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -355,7 +368,21 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
             if let Some((w, h)) = args.size {
                 (options.width, options.height) = (w, h);
             }
-            (options.orbit_frames, options.orbit_degrees) = (args.orbit_frames, args.orbit_degrees);
+            options.orbit_frames = args.orbit_frames.unwrap_or(options.orbit_frames);
+            options.truth_rays = args.gt_samples.unwrap_or(options.truth_rays);
+            options.cache = args.cache.clone();
+            if let Some(&bad) = args.orbit_degrees.iter().find(|d| !(d.is_finite() && d.abs() <= 180.0)) {
+                return Err(Error::invalid("orbit-degrees", bad, "finite turns a frame, in [-180, 180] degrees"));
+            }
+            if let Some(&bad) = args.view_angles.iter().find(|a| a.is_nan() || **a <= 0.0) {
+                return Err(Error::invalid("view-angles", bad, "degrees > 0, or inf for no limit"));
+            }
+            if !args.orbit_degrees.is_empty() {
+                options.orbit_degrees = args.orbit_degrees.clone();
+            }
+            if !args.view_angles.is_empty() {
+                options.view_angles = args.view_angles.clone();
+            }
             options.temporal.max_history = args.max_history;
             if args.errors_only {
                 options.rounds = 0;
@@ -513,7 +540,11 @@ impl ConfigArgs {
             } else {
                 OnOff::Off
             }) {
-                OnOff::On => Some(ssgi::Temporal { max_history: self.max_history, ..ssgi::Temporal::default() }),
+                OnOff::On => Some(ssgi::Temporal {
+                    max_history: self.max_history,
+                    view_angle: self.view_angle,
+                    ..ssgi::Temporal::default()
+                }),
                 OnOff::Off => None,
             },
             ..Config::default()
@@ -523,7 +554,7 @@ impl ConfigArgs {
 
 fn render(args: &RenderArgs) -> Result<(), Error> {
     let (width, height) = args.frame.size;
-    let config = args.frame.config.config(if args.frames > 1 { OnOff::On } else { OnOff::Off })?;
+    let mut config = args.frame.config.config(if args.frames > 1 { OnOff::On } else { OnOff::Off })?;
     if args.frames == 0 {
         return Err(Error::invalid("frames", 0, "at least 1"));
     }
@@ -537,6 +568,10 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     }
     let gpu = Gpu::new()?;
     let scene = Scene::load(&args.frame.scene)?;
+    // A moving part is reprojected by the renderer's motion vectors.
+    if let Some(t) = config.temporal.as_mut().filter(|_| scene.motion.is_some()) {
+        t.motion_vectors = true;
+    }
     let mut frame =
         SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.frame.config.radius.is_none(), width, height)?;
     // The read-back below holds up to 24 f32s a pixel at once (the G-buffer's

@@ -111,7 +111,7 @@ fn an_unknown_scene_says_what_is_accepted() {
     let err = Scene::load("teapot").map(|_| ()).map_err(|e| e.to_string());
     assert_eq!(
         err,
-        Err("unknown scene `teapot`: expected dragon, buddha, cornell, boxes, or a path to an .obj or .obj.gz file"
+        Err("unknown scene `teapot`: expected dragon, buddha, cornell, boxes, cornell-moving, or a path to an .obj or .obj.gz file"
             .into())
     );
 }

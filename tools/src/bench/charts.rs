@@ -116,8 +116,13 @@ pub(super) fn plot(out: &Path, file: &str, (w, h): (u32, u32), figure: &impl Fig
         .map_err(|message| Error::Output { path: png.clone(), message })?;
     let img = image::RgbImage::from_raw(w, h, buffer)
         .ok_or_else(|| Error::Output { path: png.clone(), message: "chart buffer size".into() })?;
+    // Charts are committed: the encoder's best compression (lossless) keeps them small.
     crate::output::write_atomic(&png, |tmp| {
-        img.save_with_format(tmp, image::ImageFormat::Png).map_err(|e| e.to_string())
+        use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+        let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
+        let encoder =
+            PngEncoder::new_with_quality(std::io::BufWriter::new(file), CompressionType::Best, FilterType::Adaptive);
+        img.write_with_encoder(encoder).map_err(|e| e.to_string())
     })?;
     Ok(vec![svg, png])
 }

@@ -266,6 +266,17 @@ pub(super) fn scene_truth(
     seed: u32,
     cache: &Path,
 ) -> Result<SceneTruth, Error> {
+    sparse_scene_truth(gpu, frame, (samples, 1), seed, cache)
+}
+
+/// [`scene_truth`] at one pixel in `stride` × `stride` (NaN elsewhere).
+pub(super) fn sparse_scene_truth(
+    gpu: &Gpu,
+    frame: &SceneFrame,
+    (samples, stride): (u32, u32),
+    seed: u32,
+    cache: &Path,
+) -> Result<SceneTruth, Error> {
     let depth = gpu.read_texture(&frame.renderer.gbuffer.depth)?;
     let normals = gpu.read_texture(&frame.renderer.gbuffer.normals)?;
     let far = frame.camera.far_depth();
@@ -283,6 +294,7 @@ pub(super) fn scene_truth(
         environment: scene.environment,
         samples,
         seed,
+        stride,
     };
     let (gt, info) = ground_truth(&setup, cache)?;
     eprintln!(

@@ -15,6 +15,10 @@ use std::path::{Path, PathBuf};
 /// The named scenes, in the order of the paper's Table 1.
 pub const NAMES: [&str; 4] = ["dragon", "buddha", "cornell", "boxes"];
 
+/// The scene with a moving object: the Cornell box, its short block sliding
+/// across the floor and back.
+pub const MOVING: &str = "cornell-moving";
+
 /// A scene ready to render: mesh, camera, light and the GI radius that suits it.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -43,6 +47,28 @@ pub struct Scene {
     /// lies behind instead of the inside); false for the Cornell box, whose walls
     /// the light sees from outside, and for any OBJ file, whose winding is unknown.
     pub cull_back_faces: bool,
+    /// The part of the mesh that moves, if any.
+    pub motion: Option<SceneMotion>,
+}
+
+/// A part of a scene's mesh that slides back and forth, `step` a frame for
+/// `frames` frames each way: the mesh's vertices from `first_vertex` and its
+/// indices from `first_index`, to the end.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneMotion {
+    pub first_vertex: usize,
+    pub first_index: usize,
+    pub step: Vec3,
+    pub frames: u32,
+}
+
+impl SceneMotion {
+    /// The moving part's offset from where the mesh has it, at frame `time`.
+    pub fn offset(&self, time: u32) -> Vec3 {
+        let period = 2 * self.frames.max(1);
+        let k = time % period;
+        self.step * k.min(period - k) as f32
+    }
 }
 
 /// Directory of the bundled meshes: `SSGI_ASSETS`, else `assets/` of this crate.
@@ -71,6 +97,7 @@ impl Scene {
                 0.6,
             )),
             "cornell" => Ok(Scene::cornell(load_obj(&assets.join("cornell_box.obj"))?)),
+            MOVING => Ok(Scene::cornell_moving(load_obj(&assets.join("cornell_box.obj"))?)),
             "boxes" => Ok(Scene::boxes()),
             path if path.ends_with(".obj") || path.ends_with(".obj.gz") => {
                 let p = Path::new(path);
@@ -96,6 +123,18 @@ impl Scene {
         // The file's winding is unknown.
         scene.cull_back_faces = false;
         Ok(scene)
+    }
+
+    /// The scene at frame `time`: its moving part moved (a copy).
+    pub fn at(&self, time: u32) -> Scene {
+        let mut scene = self.clone();
+        if let Some(m) = &self.motion {
+            let offset = m.offset(time);
+            for p in &mut scene.mesh.positions[m.first_vertex..] {
+                *p = (Vec3::from(*p) + offset).to_array();
+            }
+        }
+        scene
     }
 
     /// The camera for a `width` × `height` frame.
@@ -137,6 +176,7 @@ impl Scene {
             environment: EnvironmentLight::default(),
             radius: 0.05 * diag,
             cull_back_faces: false,
+            motion: None,
             mesh,
         }
     }
@@ -183,8 +223,26 @@ impl Scene {
             environment: EnvironmentLight { sky: [0.5, 0.55, 0.65], ground: [0.2, 0.18, 0.15], up: [0.0, 1.0, 0.0] },
             radius: 150.0,
             cull_back_faces: false,
+            motion: None,
             mesh,
         }
+    }
+
+    /// The Cornell box with its short block moved to the end of the mesh,
+    /// sliding towards the green wall (−x) by 3 units a frame, 24 frames
+    /// each way (72 of the box's 556; about 5 pixels a frame at 1024×768).
+    fn cornell_moving(mesh: Mesh) -> Scene {
+        // The short block is the only geometry inside this box.
+        let inside = |p: &[f32; 3]| (81.0..=291.0).contains(&p[0]) && (64.0..=273.0).contains(&p[2]) && p[1] <= 166.0;
+        let (fixed, block) = split(&mesh, |t| t.iter().all(|&i| inside(&mesh.positions[i as usize])));
+        let (first_vertex, first_index) = (fixed.positions.len(), fixed.indices.len());
+        let mut moving = fixed;
+        moving.append(&block);
+        moving.report = mesh.report;
+        let mut scene = Scene::cornell(moving);
+        scene.name = MOVING.into();
+        scene.motion = Some(SceneMotion { first_vertex, first_index, step: Vec3::new(-3.0, 0.0, 0.0), frames: 24 });
+        scene
     }
 
     /// The paper's "Boxes": 191 boxes of 12 triangles on a ground of 2
@@ -217,9 +275,33 @@ impl Scene {
             environment: EnvironmentLight::default(),
             radius: 0.8,
             cull_back_faces: true,
+            motion: None,
             mesh,
         }
     }
+}
+
+/// The triangles of `mesh` for which `chosen` fails and those for which it
+/// holds, as two meshes with their own vertices.
+fn split(mesh: &Mesh, chosen: impl Fn(&[u32]) -> bool) -> (Mesh, Mesh) {
+    let mut parts = [Mesh::default(), Mesh::default()];
+    let mut index = [std::collections::HashMap::new(), std::collections::HashMap::new()];
+    for t in mesh.indices.chunks_exact(3) {
+        let k = usize::from(chosen(t));
+        for &v in t {
+            let part = &mut parts[k];
+            let next = part.positions.len() as u32;
+            let i = *index[k].entry(v).or_insert_with(|| {
+                part.positions.push(mesh.positions[v as usize]);
+                part.normals.push(mesh.normals[v as usize]);
+                part.albedo.push(mesh.albedo[v as usize]);
+                next
+            });
+            part.indices.push(i);
+        }
+    }
+    let [fixed, chosen] = parts;
+    (fixed, chosen)
 }
 
 /// A horizontal square of side `size` centred on `center`, facing +y.

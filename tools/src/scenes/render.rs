@@ -1,8 +1,9 @@
 //! The scene renderer: the G-buffer an app would hand to ssgi. A shadow map
 //! from the directional light, then one raster pass writing depth, world
-//! normals, albedo and the shadowed direct light.
+//! normals, albedo and the shadowed direct light; for a scene with a moving
+//! part, its vertices moved each frame and a pass of motion vectors.
 
-use super::Scene;
+use super::{Scene, SceneMotion};
 use crate::Error;
 use glam::{Mat4, Vec3};
 use ssgi::gpu::texture_2d;
@@ -38,6 +39,10 @@ pub struct GBuffer {
     pub direct: wgpu::Texture,
     /// Views of the four, made once: the raster pass writes and ssgi reads them every frame.
     views: [wgpu::TextureView; 4],
+    /// A moving scene's motion vectors (rgba32float: uv now minus uv last
+    /// frame, last frame's view distance), with their view and the motion
+    /// pass's own depth.
+    pub motion: Option<(wgpu::Texture, wgpu::TextureView, wgpu::TextureView)>,
 }
 
 impl GBuffer {
@@ -53,7 +58,16 @@ impl GBuffer {
         Self::FORMATS.iter().map(|&f| ssgi::memory::texture_bytes(f, width, height)).sum()
     }
 
-    fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+    /// ... with motion vectors and their depth, if `motion`.
+    fn bytes_with(width: u32, height: u32, motion: bool) -> u64 {
+        let extra = [wgpu::TextureFormat::Rgba32Float, wgpu::TextureFormat::Depth32Float]
+            .map(|f| ssgi::memory::texture_bytes(f, width, height))
+            .iter()
+            .sum::<u64>();
+        Self::bytes(width, height) + if motion { extra } else { 0 }
+    }
+
+    fn new(device: &wgpu::Device, width: u32, height: u32, motion: bool) -> Self {
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
             | wgpu::TextureUsages::TEXTURE_BINDING
             | wgpu::TextureUsages::COPY_SRC;
@@ -66,10 +80,17 @@ impl GBuffer {
             make("gbuffer direct light", direct),
         );
         let views = [&depth, &normals, &albedo, &direct].map(|t| t.create_view(&Default::default()));
-        GBuffer { depth, normals, albedo, direct, views }
+        let motion = motion.then(|| {
+            let vectors = make("gbuffer motion vectors", wgpu::TextureFormat::Rgba32Float);
+            let depth = make("motion pass depth", wgpu::TextureFormat::Depth32Float);
+            let view = vectors.create_view(&Default::default());
+            (vectors, view, depth.create_view(&Default::default()))
+        });
+        GBuffer { depth, normals, albedo, direct, views, motion }
     }
 
-    /// The G-buffer as ssgi's inputs, seen by `camera` (frame 0, no motion vectors).
+    /// The G-buffer as ssgi's inputs, seen by `camera` (frame 0; motion
+    /// vectors where the scene moves).
     pub fn inputs(&self, camera: Camera) -> ssgi::Inputs<'_> {
         let [depth, normals, albedo, direct] = &self.views;
         ssgi::Inputs {
@@ -77,7 +98,7 @@ impl GBuffer {
             normals,
             albedo: Some(albedo),
             direct_light: Some(direct),
-            motion: None,
+            motion: self.motion.as_ref().map(|m| &m.1),
             camera,
             frame: 0,
         }
@@ -100,10 +121,37 @@ pub struct Renderer {
     light_view_proj: Mat4,
     light_dir: Vec3,
     light_color: Vec3,
-    /// Whether the shadow map holds this light and mesh, which never change
-    /// for a renderer: it is rendered by the first `encode` only.
+    /// Whether the shadow map holds this light and the mesh as the vertex
+    /// buffer has it: rendered by the first `encode`, and again when the
+    /// scene's moving part moved.
     shadow_rendered: std::sync::atomic::AtomicBool,
+    motion: Option<MotionPass>,
     pub gbuffer: GBuffer,
+}
+
+/// What a scene with a moving part adds: its vertices moved each frame and
+/// the motion-vector pass (motion.wgsl).
+struct MotionPass {
+    part: SceneMotion,
+    /// The moving vertices where the mesh has them (offset 0).
+    base: Vec<Vertex>,
+    /// The time the vertex buffer holds.
+    time: std::sync::atomic::AtomicU32,
+    pipeline: wgpu::RenderPipeline,
+    /// The fixed part's draw and the moving part's: uniforms and bind groups.
+    uniforms: [wgpu::Buffer; 2],
+    groups: [wgpu::BindGroup; 2],
+    /// The last two distinct (camera, time) drawn: the motion is from the
+    /// first to the second (a frame drawn again keeps its motion).
+    states: std::sync::Mutex<Option<[(Camera, u32); 2]>>,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct MotionUniforms {
+    view_proj: [[f32; 4]; 4],
+    previous_view_proj: [[f32; 4]; 4],
+    moved: [f32; 4],
 }
 
 impl Renderer {
@@ -122,7 +170,7 @@ impl Renderer {
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("scene vertices"),
             contents: bytemuck::cast_slice(&vertex_data),
-            usage: wgpu::BufferUsages::VERTEX,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
         });
         let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("scene indices"),
@@ -227,6 +275,10 @@ impl Renderer {
         };
         let shadow_group = bind_group(device, &shadow_layout, &[shadow_vs], lookup)?;
         let gbuffer_group = bind_group(device, &gbuffer_layout, &[gbuffer_vs, gbuffer_fs], lookup)?;
+        let motion = scene.motion.clone().map(|part| {
+            let base = vertex_data[part.first_vertex..].to_vec();
+            MotionPass::new(device, part, base, vertex_layout.clone(), cull_mode)
+        });
         Ok(Renderer {
             device: device.clone(),
             queue: queue.clone(),
@@ -247,25 +299,38 @@ impl Renderer {
                 device,
                 "the scene's G-buffer",
                 (width, height),
-                GBuffer::bytes(width, height),
-                || GBuffer::new(device, width, height),
+                GBuffer::bytes_with(width, height, motion.is_some()),
+                || GBuffer::new(device, width, height, motion.is_some()),
             )?,
+            motion,
         })
     }
 
     /// Reallocates the G-buffer at `width` × `height` (the shadow map and
     /// the mesh stay). On an error the renderer keeps its previous G-buffer.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), Error> {
-        let bytes = GBuffer::bytes(width, height);
+        let moving = self.motion.is_some();
+        let bytes = GBuffer::bytes_with(width, height, moving);
         ssgi::memory::check(&self.device, "the scene's G-buffer", (width, height), bytes, None, 0)?;
         self.gbuffer = ssgi::memory::allocate(&self.device, "the scene's G-buffer", (width, height), bytes, || {
-            GBuffer::new(&self.device, width, height)
+            GBuffer::new(&self.device, width, height, moving)
         })?;
         Ok(())
     }
 
-    /// Encodes the G-buffer for `camera`, and the first time the shadow map.
+    /// Encodes the G-buffer for `camera`, and the first time the shadow map
+    /// (a moving scene at time 0).
     pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, camera: &Camera) {
+        self.encode_at(encoder, camera, 0);
+    }
+
+    /// Encodes the G-buffer for `camera` with the scene at frame `time`:
+    /// a moving part moved there (the shadow map again), and its motion
+    /// vectors since the last (camera, time) drawn.
+    pub fn encode_at(&self, encoder: &mut wgpu::CommandEncoder, camera: &Camera, time: u32) {
+        if let Some(m) = &self.motion {
+            m.prepare(&self.queue, &self.vertices, camera, time, &self.shadow_rendered);
+        }
         let u = SceneUniforms {
             view_proj: (camera.proj * camera.view).to_cols_array_2d(),
             light_view_proj: self.light_view_proj.to_cols_array_2d(),
@@ -279,11 +344,7 @@ impl Renderer {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow"),
                 color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.shadow_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
-                    stencil_ops: None,
-                }),
+                depth_stencil_attachment: depth_attachment(&self.shadow_view, 1.0, wgpu::StoreOp::Store),
                 ..Default::default()
             });
             self.draw(&mut pass, &self.shadow_pipeline, &self.shadow_group);
@@ -303,17 +364,27 @@ impl Renderer {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("gbuffer"),
             color_attachments: &[color(normals), color(albedo), color(direct)],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(camera.far_depth()),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: depth_attachment(depth_view, camera.far_depth(), wgpu::StoreOp::Store),
             ..Default::default()
         });
         self.draw(&mut pass, &self.gbuffer_pipeline, &self.gbuffer_group);
+        drop(pass);
+        if let (Some(m), Some((_, vectors, depth))) = (&self.motion, &self.gbuffer.motion) {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("motion vectors"),
+                color_attachments: &[color(vectors)],
+                depth_stencil_attachment: depth_attachment(depth, camera.far_depth(), wgpu::StoreOp::Discard),
+                ..Default::default()
+            });
+            pass.set_pipeline(&m.pipeline);
+            pass.set_vertex_buffer(0, self.vertices.slice(..));
+            pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+            let split = m.part.first_index as u32;
+            for (group, range) in m.groups.iter().zip([0..split, split..self.index_count]) {
+                pass.set_bind_group(0, group, &[]);
+                pass.draw_indexed(range, 0, 0..1);
+            }
+        }
     }
 
     /// Draws the mesh in `pass` with `pipeline` and its bind group.
@@ -330,5 +401,182 @@ impl Renderer {
         let mut encoder = self.device.create_command_encoder(&Default::default());
         self.encode(&mut encoder, camera);
         self.queue.submit([encoder.finish()]);
+    }
+}
+
+/// A depth attachment cleared to `clear`.
+fn depth_attachment(
+    view: &wgpu::TextureView,
+    clear: f32,
+    store: wgpu::StoreOp,
+) -> Option<wgpu::RenderPassDepthStencilAttachment<'_>> {
+    let depth_ops = Some(wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store });
+    Some(wgpu::RenderPassDepthStencilAttachment { view, depth_ops, stencil_ops: None })
+}
+
+impl MotionPass {
+    fn new(
+        device: &wgpu::Device,
+        part: SceneMotion,
+        base: Vec<Vertex>,
+        vertex_layout: wgpu::VertexBufferLayout<'_>,
+        cull_mode: Option<wgpu::Face>,
+    ) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("motion vectors"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("motion.wgsl").into()),
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("motion vectors"),
+            layout: None,
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_motion"),
+                compilation_options: Default::default(),
+                buffers: &[Some(vertex_layout)],
+            },
+            primitive: wgpu::PrimitiveState { cull_mode, ..Default::default() },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: wgpu::TextureFormat::Depth32Float,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_motion"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::TextureFormat::Rgba32Float.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let layout = pipeline.get_bind_group_layout(0);
+        let uniforms = ["fixed", "moving"].map(|part| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(&format!("motion uniforms, {part} part")),
+                size: std::mem::size_of::<MotionUniforms>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        });
+        let groups = std::array::from_fn(|k| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("motion vectors"),
+                layout: &layout,
+                entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms[k].as_entire_binding() }],
+            })
+        });
+        MotionPass {
+            part,
+            base,
+            time: std::sync::atomic::AtomicU32::new(0),
+            pipeline,
+            uniforms,
+            groups,
+            states: std::sync::Mutex::new(None),
+        }
+    }
+
+    /// Moves the part to `time` (and asks for the shadow map again) and
+    /// writes the uniforms of the motion since the last (camera, time) drawn.
+    fn prepare(
+        &self,
+        queue: &wgpu::Queue,
+        vertices: &wgpu::Buffer,
+        camera: &Camera,
+        time: u32,
+        shadow_rendered: &std::sync::atomic::AtomicBool,
+    ) {
+        use std::sync::atomic::Ordering;
+        if self.time.swap(time, Ordering::Relaxed) != time {
+            let offset = self.part.offset(time);
+            let moved: Vec<Vertex> = self
+                .base
+                .iter()
+                .map(|v| Vertex { position: (Vec3::from(v.position) + offset).to_array(), ..*v })
+                .collect();
+            let at = (self.part.first_vertex * std::mem::size_of::<Vertex>()) as u64;
+            queue.write_buffer(vertices, at, bytemuck::cast_slice(&moved));
+            shadow_rendered.store(false, Ordering::Relaxed);
+        }
+        let mut states = self.states.lock().unwrap_or_else(|e| e.into_inner());
+        let now = (*camera, time);
+        let s = states.get_or_insert([now, now]);
+        if s[1] != now {
+            *s = [s[1], now];
+        }
+        let (previous, then) = s[0];
+        let moved = self.part.offset(time) - self.part.offset(then);
+        for (k, buffer) in self.uniforms.iter().enumerate() {
+            let u = MotionUniforms {
+                view_proj: (camera.proj * camera.view).to_cols_array_2d(),
+                previous_view_proj: (previous.proj * previous.view).to_cols_array_2d(),
+                moved: if k == 1 { [moved.x, moved.y, moved.z, 0.0] } else { [0.0; 4] },
+            };
+            queue.write_buffer(buffer, 0, bytemuck::bytes_of(&u));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{Vec2, Vec4};
+
+    /// The moving scene's motion vectors, against the motion computed from
+    /// the G-buffer's depth, the two cameras and the part's offsets: the
+    /// sliding block moves by its offset, everything else by the camera.
+    #[test]
+    fn motion_vectors_follow_the_moving_part_and_the_camera() {
+        let gpu = ssgi::Gpu::new().unwrap_or_else(|e| panic!("{e}"));
+        let scene = Scene::load(super::super::MOVING).unwrap_or_else(|e| panic!("{e}"));
+        let part = scene.motion.clone().unwrap_or_else(|| panic!("the moving scene has no moving part"));
+        let (w, h) = (160u32, 120u32);
+        let renderer = Renderer::new(&gpu.device, &gpu.queue, &crate::DEFAULT_VARIANTS, &scene, w, h)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let then = scene.camera(w, h);
+        let turn = glam::Quat::from_rotation_y(2f32.to_radians());
+        let eye = scene.target + turn * (scene.eye - scene.target);
+        let now = Camera { view: Mat4::look_at_rh(eye, scene.target, Vec3::Y), ..then };
+        for (camera, time) in [(then, 0u32), (now, 4)] {
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            renderer.encode_at(&mut encoder, &camera, time);
+            gpu.queue.submit([encoder.finish()]);
+        }
+        let depth = gpu.read_texture(&renderer.gbuffer.depth).unwrap_or_else(|e| panic!("{e}"));
+        let motion = renderer.gbuffer.motion.as_ref().unwrap_or_else(|| panic!("no motion vectors"));
+        let motion = gpu.read_texture(&motion.0).unwrap_or_else(|e| panic!("{e}"));
+        let moved = part.offset(4) - part.offset(0);
+        let moved_part = scene.at(4).mesh.positions[part.first_vertex..].to_vec();
+        let (lo, hi) =
+            moved_part.iter().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min((*p).into()), hi.max((*p).into())));
+        let inverse = (now.proj * now.view).inverse();
+        let (mut on_part, mut agree, mut covered) = (0usize, 0usize, 0usize);
+        for i in 0..(w * h) as usize {
+            if depth[i] == now.far_depth() {
+                continue;
+            }
+            covered += 1;
+            let uv = (Vec2::new((i as u32 % w) as f32, (i as u32 / w) as f32) + 0.5) / Vec2::new(w as f32, h as f32);
+            let p = inverse * Vec4::new(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth[i], 1.0);
+            let p = p.truncate() / p.w;
+            // Inside the moved block's bounds (a little inset, off its faces' neighbours).
+            let inside =
+                p.cmpgt(lo + 1.0).all() && p.cmplt(hi - 1.0).all() || (p.y - hi.y).abs() < 1.0 && p.cmpgt(lo).all();
+            let earlier = if inside { p - moved } else { p };
+            let clip = then.proj * then.view * earlier.extend(1.0);
+            let expected = uv - Vec2::new(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w);
+            let got = Vec2::new(motion[4 * i], motion[4 * i + 1]);
+            on_part += usize::from(inside);
+            agree += usize::from(
+                (got - expected).abs().max_element() < 1e-4 && (motion[4 * i + 2] - clip.w).abs() < 1e-3 * clip.w,
+            );
+        }
+        assert!(on_part * 50 > covered, "only {on_part} of {covered} pixels show the block");
+        // The rest lie on the block's silhouette, where either side may be drawn.
+        assert!(agree * 100 > covered * 97, "{agree} of {covered} pixels have the expected motion");
     }
 }

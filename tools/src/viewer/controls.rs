@@ -158,7 +158,7 @@ pub struct Controls {
     /// The adaptive settings it starts with.
     adaptive: Adaptive,
     /// The temporal settings `t` turns on.
-    temporal: Temporal,
+    pub temporal: Temporal,
 }
 
 impl Controls {

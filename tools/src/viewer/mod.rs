@@ -237,11 +237,17 @@ impl Viewer {
         let start = Instant::now();
         // The pipeline computes what the buffer shown needs: the final image first.
         let outputs = controls::outputs_for(Buffer::Final, options.config.method, options.config.outputs);
-        let config = Config { outputs, ..options.config };
+        let mut config = Config { outputs, ..options.config };
+        // A moving part is reprojected by the renderer's motion vectors.
+        let moving = scene.motion.is_some();
+        if let Some(t) = config.temporal.as_mut().filter(|_| moving) {
+            t.motion_vectors = true;
+        }
         let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, options.scene_radius, width, height)?;
         frame.warm_up(&gpu)?;
         let display = Display::new(&gpu.device, format, (width, height))?;
-        let controls = Controls::new(*frame.pipeline.config());
+        let mut controls = Controls::new(*frame.pipeline.config());
+        controls.temporal.motion_vectors = moving;
         let variants = frame.compiled();
         let ms = start.elapsed().as_secs_f64() * 1e3;
         println!(
@@ -392,7 +398,7 @@ impl Viewer {
         self.frame.camera = self.camera();
         let frame = &self.frame;
         timing::time_submission(&self.gpu, |e| {
-            frame.renderer.encode(e, &frame.camera);
+            frame.renderer.encode_at(e, &frame.camera, frame.time);
             frame.pipeline.encode_warm_up(e, &frame.inputs())
         })?;
         let ms = start.elapsed().as_secs_f64() * 1e3;
@@ -433,10 +439,14 @@ impl Viewer {
         self.last_start = Some(start);
         self.frame.camera = self.camera();
         self.frame.frame = self.frame.frame.wrapping_add(1);
+        // A moving part moves a step a frame.
+        if self.frame.scene.motion.is_some() {
+            self.frame.time = self.frame.time.wrapping_add(1);
+        }
 
         let times = {
             let frame = &self.frame;
-            let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
+            let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode_at(e, &frame.camera, frame.time);
             timing::time_frame(&self.gpu, &frame.pipeline, &frame.inputs(), &mut Some(&mut raster))?
         };
         let display_start = Instant::now();
