@@ -237,12 +237,10 @@ impl Viewer {
         let start = Instant::now();
         // The pipeline computes what the buffer shown needs: the final image first.
         let outputs = controls::outputs_for(Buffer::Final, options.config.method, options.config.outputs);
-        let mut config = Config { outputs, ..options.config };
         // A moving part is reprojected by the renderer's motion vectors.
         let moving = scene.motion.is_some();
-        if let Some(t) = config.temporal.as_mut().filter(|_| moving) {
-            t.motion_vectors = true;
-        }
+        let temporal = options.config.temporal.map(|t| ssgi::Temporal { motion_vectors: moving, ..t });
+        let config = Config { outputs, temporal, ..options.config };
         let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, options.scene_radius, width, height)?;
         frame.warm_up(&gpu)?;
         let display = Display::new(&gpu.device, format, (width, height))?;
@@ -439,10 +437,7 @@ impl Viewer {
         self.last_start = Some(start);
         self.frame.camera = self.camera();
         self.frame.frame = self.frame.frame.wrapping_add(1);
-        // A moving part moves a step a frame.
-        if self.frame.scene.motion.is_some() {
-            self.frame.time = self.frame.time.wrapping_add(1);
-        }
+        self.frame.time = self.frame.time.wrapping_add(1); // a moving part moves a step
 
         let times = {
             let frame = &self.frame;
