@@ -568,10 +568,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     }
     let gpu = Gpu::new()?;
     let scene = Scene::load(&args.frame.scene)?;
-    // A moving part is reprojected by the renderer's motion vectors.
-    if let Some(t) = config.temporal.as_mut().filter(|_| scene.motion.is_some()) {
-        t.motion_vectors = true;
-    }
+    config.temporal = config.temporal.map(|t| scene.temporal(t));
     let mut frame =
         SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, args.frame.config.radius.is_none(), width, height)?;
     // The read-back below holds up to 24 f32s a pixel at once (the G-buffer's

@@ -125,6 +125,12 @@ impl Scene {
         Ok(scene)
     }
 
+    /// `temporal` for this scene: a moving part is reprojected by the
+    /// renderer's motion vectors, a still scene by the cameras.
+    pub fn temporal(&self, temporal: ssgi::Temporal) -> ssgi::Temporal {
+        ssgi::Temporal { motion_vectors: self.motion.is_some(), ..temporal }
+    }
+
     /// The scene at frame `time`: its moving part moved (a copy).
     pub fn at(&self, time: u32) -> Scene {
         let mut scene = self.clone();

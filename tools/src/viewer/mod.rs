@@ -237,15 +237,13 @@ impl Viewer {
         let start = Instant::now();
         // The pipeline computes what the buffer shown needs: the final image first.
         let outputs = controls::outputs_for(Buffer::Final, options.config.method, options.config.outputs);
-        // A moving part is reprojected by the renderer's motion vectors.
-        let moving = scene.motion.is_some();
-        let temporal = options.config.temporal.map(|t| ssgi::Temporal { motion_vectors: moving, ..t });
+        let temporal = options.config.temporal.map(|t| scene.temporal(t));
         let config = Config { outputs, temporal, ..options.config };
         let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, options.scene_radius, width, height)?;
         frame.warm_up(&gpu)?;
         let display = Display::new(&gpu.device, format, (width, height))?;
         let mut controls = Controls::new(*frame.pipeline.config());
-        controls.temporal.motion_vectors = moving;
+        controls.temporal = frame.scene.temporal(controls.temporal);
         let variants = frame.compiled();
         let ms = start.elapsed().as_secs_f64() * 1e3;
         println!(

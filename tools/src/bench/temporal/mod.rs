@@ -165,8 +165,7 @@ pub fn warm_up(results: &TemporalResults) -> u32 {
 /// The configuration of `c`; a moving scene's accumulation follows its motion vectors.
 fn case(options: &Options, scene: &Scene, method: Method, c: Compared) -> Config {
     let paper = Case { samples: Samples::Uniform(c.samples), ..core::paper(method) };
-    let motion_vectors = scene.motion.is_some();
-    let temporal = c.view_angle.map(|view_angle| Temporal { view_angle, motion_vectors, ..options.temporal });
+    let temporal = c.view_angle.map(|view_angle| Temporal { view_angle, ..scene.temporal(options.temporal) });
     Config { temporal, ..paper.config(JUDGED) }
 }
 
