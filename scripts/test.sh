@@ -4,6 +4,13 @@
 # time is printed at the end (docs/testing.md).
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
+# lavapipe compiles each pipeline with LLVM at its first dispatch, and on a
+# new machine (an empty shader cache) that compile was most of the tests'
+# running time; the tests' frames are small. Without LLVM's optimisation
+# passes it compiles ~3x faster; what the shaders compute is the same, and
+# every tolerance is unchanged (docs/testing.md). The bench and the renders
+# keep the optimised driver.
+export GALLIVM_PERF=nopt
 
 times=()
 step() {
@@ -34,7 +41,7 @@ RUSTDOCFLAGS="-D warnings" step cargo doc --workspace --no-deps --quiet
 # removed first.
 step cargo clean --quiet -p ssgi-templates -p ssgi-macros -p ssgi -p ssgi-tools
 rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-*0.1.0 "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-0.1.0
-step cargo package --workspace --quiet
+step cargo package --workspace --exclude ssgi-compile-fail --quiet
 step embed
 
 printf 'test.sh: %s\n' "${times[@]}"

@@ -1,9 +1,9 @@
 //! Broken templates and out-of-range grids fail the build with a readable
 //! message (the expected messages are the .stderr files next to each case).
-//! The cases expand `ssgi::variants!` as an app does, through `ssgi`; they
-//! live here, beside the generator, so that trybuild checks them against
-//! this crate's few dependencies and not the whole workspace's. That a
-//! valid grid of another crate compiles and runs is `tests/variants.rs`'s
+//! The cases expand `ssgi::variants!` as an app does, through `ssgi`; their
+//! crate depends on ssgi alone (one backend), so that trybuild checks them
+//! against few dependencies and not the whole workspace's. That a valid grid
+//! of another crate compiles and runs is `tests/variants.rs`'s
 //! `a_reduced_grid_generates_only_its_variants`.
 
 #[test]
