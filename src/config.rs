@@ -2,34 +2,8 @@
 
 use crate::constants::{one_of, FILTER_KERNELS, MAX_HISTORY, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
 use crate::registry::Registry;
-pub use crate::variant_key::Estimator;
+pub use crate::variant_key::{Estimator, Method};
 use crate::Error;
-
-/// Which screen-space method computes the ambient term.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum Method {
-    /// Ambient occlusion: a scalar visibility that scales the environment light.
-    Ssao,
-    /// Directional occlusion of the environment light plus one indirect bounce.
-    Ssdo,
-    /// No GI: the composite lights with the unoccluded environment (the
-    /// baseline the paper's Figure 2 compares against).
-    None,
-}
-
-impl std::str::FromStr for Method {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "ssao" => Ok(Method::Ssao),
-            "ssdo" => Ok(Method::Ssdo),
-            "none" => Ok(Method::None),
-            _ => Err(format!("unknown method `{s}`: expected ssao, ssdo or none")),
-        }
-    }
-}
 
 /// Parses a frame size `WIDTHxHEIGHT` (each side a whole number; validity
 /// against the adapter is checked when the pipeline is made).
@@ -37,17 +11,6 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s.split_once('x').ok_or_else(|| format!("size `{s}` is not WIDTHxHEIGHT"))?;
     let side = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("size `{s}`: `{v}` is not a whole number"));
     Ok((side(w)?, side(h)?))
-}
-
-impl Method {
-    /// Lower-case name, as used in variant keys and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Ssao => "ssao",
-            Method::Ssdo => "ssdo",
-            Method::None => "none",
-        }
-    }
 }
 
 /// The environment light: sky radiance above, ground radiance below, blended
@@ -586,7 +549,7 @@ impl Config {
         }
         for n in self.samples.counts() {
             if specialised && !grid.samples.contains(&n) {
-                return Err(not_in_grid("samples", n, list(grid.samples)));
+                return Err(not_in_grid("samples", n, list(&grid.samples)));
             }
         }
         if matches!(self.samples, Samples::Adaptive(_)) && !grid.adaptive {
@@ -597,16 +560,16 @@ impl Config {
             });
         }
         if specialised && !grid.scales.contains(&self.scale) {
-            return Err(not_in_grid("scale", self.scale, list(grid.scales)));
+            return Err(not_in_grid("scale", self.scale, list(&grid.scales)));
         }
         if self.method != Method::None && !grid.tile_sizes.contains(&self.tile_size) {
-            return Err(not_in_grid("tile_size", self.tile_size, list(grid.tile_sizes)));
+            return Err(not_in_grid("tile_size", self.tile_size, list(&grid.tile_sizes)));
         }
         if specialised && self.filter_kernel > 1 && !grid.filter_kernels.contains(&self.filter_kernel) {
             return Err(not_in_grid(
                 "filter_kernel",
                 self.filter_kernel,
-                format!("{} and 1 (off)", list(grid.filter_kernels)),
+                format!("{} and 1 (off)", list(&grid.filter_kernels)),
             ));
         }
         if self.filter_2d && self.filter_kernel > 1 && !grid.filter_2d {
@@ -617,7 +580,7 @@ impl Config {
             });
         }
         if specialised && self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
-            return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(grid.upsample_kernels)));
+            return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(&grid.upsample_kernels)));
         }
         if self.outputs.ambient {
             if self.method == Method::None {
@@ -629,10 +592,10 @@ impl Config {
             }
             // The in-app resolve is always specialised: the app's pass is its own code.
             if !grid.scales.contains(&self.scale) {
-                return Err(not_in_grid("scale", self.scale, list(grid.scales)));
+                return Err(not_in_grid("scale", self.scale, list(&grid.scales)));
             }
             if self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
-                return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(grid.upsample_kernels)));
+                return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(&grid.upsample_kernels)));
             }
         }
         Ok(())

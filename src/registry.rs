@@ -1,24 +1,12 @@
 //! The static registry that `ssgi::variants!` expands to: variant key →
 //! WGSL source, entry point, workgroup size and the bindings it expects.
 
-use crate::Estimator;
-use crate::{Config, Error, Method, Samples};
+use crate::{Config, Error, Samples};
 
 pub use crate::variant_key::{Key, PassKind};
-
-/// Shader stage of a variant's entry point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Stage {
-    /// A vertex shader (the scene renderer's raster passes).
-    Vertex,
-    /// A fragment shader.
-    Fragment,
-    /// A compute shader (every GI pass).
-    Compute,
-    /// No entry point: functions and bindings for the app to include in a
-    /// shader of its own (the in-app resolve, [`AmbientModule`](crate::AmbientModule)).
-    Module,
-}
+/// The grid a registry was generated from (`Registry::grid`), and the
+/// stage of a variant's entry point: the generator's own types.
+pub use ssgi_templates::{grid::Grid, passes::Stage};
 
 /// What a binding holds, as reflected from the validated module.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,38 +67,8 @@ pub struct Variant {
     pub bindings: &'static [Binding],
 }
 
-/// The grid a registry was generated from: what its `ssgi::variants!`
-/// invocation asked for, each list sorted ascending.
-#[derive(Clone, Copy, Debug)]
-pub struct Grid {
-    /// `method:` the methods.
-    pub methods: &'static [Method],
-    /// `estimator:` the occlusion estimators.
-    pub estimators: &'static [Estimator],
-    /// `samples:` uniform sample counts (10 to 50, multiples of 10).
-    pub samples: &'static [u32],
-    /// `filter_kernel:` bilateral filter kernels (3 to 9, odd); empty: no filter.
-    pub filter_kernels: &'static [u32],
-    /// `upsample_kernel:` upsampling kernels (3, 5).
-    pub upsample_kernels: &'static [u32],
-    /// `scale:` resolution scales (1, 2, 4).
-    pub scales: &'static [u32],
-    /// `tile_size:` tile edges (8, 16).
-    pub tile_sizes: &'static [u32],
-    /// `adaptive:` the importance map and the tile classification.
-    pub adaptive: bool,
-    /// `gbuffer:` the scene renderer's raster passes.
-    pub gbuffer: bool,
-    /// `filter_2d:` the 2D filter beside the separable one.
-    pub filter_2d: bool,
-    /// `generic:` the generic variants.
-    pub generic: bool,
-    /// `temporal:` the temporal accumulation and its occlusion variants.
-    pub temporal: bool,
-}
-
 /// The variants one `ssgi::variants!` invocation generated.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Registry {
     /// What the invocation asked for.
     pub grid: Grid,
@@ -130,11 +88,11 @@ impl Registry {
         let defaults = Config::default();
         Config {
             method: g.methods.first().copied().unwrap_or(defaults.method),
-            samples: Samples::Uniform(first(g.samples, 10)),
-            filter_kernel: first(g.filter_kernels, 1),
-            upsample_kernel: first(g.upsample_kernels, defaults.upsample_kernel),
+            samples: Samples::Uniform(first(&g.samples, 10)),
+            filter_kernel: first(&g.filter_kernels, 1),
+            upsample_kernel: first(&g.upsample_kernels, defaults.upsample_kernel),
             scale: g.scales.iter().copied().find(|&s| s > 1).unwrap_or(1),
-            tile_size: first(g.tile_sizes, defaults.tile_size),
+            tile_size: first(&g.tile_sizes, defaults.tile_size),
             ..defaults
         }
     }

@@ -154,7 +154,7 @@ fn default_grid_configs() -> Vec<Config> {
     let c = expand(c, &|c| filters.iter().map(|&filter_kernel| Config { filter_kernel, ..c }).collect());
     let c = expand(c, &|c| g.scales.iter().map(|&scale| Config { scale, ..c }).collect());
     let c = expand(c, &|c| {
-        let kernels = if c.scale > 1 { g.upsample_kernels } else { &g.upsample_kernels[..1] };
+        let kernels = if c.scale > 1 { &g.upsample_kernels[..] } else { &g.upsample_kernels[..1] };
         kernels.iter().map(|&upsample_kernel| Config { upsample_kernel, ..c }).collect()
     });
     let c = expand(c, &|c| g.tile_sizes.iter().map(|&tile_size| Config { tile_size, ..c }).collect());

@@ -1,35 +1,19 @@
-//! The `variants!` grid: what the invocation asks for, checked against the
-//! ranges each parameter allows.
+//! The `variants!` invocation parsed into its grid (ssgi-templates' `Grid`,
+//! which the registry hands to the runtime), checked against the ranges each
+//! parameter allows.
 
 use proc_macro2::Span;
 use ssgi_templates::constants::{FILTER_KERNELS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
-use ssgi_templates::variant_key::Estimator;
+use ssgi_templates::grid::Grid;
+use ssgi_templates::variant_key::{Estimator, Method};
 use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
 use syn::{bracketed, Ident, LitBool, LitInt, LitStr, Token};
 
-/// A parsed and range-checked grid.
-pub struct Grid {
-    pub methods: Vec<String>,
-    pub estimators: Vec<Estimator>,
-    pub samples: Vec<u32>,
-    pub filter_kernels: Vec<u32>,
-    pub upsample_kernels: Vec<u32>,
-    pub scales: Vec<u32>,
-    pub tile_sizes: Vec<u32>,
-    pub adaptive: bool,
-    pub gbuffer: bool,
-    /// Also generate the 2D filter (the separable x and y passes are the
-    /// default filter), for comparison.
-    pub filter_2d: bool,
-    /// Also generate the generic variants (sample count, kernels and scale
-    /// read from a uniform at run time), for comparison with the specialised ones.
-    pub generic: bool,
-    /// Also generate the texture fetch rate microbenchmark (for `ssgi bench`).
-    pub fetch_rate: bool,
-    /// Also generate temporal accumulation: the temporal pass, and the
-    /// occlusion variants that take one subset of a larger set per frame.
-    pub temporal: bool,
+/// A parsed and range-checked invocation: the grid, and where templates
+/// that replace the bundled ones are.
+pub struct Invocation {
+    pub grid: Grid,
     /// Directory (relative to the invoking source file) whose templates replace
     /// the bundled ones of the same name.
     pub template_dir: Option<(String, Span)>,
@@ -104,25 +88,15 @@ fn flag(key: &Ident, value: Value) -> syn::Result<bool> {
     }
 }
 
-impl Parse for Grid {
+impl Parse for Invocation {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let entries = Punctuated::<Entry, Token![,]>::parse_terminated(input)?;
-        let mut grid = Grid {
-            methods: Vec::new(),
-            estimators: vec![Estimator::default()],
-            samples: Vec::new(),
-            filter_kernels: Vec::new(),
-            upsample_kernels: Vec::new(),
-            scales: vec![1],
-            tile_sizes: vec![8],
-            adaptive: false,
-            gbuffer: false,
-            filter_2d: false,
-            generic: false,
-            fetch_rate: false,
-            temporal: false,
-            template_dir: None,
-        };
+        let mut methods = Vec::new();
+        let mut estimators = vec![Estimator::default()];
+        let (mut samples, mut filter_kernels, mut upsample_kernels) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut scales, mut tile_sizes) = (vec![1], vec![8]);
+        let [mut adaptive, mut gbuffer, mut filter_2d, mut generic, mut fetch_rate, mut temporal] = [false; 6];
+        let mut template_dir = None;
         let mut seen: Vec<String> = Vec::new();
         for Entry { key, value } in entries {
             let name = key.to_string();
@@ -137,20 +111,24 @@ impl Parse for Grid {
                     };
                     for m in items {
                         let s = m.to_string();
-                        if s != "ssao" && s != "ssdo" {
-                            return Err(syn::Error::new(m.span(), format!("unknown method `{s}`: expected `ssao` or `ssdo`")));
-                        }
-                        if grid.methods.contains(&s) {
+                        let method = match s.as_str() {
+                            "ssao" => Method::Ssao,
+                            "ssdo" => Method::Ssdo,
+                            _ => {
+                                return Err(syn::Error::new(m.span(), format!("unknown method `{s}`: expected `ssao` or `ssdo`")))
+                            }
+                        };
+                        if methods.contains(&method) {
                             return Err(syn::Error::new(m.span(), format!("`method` lists {s} twice")));
                         }
-                        grid.methods.push(s);
+                        methods.push(method);
                     }
                 }
                 "estimator" => {
                     let Value::Idents(items) = value else {
                         return Err(syn::Error::new(key.span(), "`estimator` takes a list of `point`, `thickness`, `reach`, `march`, `bitmask`"));
                     };
-                    grid.estimators.clear();
+                    estimators.clear();
                     for e in items {
                         let Some(estimator) = Estimator::from_name(&e.to_string()) else {
                             return Err(syn::Error::new(
@@ -158,17 +136,17 @@ impl Parse for Grid {
                                 format!("unknown estimator `{e}`: expected `point`, `thickness`, `reach`, `march` or `bitmask`"),
                             ));
                         };
-                        if grid.estimators.contains(&estimator) {
+                        if estimators.contains(&estimator) {
                             return Err(syn::Error::new(e.span(), format!("`estimator` lists {e} twice")));
                         }
-                        grid.estimators.push(estimator);
+                        estimators.push(estimator);
                     }
-                    if grid.estimators.is_empty() {
+                    if estimators.is_empty() {
                         return Err(syn::Error::new(key.span(), "`estimator` is empty: list `point`, `thickness`, `reach`, `march` or `bitmask`"));
                     }
                 }
                 "samples" => {
-                    grid.samples = ints(
+                    samples = ints(
                         &key,
                         value,
                         &SAMPLE_COUNTS,
@@ -176,22 +154,22 @@ impl Parse for Grid {
                     )?
                 }
                 "filter_kernel" => {
-                    grid.filter_kernels =
+                    filter_kernels =
                         ints(&key, value, &FILTER_KERNELS, "filter kernels are odd, from 3 to 9 (1, no filter, needs no variant)")?
                 }
                 "upsample_kernel" => {
-                    grid.upsample_kernels = ints(&key, value, &UPSAMPLE_KERNELS, "upsampling kernels are 2 (the bilinear footprint), 3 or 5")?
+                    upsample_kernels = ints(&key, value, &UPSAMPLE_KERNELS, "upsampling kernels are 2 (the bilinear footprint), 3 or 5")?
                 }
-                "scale" => grid.scales = ints(&key, value, &SCALES, "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
-                "tile_size" => grid.tile_sizes = ints(&key, value, &TILE_SIZES, "tile sizes are 8 or 16 pixels")?,
-                "adaptive" => grid.adaptive = flag(&key, value)?,
-                "gbuffer" => grid.gbuffer = flag(&key, value)?,
-                "filter_2d" => grid.filter_2d = flag(&key, value)?,
-                "generic" => grid.generic = flag(&key, value)?,
-                "fetch_rate" => grid.fetch_rate = flag(&key, value)?,
-                "temporal" => grid.temporal = flag(&key, value)?,
+                "scale" => scales = ints(&key, value, &SCALES, "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
+                "tile_size" => tile_sizes = ints(&key, value, &TILE_SIZES, "tile sizes are 8 or 16 pixels")?,
+                "adaptive" => adaptive = flag(&key, value)?,
+                "gbuffer" => gbuffer = flag(&key, value)?,
+                "filter_2d" => filter_2d = flag(&key, value)?,
+                "generic" => generic = flag(&key, value)?,
+                "fetch_rate" => fetch_rate = flag(&key, value)?,
+                "temporal" => temporal = flag(&key, value)?,
                 "template_dir" => match value {
-                    Value::Str(s) => grid.template_dir = Some((s.value(), s.span())),
+                    Value::Str(s) => template_dir = Some((s.value(), s.span())),
                     _ => return Err(syn::Error::new(key.span(), "`template_dir` takes a string")),
                 },
                 _ => {
@@ -204,24 +182,39 @@ impl Parse for Grid {
                 }
             }
         }
-        if grid.methods.is_empty() {
+        if methods.is_empty() {
             return Err(syn::Error::new(Span::call_site(), "the grid needs `method: [ssao, ssdo]` (one or both)"));
         }
-        if grid.samples.is_empty() {
+        if samples.is_empty() {
             return Err(syn::Error::new(
                 Span::call_site(),
                 "the grid needs `samples: [...]` (10 to 50, multiples of 10)",
             ));
         }
-        if grid.scales.iter().any(|&s| s > 1) && grid.upsample_kernels.is_empty() {
+        if scales.iter().any(|&s| s > 1) && upsample_kernels.is_empty() {
             return Err(syn::Error::new(
                 Span::call_site(),
                 "a scale below full resolution needs `upsample_kernel: [3]` or `[3, 5]`",
             ));
         }
-        if grid.adaptive && grid.samples.len() < 2 {
+        if adaptive && samples.len() < 2 {
             return Err(syn::Error::new(Span::call_site(), "`adaptive: true` needs at least two sample counts"));
         }
-        Ok(grid)
+        let grid = Grid {
+            methods: methods.into(),
+            estimators: estimators.into(),
+            samples: samples.into(),
+            filter_kernels: filter_kernels.into(),
+            upsample_kernels: upsample_kernels.into(),
+            scales: scales.into(),
+            tile_sizes: tile_sizes.into(),
+            adaptive,
+            gbuffer,
+            filter_2d,
+            generic,
+            fetch_rate,
+            temporal,
+        };
+        Ok(Invocation { grid, template_dir })
     }
 }

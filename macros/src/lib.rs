@@ -8,12 +8,11 @@
 //! `ssgi::registry::Registry`.
 
 mod grid;
-mod passes;
 mod reflect;
 mod template;
 
-use ssgi_templates::halton;
-use ssgi_templates::variant_key::{Estimator, Key, Signal, Upsampling};
+use ssgi_templates::grid::Grid;
+use ssgi_templates::passes::{self, Stage};
 
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
@@ -39,8 +38,8 @@ impl template::Templates for TemplateSet {
 /// documentation there lists every key, its values and its default.
 #[proc_macro]
 pub fn variants(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
-    let grid = syn::parse_macro_input!(input as grid::Grid);
-    match expand(&grid) {
+    let invocation = syn::parse_macro_input!(input as grid::Invocation);
+    match expand(&invocation) {
         Ok(tokens) => tokens.into(),
         Err(e) => e.to_compile_error().into(),
     }
@@ -48,10 +47,10 @@ pub fn variants(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
 
 type Overrides = BTreeMap<String, (String, String)>;
 
-fn read_overrides(grid: &grid::Grid) -> syn::Result<(Overrides, Vec<PathBuf>)> {
+fn read_overrides(invocation: &grid::Invocation) -> syn::Result<(Overrides, Vec<PathBuf>)> {
     let mut overrides = BTreeMap::new();
     let mut tracked = Vec::new();
-    let Some((dir, span)) = &grid.template_dir else {
+    let Some((dir, span)) = &invocation.template_dir else {
         return Ok((overrides, tracked));
     };
     // Relative to the invoking source file, as include_str! is.
@@ -77,35 +76,35 @@ fn read_overrides(grid: &grid::Grid) -> syn::Result<(Overrides, Vec<PathBuf>)> {
     Ok((overrides, tracked))
 }
 
-fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
-    let (overrides, tracked) = read_overrides(grid)?;
+fn expand(invocation: &grid::Invocation) -> syn::Result<TokenStream> {
+    let (overrides, tracked) = read_overrides(invocation)?;
     let templates = TemplateSet { overrides };
     let mut variants = Vec::new();
-    for spec in passes::specs(grid) {
+    for spec in passes::variants(&invocation.grid) {
         let name = spec.key.to_string();
         let subs = template::Substitutions { flags: &spec.flags, params: &spec.params, samples: &spec.samples };
         let fail = |msg: String| syn::Error::new(Span::call_site(), msg);
         let expanded =
             template::expand(&templates, spec.template, &subs).map_err(|e| fail(format!("{e} (variant `{name}`)")))?;
-        let mut r = reflect::validate(&expanded, &name, spec.entry_point, spec.stage).map_err(fail)?;
-        let (mut wgsl, mut entry, mut stage) = (
-            expanded.source.clone(),
-            spec.entry_point,
-            match spec.stage {
-                naga::ShaderStage::Vertex => "Vertex",
-                naga::ShaderStage::Fragment => "Fragment",
-                _ => "Compute",
-            },
-        );
-        // The in-app resolve is a module for the app's shader, not a pipeline of ssgi's own.
-        if matches!(spec.key, Key::Ambient { .. }) {
-            (wgsl, r) = reflect::app_module(&expanded, &name, spec.entry_point).map_err(fail)?;
-            (entry, stage) = ("", "Module");
-        }
+        // A module for the app's shader, not a pipeline of ssgi's own: validated
+        // through its fragment entry point, which it then loses.
+        let (wgsl, r, entry) = if spec.stage == Stage::Module {
+            reflect::validate(&expanded, &name, spec.entry_point, naga::ShaderStage::Fragment).map_err(fail)?;
+            let (wgsl, r) = reflect::app_module(&expanded, &name, spec.entry_point).map_err(fail)?;
+            (wgsl, r, "")
+        } else {
+            let stage = match spec.stage {
+                Stage::Vertex => naga::ShaderStage::Vertex,
+                Stage::Fragment => naga::ShaderStage::Fragment,
+                _ => naga::ShaderStage::Compute,
+            };
+            let r = reflect::validate(&expanded, &name, spec.entry_point, stage).map_err(fail)?;
+            (expanded.source.clone(), r, spec.entry_point)
+        };
 
-        let key = key_tokens(spec.key);
+        let key = debug_tokens(&spec.key)?;
+        let stage = debug_tokens(&spec.stage)?;
         let template = spec.template;
-        let stage = syn::Ident::new(stage, Span::call_site());
         let [wx, wy, wz] = r.workgroup_size;
         let bindings = &r.bindings;
         variants.push(quote! {
@@ -122,112 +121,55 @@ fn expand(grid: &grid::Grid) -> syn::Result<TokenStream> {
         });
     }
 
-    let methods = grid.methods.iter().map(|m| {
-        let ident = syn::Ident::new(if m == "ssao" { "Ssao" } else { "Ssdo" }, Span::call_site());
-        quote! { ::ssgi::Method::#ident }
-    });
-    let estimators = grid.estimators.iter().map(|&e| estimator_tokens(e));
-    let samples = &grid.samples;
-    let filters = &grid.filter_kernels;
-    let upsamples = &grid.upsample_kernels;
-    let scales = &grid.scales;
-    let tile_sizes = &grid.tile_sizes;
-    let adaptive = grid.adaptive;
-    let gbuffer = grid.gbuffer;
-    let filter_2d = grid.filter_2d;
-    let generic = grid.generic;
-    let temporal = grid.temporal;
+    let grid = grid_tokens(&invocation.grid)?;
     let tracked = tracked.iter().map(|p| p.to_string_lossy().into_owned());
     Ok(quote! {
         {
             // Rebuild when an overriding template changes.
             #(const _: &[u8] = include_bytes!(#tracked);)*
-            ::ssgi::registry::Registry {
-                grid: ::ssgi::registry::Grid {
-                    methods: &[#(#methods),*],
-                    estimators: &[#(#estimators),*],
-                    samples: &[#(#samples),*],
-                    filter_kernels: &[#(#filters),*],
-                    upsample_kernels: &[#(#upsamples),*],
-                    scales: &[#(#scales),*],
-                    tile_sizes: &[#(#tile_sizes),*],
-                    adaptive: #adaptive,
-                    gbuffer: #gbuffer,
-                    filter_2d: #filter_2d,
-                    generic: #generic,
-                    temporal: #temporal,
-                },
-                variants: &[#(#variants),*],
-            }
+            // The keys' enums, for the keys written as their Debug output.
+            #[allow(unused_imports)]
+            use ::ssgi::variant_key::{Axis::*, Estimator::*, Key::*, Signal::*, Upsampling};
+            ::ssgi::registry::Registry { grid: #grid, variants: &[#(#variants),*] }
         }
     })
 }
 
-/// The tokens of an `ssgi::variant_key::Estimator`.
-fn estimator_tokens(e: Estimator) -> TokenStream {
-    let ident = syn::Ident::new(&format!("{e:?}"), Span::call_site());
-    quote! { ::ssgi::variant_key::Estimator::#ident }
+/// `value` as the tokens of its `Debug` output: for the keys, a Rust
+/// expression once the variants of their enums are in scope (derived, so a
+/// new field or variant needs nothing here).
+fn debug_tokens(value: &impl std::fmt::Debug) -> syn::Result<TokenStream> {
+    format!("{value:?}").parse().map_err(|e| syn::Error::new(Span::call_site(), format!("{value:?}: {e}")))
 }
 
-/// The tokens of `key` as an `ssgi::variant_key::Key` expression.
-fn key_tokens(key: Key) -> TokenStream {
-    let k = quote! { ::ssgi::variant_key };
-    let opt = |v: Option<u32>| match v {
-        Some(v) => quote! { ::core::option::Option::Some(#v) },
-        None => quote! { ::core::option::Option::None },
-    };
-    let signal = |s: Signal| {
-        let ident = syn::Ident::new(&format!("{s:?}"), Span::call_site());
-        quote! { #k::Signal::#ident }
-    };
-    let upsampling = |u: Option<Upsampling>| match u {
-        Some(Upsampling { kernel, scale }) => {
-            quote! { ::core::option::Option::Some(#k::Upsampling { kernel: #kernel, scale: #scale }) }
+/// The tokens of the grid as a `static` `ssgi::registry::Grid`.
+fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
+    let list = |items: TokenStream| quote! { ::std::borrow::Cow::Borrowed(&#items) };
+    let methods = grid.methods.iter().map(debug_tokens).collect::<syn::Result<Vec<_>>>()?;
+    let methods = list(quote! { [#(::ssgi::Method::#methods),*] });
+    let estimators = debug_tokens(&grid.estimators)?;
+    let [samples, filter_kernels, upsample_kernels, scales, tile_sizes] =
+        [&grid.samples, &grid.filter_kernels, &grid.upsample_kernels, &grid.scales, &grid.tile_sizes].map(|l| {
+            let l = l.iter();
+            list(quote! { [#(#l),*] })
+        });
+    let (estimators, adaptive, gbuffer, filter_2d) = (list(estimators), grid.adaptive, grid.gbuffer, grid.filter_2d);
+    let (generic, fetch_rate, temporal) = (grid.generic, grid.fetch_rate, grid.temporal);
+    Ok(quote! {
+        ::ssgi::registry::Grid {
+            methods: #methods,
+            estimators: #estimators,
+            samples: #samples,
+            filter_kernels: #filter_kernels,
+            upsample_kernels: #upsample_kernels,
+            scales: #scales,
+            tile_sizes: #tile_sizes,
+            adaptive: #adaptive,
+            gbuffer: #gbuffer,
+            filter_2d: #filter_2d,
+            generic: #generic,
+            fetch_rate: #fetch_rate,
+            temporal: #temporal,
         }
-        None => quote! { ::core::option::Option::None },
-    };
-    match key {
-        Key::ShadowVertex => quote! { #k::Key::ShadowVertex },
-        Key::GbufferVertex => quote! { #k::Key::GbufferVertex },
-        Key::GbufferFragment => quote! { #k::Key::GbufferFragment },
-        Key::ClassifyLevels => quote! { #k::Key::ClassifyLevels },
-        Key::Classify => quote! { #k::Key::Classify },
-        Key::ClassifyArgs => quote! { #k::Key::ClassifyArgs },
-        Key::Downsample { scale } => {
-            let scale = opt(scale);
-            quote! { #k::Key::Downsample { scale: #scale } }
-        }
-        Key::Importance { tile } => quote! { #k::Key::Importance { tile: #tile } },
-        Key::Occlusion { signal: s, estimator, samples, tile, phase } => {
-            let (s, e, samples) = (signal(s), estimator_tokens(estimator), opt(samples));
-            quote! { #k::Key::Occlusion { signal: #s, estimator: #e, samples: #samples, tile: #tile, phase: #phase } }
-        }
-        Key::Temporal { signal: s, motion } => {
-            let s = signal(s);
-            quote! { #k::Key::Temporal { signal: #s, motion: #motion } }
-        }
-        Key::Filter { signal: s, kernel, axis } => {
-            let (s, kernel) = (signal(s), opt(kernel));
-            let axis = syn::Ident::new(&format!("{axis:?}"), Span::call_site());
-            quote! { #k::Key::Filter { signal: #s, kernel: #kernel, axis: #k::Axis::#axis } }
-        }
-        Key::Upsample { signal: s, upsampling: u } => {
-            let (s, u) = (signal(s), upsampling(u));
-            quote! { #k::Key::Upsample { signal: #s, upsampling: #u } }
-        }
-        Key::Resolve { signal: s, upsampling: u } => {
-            let (s, u) = (signal(s), upsampling(u));
-            quote! { #k::Key::Resolve { signal: #s, upsampling: #u } }
-        }
-        Key::Ambient { signal: s, upsampling: u } => {
-            let (s, u) = (signal(s), upsampling(u));
-            quote! { #k::Key::Ambient { signal: #s, upsampling: #u } }
-        }
-        Key::Composite { signal: None } => quote! { #k::Key::Composite { signal: ::core::option::Option::None } },
-        Key::Composite { signal: Some(s) } => {
-            let s = signal(s);
-            quote! { #k::Key::Composite { signal: ::core::option::Option::Some(#s) } }
-        }
-        Key::FetchRate { scattered, fetch } => quote! { #k::Key::FetchRate { scattered: #scattered, fetch: #fetch } },
-    }
+    })
 }

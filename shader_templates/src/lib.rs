@@ -6,6 +6,8 @@
 //!   a user's directory;
 //! - [`halton`]: the sample sets the variants bake in and the CPU reference reads;
 //! - [`variant_key`]: the typed key of every variant;
+//! - [`grid`]: what a `variants!` invocation asks for, and [`passes`]: each
+//!   pass's declaration of the variants a grid makes of it;
 //! - [`uniforms`]: the uniform structs, whose WGSL twins the generator checks;
 //! - [`constants`]: the constants and ranges that the CPU side and the WGSL
 //!   share, substituted into the templates through `//#param`.
@@ -15,7 +17,9 @@
 #![warn(missing_docs)]
 
 pub mod constants;
+pub mod grid;
 pub mod halton;
+pub mod passes;
 pub mod uniforms;
 pub mod variant_key;
 

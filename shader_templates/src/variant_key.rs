@@ -63,6 +63,43 @@ impl PassKind {
     }
 }
 
+/// Which screen-space method computes the ambient term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Method {
+    /// Ambient occlusion: a scalar visibility that scales the environment light.
+    Ssao,
+    /// Directional occlusion of the environment light plus one indirect bounce.
+    Ssdo,
+    /// No GI: the composite lights with the unoccluded environment (the
+    /// baseline the paper's Figure 2 compares against).
+    None,
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "ssao" => Ok(Method::Ssao),
+            "ssdo" => Ok(Method::Ssdo),
+            "none" => Ok(Method::None),
+            _ => Err(format!("unknown method `{s}`: expected ssao, ssdo or none")),
+        }
+    }
+}
+
+impl Method {
+    /// Lower-case name, as used in variant keys and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Ssao => "ssao",
+            Method::Ssdo => "ssdo",
+            Method::None => "none",
+        }
+    }
+}
+
 /// How a method's signal travels from the occlusion pass to the lighting.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Signal {

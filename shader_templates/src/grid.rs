@@ -1,0 +1,75 @@
+//! The grid of a `variants!` invocation: what it asks for, parsed and
+//! range-checked by the generator, which makes its variants from it
+//! ([`passes`](crate::passes)), and handed to the runtime with the registry,
+//! which checks a configuration against it. One type for both, so what one
+//! generates and the other accepts cannot drift apart.
+
+use crate::variant_key::{Estimator, Method, Signal};
+use std::borrow::Cow;
+
+/// What one `variants!` invocation asked for, each list sorted ascending.
+/// `Cow`, so that the generator builds it and the registry holds it as a
+/// `static`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Grid {
+    /// `method:` the methods (SSAO, SSDO).
+    pub methods: Cow<'static, [Method]>,
+    /// `estimator:` the occlusion estimators.
+    pub estimators: Cow<'static, [Estimator]>,
+    /// `samples:` uniform sample counts (10 to 50, multiples of 10).
+    pub samples: Cow<'static, [u32]>,
+    /// `filter_kernel:` bilateral filter kernels (3 to 9, odd); empty: no filter.
+    pub filter_kernels: Cow<'static, [u32]>,
+    /// `upsample_kernel:` upsampling kernels (2, 3, 5).
+    pub upsample_kernels: Cow<'static, [u32]>,
+    /// `scale:` resolution scales (1, 2, 4).
+    pub scales: Cow<'static, [u32]>,
+    /// `tile_size:` tile edges (8, 16).
+    pub tile_sizes: Cow<'static, [u32]>,
+    /// `adaptive:` the importance map and the tile classification.
+    pub adaptive: bool,
+    /// `gbuffer:` the scene renderer's raster passes.
+    pub gbuffer: bool,
+    /// `filter_2d:` the 2D filter beside the separable one, for comparison.
+    pub filter_2d: bool,
+    /// `generic:` the generic variants (sample count, kernels and scale read
+    /// from a uniform at run time), for comparison with the specialised ones.
+    pub generic: bool,
+    /// `fetch_rate:` the texture fetch rate microbenchmark (for `ssgi bench`).
+    pub fetch_rate: bool,
+    /// `temporal:` temporal accumulation: the temporal pass, and the
+    /// occlusion variants that take one subset of a larger set per frame.
+    pub temporal: bool,
+}
+
+impl Grid {
+    /// The signal layouts of the grid's methods: SSAO's visibility; SSDO's
+    /// environment and bounce, separate (for apps that want them at full
+    /// resolution) and summed (for the lighting alone).
+    pub fn signals(&self) -> Vec<Signal> {
+        let mut out = Vec::new();
+        for method in self.methods.iter() {
+            match method {
+                Method::Ssao => out.push(Signal::Ssao),
+                Method::Ssdo => out.extend([Signal::Ssdo, Signal::SsdoSummed]),
+                Method::None => {}
+            }
+        }
+        out
+    }
+
+    /// The scales below full resolution.
+    pub fn reduced_scales(&self) -> Vec<u32> {
+        self.scales.iter().copied().filter(|&s| s > 1).collect()
+    }
+
+    /// `values` as specialisations, and `None` (the generic variant, which
+    /// reads the value at run time) after them when the grid asks for it.
+    pub fn with_generic<T: Copy>(&self, values: &[T]) -> Vec<Option<T>> {
+        let mut out: Vec<_> = values.iter().copied().map(Some).collect();
+        if self.generic {
+            out.push(None);
+        }
+        out
+    }
+}

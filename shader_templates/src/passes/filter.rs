@@ -1,0 +1,32 @@
+//! The geometry-aware bilateral filter (bilateral.wgsl): the separable x and
+//! y passes, and the 2D kernel on request, one variant per kernel.
+
+use super::{Pass, Spec};
+use crate::constants::TILE_SIZE;
+use crate::variant_key::{Axis, Key};
+
+pub(super) const PASS: Pass = Pass {
+    name: "filter",
+    variants: |grid| {
+        let mut axes = vec![Axis::X, Axis::Y];
+        if grid.filter_2d {
+            axes.push(Axis::Both);
+        }
+        let mut out = Vec::new();
+        for signal in grid.signals() {
+            for &axis in &axes {
+                for kernel in grid.with_generic(&grid.filter_kernels) {
+                    let s = Spec::compute(Key::Filter { signal, kernel, axis }, "bilateral.wgsl")
+                        .param("TILE_SIZE", format!("{TILE_SIZE}u"))
+                        .param("AXIS", format!("{}u", axis.index()))
+                        .flags(signal.stage_flags());
+                    out.push(match kernel {
+                        Some(k) => s.param("KERNEL", k),
+                        None => s,
+                    });
+                }
+            }
+        }
+        out
+    },
+};

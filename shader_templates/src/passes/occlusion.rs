@@ -1,0 +1,51 @@
+//! The occlusion pass (ssao.wgsl, ssdo.wgsl): one variant per signal layout,
+//! tile size, estimator and sample count, its Halton set baked in as
+//! unrolled literals; with temporal accumulation, one per phase of the
+//! temporal set.
+
+use super::{Pass, Spec};
+use crate::constants::TEMPORAL_PHASES;
+use crate::halton;
+use crate::variant_key::{Estimator, Key, Signal};
+
+pub(super) const PASS: Pass = Pass {
+    name: "occlusion",
+    variants: |grid| {
+        let mut out = Vec::new();
+        for signal in grid.signals() {
+            for &tile in grid.tile_sizes.iter() {
+                for &estimator in grid.estimators.iter() {
+                    // Phase 0 is uniform sampling's set; temporal accumulation
+                    // adds the others, which the bitmask (no Halton set) lacks.
+                    let phases = if grid.temporal && estimator.uses_halton_set() { TEMPORAL_PHASES } else { 1 };
+                    for phase in 0..phases {
+                        out.extend(grid.samples.iter().map(|&n| spec(signal, estimator, Some(n), tile, phase)));
+                    }
+                    if grid.generic {
+                        out.push(spec(signal, estimator, None, tile, 0));
+                    }
+                }
+            }
+        }
+        out
+    },
+};
+
+fn spec(signal: Signal, estimator: Estimator, samples: Option<u32>, tile: u32, phase: u32) -> Spec {
+    let key = Key::Occlusion { signal, estimator, samples, tile, phase };
+    let template = if signal == Signal::Ssao { "ssao.wgsl" } else { "ssdo.wgsl" };
+    let mut s = Spec::compute(key, template)
+        .param("TILE_SIZE", format!("{tile}u"))
+        .flags(&[estimator.flag()])
+        .flags(signal.occlusion_flags());
+    if let Some(n) = samples {
+        s = s.param("SAMPLE_COUNT", format!("{n}u"));
+        s.samples = sample_literals(&halton::phase_samples(n, phase, TEMPORAL_PHASES));
+    }
+    s
+}
+
+/// A Halton sample set as WGSL literals: direction xyz, radius w.
+fn sample_literals(set: &[halton::HemisphereSample]) -> Vec<String> {
+    set.iter().map(|s| format!("vec4<f32>({:e}, {:e}, {:e}, {:e})", s.dir[0], s.dir[1], s.dir[2], s.radius)).collect()
+}
