@@ -32,7 +32,11 @@ step cargo clippy --workspace --all-targets -- -D warnings
 step cargo test --workspace --no-fail-fast
 # Every public item documented, every intra-doc link resolved.
 RUSTDOCFLAGS="-D warnings" step cargo doc --workspace --no-deps --quiet
-# Each crate packages, and builds from its packaged sources alone. Cargo
+# Each crate packages, and builds from its packaged sources alone: the
+# library with the one backend that examples/embed takes (its default
+# backends are built and tested above, and the sources are the same), so
+# that the app below reuses the wgpu and naga that ssgi's verification built
+# and compiles only ssgi's crates and its own (docs/testing.md). Cargo
 # verifies each crate against the others' packages through a local registry,
 # in the workspace's target directory (the profile in .cargo/config.toml is
 # the workspace's, so what the packages share with it is reused), and takes
@@ -41,7 +45,7 @@ RUSTDOCFLAGS="-D warnings" step cargo doc --workspace --no-deps --quiet
 # removed first.
 step cargo clean --quiet -p ssgi-templates -p ssgi-macros -p ssgi -p ssgi-tools
 rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-*0.1.0 "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ssgi-0.1.0
-step cargo package --workspace --exclude ssgi-compile-fail --quiet
+step cargo package --workspace --exclude ssgi-compile-fail --no-default-features --features ssgi/vulkan --quiet
 step embed
 
 printf 'test.sh: %s\n' "${times[@]}"
