@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Times today's standalone resolve against BASELINE's, interleaved across
-# two builds: `ssgi render --outputs final --timings` of each, ROUNDS rounds
-# (the order flips each round), for SSAO 20 and SSDO 10 at the paper's
-# settings on the dragon at 1024x768. Prints, per configuration, the median
-# of the per-round ratios (current / baseline) of the resolve pass and of
-# the whole GI, with their interquartile range. A target that is a ratio
-# against "today's code" is measured this way.
+# Times today's standalone resolve (or the passes named in PASSES, summed)
+# against BASELINE's, interleaved across two builds: `ssgi render --outputs
+# final --timings` of each, ROUNDS rounds (the order flips each round), for
+# SSAO 20 and SSDO 10 at the paper's settings on the dragon at 1024x768.
+# Prints, per configuration, the median of the per-round ratios (current /
+# baseline) of those passes and of the whole GI, with their interquartile
+# range. A target that is a ratio against "today's code" is measured this way.
 #
-#   ./scripts/against-baseline.sh BASELINE [ROUNDS] [EXTRA RENDER ARGS...]
+#   [PASSES=filter_x,filter_y] ./scripts/against-baseline.sh BASELINE [ROUNDS] [EXTRA RENDER ARGS...]
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
 baseline=${1:?usage: against-baseline.sh BASELINE [ROUNDS] [RENDER ARGS...]}
@@ -28,22 +28,23 @@ for config in "--method ssao --samples 20" "--method ssdo --samples 10"; do
             "${bin[$side]}" render --outputs final --timings $config "$@" --out "$work/$side-$r" >/dev/null
         done
     done
-    python3 - "$work" "$rounds" "$config" <<'PY'
+    python3 - "$work" "$rounds" "$config" "${PASSES:-resolve}" <<'PY'
 import json, sys
-work, rounds, config = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+work, rounds, config, timed = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4].split(",")
 def times(side, r):
     t = json.load(open(f"{work}/{side}-{r}/summary.json"))["timings"]
     passes = dict(zip(t["passes"], t["median_ms"]))
     gi = sum(ms for name, ms in passes.items() if name != "gbuffer")
-    return passes["resolve"], gi
+    return sum(passes[p] for p in timed), gi
 def spread(values):
     v = sorted(values)
     q = lambda p: v[round(p * (len(v) - 1))]
     return f"{q(0.5):.2f} ({q(0.25):.2f}–{q(0.75):.2f})"
 rows = [(times("baseline", r), times("current", r)) for r in range(rounds)]
-print(f"{config}: resolve current/baseline {spread([c[0] / b[0] for b, c in rows])}, "
+name = "+".join(timed)
+print(f"{config}: {name} current/baseline {spread([c[0] / b[0] for b, c in rows])}, "
       f"GI {spread([c[1] / b[1] for b, c in rows])}; "
-      f"baseline resolve {sorted(b[0] for b, _ in rows)[rounds // 2]:.1f} ms, GI {sorted(b[1] for b, _ in rows)[rounds // 2]:.1f} ms; "
-      f"current resolve {sorted(c[0] for _, c in rows)[rounds // 2]:.1f} ms, GI {sorted(c[1] for _, c in rows)[rounds // 2]:.1f} ms ({rounds} rounds)")
+      f"baseline {name} {sorted(b[0] for b, _ in rows)[rounds // 2]:.1f} ms, GI {sorted(b[1] for b, _ in rows)[rounds // 2]:.1f} ms; "
+      f"current {name} {sorted(c[0] for _, c in rows)[rounds // 2]:.1f} ms, GI {sorted(c[1] for _, c in rows)[rounds // 2]:.1f} ms ({rounds} rounds)")
 PY
 done

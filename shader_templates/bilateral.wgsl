@@ -4,6 +4,9 @@
 // The centre always has weight 1, so the sum never divides 0 by 0.
 // AXIS 2 is the 2D kernel; 0 and 1 are the horizontal and vertical passes of
 // the separable approximation (each pass weighs against its own centre).
+// With `guides` (a reduced scale) the geometry is the downsampling's packed
+// guides, view distance and decoded normal in one texel: one fetch a
+// neighbour, no division, no normalisation.
 //#include common.wgsl
 
 //#if generic
@@ -16,6 +19,9 @@ const AXIS: u32 = 2u; //#param
 const TILE_SIZE: u32 = 8u; //#param
 
 //#include neighbourhood.wgsl
+//#if guides
+@group(0) @binding(15) var guides_tex: texture_2d<f32>;
+//#endif
 // SSAO: r32float visibility; SSDO: rgba16float environment (and its bounce,
 // or with `ambient` the two summed in one signal).
 //#if ssao
@@ -43,17 +49,28 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if ssdo
     let center_bounce = textureSampleLevel(bounce_in, point_sampler, uv, 0.0);
     //#endif
+    //#if guides
+    let guide = textureSampleLevel(guides_tex, point_sampler, uv, 0.0);
+    let background = !(guide.x > 0.0);
+    //#else
     let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
-    if (is_background(frame, depth)) {
+    let background = is_background(frame, depth);
+    //#endif
+    if (background) {
         textureStore(signal_out, pixel, center_signal);
         //#if ssdo
         textureStore(bounce_out, pixel, center_bounce);
         //#endif
         return;
     }
+    //#if guides
+    let d0 = guide.x;
+    let n0 = guide.yzw;
+    //#else
     let d0 = view_distance(frame, depth);
-    let scale0 = depth_scale(frame, d0);
     let n0 = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
+    //#endif
+    let scale0 = depth_scale(frame, d0);
 
     let half_kernel = KERNEL / 2;
     let sigma = 0.5 * f32(half_kernel) + 0.5;
@@ -81,12 +98,20 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 continue;
             }
             let quv = (vec2<f32>(q) + 0.5) * texel;
+            //#if guides
+            let qg = textureSampleLevel(guides_tex, point_sampler, quv, 0.0);
+            if (!(qg.x > 0.0)) {
+                continue;
+            }
+            let geometry = geometry_log2_weight(frame, d0, scale0, n0, qg.x, qg.yzw);
+            //#else
             let qd = textureSampleLevel(depth_tex, point_sampler, quv, 0.0).r;
             if (is_background(frame, qd)) {
                 continue;
             }
             let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
             let geometry = geometry_log2_weight(frame, d0, scale0, n0, view_distance(frame, qd), qn);
+            //#endif
             let w = bilateral_weight(f32(dx * dx + dy * dy) * spatial_log2 + geometry);
             //#if ssao
             sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).r;

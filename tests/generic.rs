@@ -92,8 +92,8 @@ fn generic_runs_the_generic_variants_and_only_uniform_sampling() {
         [
             "downsample_generic",
             "ssdo_generic",
-            "filter_ssdo_generic_x",
-            "filter_ssdo_generic_y",
+            "filter_ssdo_generic_x_guides",
+            "filter_ssdo_generic_y_guides",
             "upsample_ssdo_generic",
             "composite_ssdo"
         ]

@@ -103,8 +103,8 @@ fn the_in_app_resolve_plans_no_full_resolution_pass_and_the_layout_its_outputs_n
     let ssdo = plan(Method::Ssdo, Outputs::AMBIENT);
     assert_eq!(
         ssdo.to_string(),
-        "downsample: downsample_x2, ssdo: ssdo_ambient_s10, filter_x: filter_ssdo_ambient_k7_x, \
-         filter_y: filter_ssdo_ambient_k7_y"
+        "downsample: downsample_x2, ssdo: ssdo_ambient_s10, filter_x: filter_ssdo_ambient_k7_x_guides, \
+         filter_y: filter_ssdo_ambient_k7_y_guides"
     );
     assert_eq!(ssdo.ambient().map(|v| v.name), Some("ambient_ssdo_ambient_k3_x2"), "the summed signal");
     let with_occlusion = plan(Method::Ssdo, Outputs { occlusion: true, ..Outputs::AMBIENT });

@@ -37,8 +37,9 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // The temporal pass: three signal layouts, by cameras or motion vectors.
     assert_eq!(count(PassKind::Temporal), 3 * 2);
     // Three signal layouts × the separable x and y passes, and the 2D kernel
-    // (`filter_2d: true`); generic: one of each.
-    assert_eq!(count(PassKind::Filter), 3 * 4 * 3 + 3 * 3);
+    // (`filter_2d: true`); generic: one of each. Twice: at full resolution
+    // from the depth and normals, at a reduced scale from the packed guides.
+    assert_eq!(count(PassKind::Filter), 2 * (3 * 4 * 3 + 3 * 3));
     // The separate upsampling for the two layouts that keep their signals
     // apart: 3 kernels (2, 3, 5) × 2 scales, and generic.
     assert_eq!(count(PassKind::Upsample), 2 * 3 * 2 + 2);
@@ -50,12 +51,12 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     assert_eq!(count(PassKind::Ambient), 3 * (3 * 2 + 1));
     assert_eq!(count(PassKind::Downsample), 2 + 1);
     assert_eq!(count(PassKind::FetchRate), 4);
-    // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 36 filter + 12 upsample
-    // + 12 resolve + 4 composite + 21 in-app modules = 125 for the GI, 20 generic, 4 fetch rate
+    // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 72 filter + 12 upsample
+    // + 12 resolve + 4 composite + 21 in-app modules = 161 for the GI, 29 generic, 4 fetch rate
     // kernels, 120 occlusion variants of phases 1 to 4 and 6 temporal passes;
     // then the other three Halton estimators' copies of the 156 occlusion
     // variants, and the bitmask's 36 (30 specialised, 6 generic; phase 0).
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 125 + 20 + 4 + 120 + 6 + 3 * 156 + 36);
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 161 + 29 + 4 + 120 + 6 + 3 * 156 + 36);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();

@@ -17,10 +17,24 @@ use std::collections::BTreeMap;
 /// `ssao`, `ssdo`), `ambient` (SSDO's environment and bounce summed into one
 /// signal), `generic` and `motion` (the temporal accumulation's reprojection
 /// by motion vectors), the occlusion estimator (`point`, `thickness`,
-/// `reach`, `march`, `bitmask`), and `full` (the in-app resolve at full resolution,
-/// where there is nothing to upsample).
-pub const FLAGS: [&str; 12] =
-    ["none", "ssao", "ssdo", "ambient", "generic", "motion", "point", "thickness", "reach", "march", "bitmask", "full"];
+/// `reach`, `march`, `bitmask`), `full` (the in-app resolve at full resolution,
+/// where there is nothing to upsample) and `guides` (the filter reads the
+/// downsampling's packed guides).
+pub const FLAGS: [&str; 13] = [
+    "none",
+    "ssao",
+    "ssdo",
+    "ambient",
+    "generic",
+    "motion",
+    "point",
+    "thickness",
+    "reach",
+    "march",
+    "bitmask",
+    "full",
+    "guides",
+];
 
 /// Where a generated line came from, for error messages.
 #[derive(Clone, Debug)]

@@ -370,6 +370,11 @@ pub enum Key {
         kernel: Option<u32>,
         /// Which pass.
         axis: Axis,
+        /// Reads the geometry from the downsampling's packed guides (view
+        /// distance and decoded normal in one texel: one fetch a neighbour
+        /// in place of two, at a reduced scale), else from the depth and
+        /// normals (full resolution, where there is no downsampling).
+        guides: bool,
     },
     /// Joint bilateral upsampling into the full-resolution signals.
     Upsample {
@@ -478,11 +483,10 @@ impl fmt::Display for Key {
             Key::Temporal { signal, motion } => {
                 write!(f, "temporal_{}{}", signal.name(), if motion { "_motion" } else { "" })
             }
-            Key::Filter { signal, kernel: Some(k), axis } => {
-                write!(f, "filter_{}_k{k}{}", signal.name(), axis.suffix())
-            }
-            Key::Filter { signal, kernel: None, axis } => {
-                write!(f, "filter_{}_generic{}", signal.name(), axis.suffix())
+            Key::Filter { signal, kernel, axis, guides } => {
+                let kernel = kernel.map_or("_generic".to_string(), |k| format!("_k{k}"));
+                let guides = if guides { "_guides" } else { "" };
+                write!(f, "filter_{}{kernel}{}{guides}", signal.name(), axis.suffix())
             }
             Key::Upsample { signal, upsampling } => jbu(f, "upsample", signal, upsampling),
             Key::Resolve { signal, upsampling } => jbu(f, "resolve", signal, upsampling),

@@ -1,7 +1,7 @@
 //! The geometry-aware bilateral filter (bilateral.wgsl): two separable
 //! passes, x then y, or the 2D kernel in one (`Config::filter_2d`).
 
-use super::planner::{stage_wiring, Planner, StageTargets, OUTPUT};
+use super::planner::{stage_wiring, Planner, StageTargets, GUIDES, OUTPUT};
 use super::{Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
 use crate::variant_key::Axis;
@@ -15,19 +15,26 @@ pub(super) fn plan(
     from: StageTargets,
 ) -> Result<StageTargets, Error> {
     let to = if p.config.scale > 1 { (Target::Filtered, Target::FilteredBounce, Extent::Compute) } else { OUTPUT };
-    let key =
-        |p: &Planner, axis| Key::Filter { signal: p.signal(), kernel: p.specialised(p.config.filter_kernel), axis };
+    // At a reduced scale the geometry comes from the downsampling's packed guides.
+    let guides = p.config.scale > 1;
+    let extra: &[(&'static str, Slot)] = if guides { &[GUIDES] } else { &[] };
+    let key = |p: &Planner, axis| Key::Filter {
+        signal: p.signal(),
+        kernel: p.specialised(p.config.filter_kernel),
+        axis,
+        guides,
+    };
     if p.config.filter_2d {
         p.stage(to);
-        let wiring = stage_wiring(p, geometry, from, to, &[]);
+        let wiring = stage_wiring(p, geometry, from, to, extra);
         p.pass(Some("filter"), key(p, Axis::Both), wiring, Dispatch::Texels(to.2))?;
     } else {
         let between = (Target::FilteredX, Target::FilteredXBounce, Extent::Compute);
         p.stage(between);
         p.stage(to);
-        let wiring = stage_wiring(p, geometry, from, between, &[]);
+        let wiring = stage_wiring(p, geometry, from, between, extra);
         p.pass(Some("filter_x"), key(p, Axis::X), wiring, Dispatch::Texels(between.2))?;
-        let wiring = stage_wiring(p, geometry, between, to, &[]);
+        let wiring = stage_wiring(p, geometry, between, to, extra);
         p.pass(Some("filter_y"), key(p, Axis::Y), wiring, Dispatch::Texels(to.2))?;
     }
     Ok(to)

@@ -246,8 +246,8 @@ mod tests {
         let config = Config { outputs: Outputs::LIGHTING, ..GRID.config() };
         assert_eq!(
             plan(Config { method: Method::Ssdo, ..config }),
-            "downsample: downsample_x2, ssdo: ssdo_ambient_s10, filter_x: filter_ssdo_ambient_k5_x, \
-             filter_y: filter_ssdo_ambient_k5_y, resolve: resolve_ssdo_ambient_k3_x2"
+            "downsample: downsample_x2, ssdo: ssdo_ambient_s10, filter_x: filter_ssdo_ambient_k5_x_guides, \
+             filter_y: filter_ssdo_ambient_k5_y_guides, resolve: resolve_ssdo_ambient_k3_x2"
         );
     }
 
@@ -256,7 +256,7 @@ mod tests {
         let config = Config { method: Method::Ssao, outputs: Outputs::ALL, ..GRID.config() };
         assert_eq!(
             plan(config),
-            "downsample: downsample_x2, ssao: ssao_s10, filter_x: filter_ssao_k5_x, filter_y: filter_ssao_k5_y, \
+            "downsample: downsample_x2, ssao: ssao_s10, filter_x: filter_ssao_k5_x_guides, filter_y: filter_ssao_k5_y_guides, \
              upsample: upsample_ssao_k3_x2, composite: composite_ssao"
         );
     }
@@ -287,7 +287,7 @@ mod tests {
             plan(config),
             "downsample: downsample_x2, importance: importance, classify_levels: classify_levels, \
              classify: classify, classify_args: classify_args, ssao_s10: ssao_s10, ssao_s20: ssao_s20, \
-             filter_x: filter_ssao_k5_x, filter_y: filter_ssao_k5_y"
+             filter_x: filter_ssao_k5_x_guides, filter_y: filter_ssao_k5_y_guides"
         );
     }
 

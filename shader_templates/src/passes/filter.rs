@@ -1,5 +1,7 @@
 //! The geometry-aware bilateral filter (bilateral.wgsl): the separable x and
-//! y passes, and the 2D kernel on request, one variant per kernel.
+//! y passes, and the 2D kernel on request, one variant per kernel; at a
+//! reduced scale reading the downsampling's packed guides, at full
+//! resolution the depth and normals.
 
 use super::{Pass, Spec};
 use crate::constants::TILE_SIZE;
@@ -12,18 +14,28 @@ pub(super) const PASS: Pass = Pass {
         if grid.filter_2d {
             axes.push(Axis::Both);
         }
+        let mut geometry = Vec::new();
+        if grid.scales.contains(&1) {
+            geometry.push(false);
+        }
+        if !grid.reduced_scales().is_empty() {
+            geometry.push(true);
+        }
         let mut out = Vec::new();
         for signal in grid.signals() {
-            for &axis in &axes {
-                for kernel in grid.with_generic(&grid.filter_kernels) {
-                    let s = Spec::compute(Key::Filter { signal, kernel, axis }, "bilateral.wgsl")
-                        .param("TILE_SIZE", format!("{TILE_SIZE}u"))
-                        .param("AXIS", format!("{}u", axis.index()))
-                        .flags(signal.stage_flags());
-                    out.push(match kernel {
-                        Some(k) => s.param("KERNEL", k),
-                        None => s,
-                    });
+            for &guides in &geometry {
+                for &axis in &axes {
+                    for kernel in grid.with_generic(&grid.filter_kernels) {
+                        let s = Spec::compute(Key::Filter { signal, kernel, axis, guides }, "bilateral.wgsl")
+                            .param("TILE_SIZE", format!("{TILE_SIZE}u"))
+                            .param("AXIS", format!("{}u", axis.index()))
+                            .flags(signal.stage_flags())
+                            .flags(if guides { &["guides"] } else { &[] });
+                        out.push(match kernel {
+                            Some(k) => s.param("KERNEL", k),
+                            None => s,
+                        });
+                    }
                 }
             }
         }

@@ -228,8 +228,18 @@ pub fn bounds(
                 let depths = estimator.pixel_depth_fetches(samples as u32);
                 (pass(normal + Fetches { scattered32: f64::from(depths), ..Default::default() }), compute)
             }
-            Key::Filter { axis: Axis::Both, .. } => (signal(1.0) + pass(normal + neighbour * (k * k)), compute),
-            Key::Filter { .. } => (signal(1.0) + pass(normal + neighbour * k), compute),
+            Key::Filter { axis, guides, .. } => {
+                let taps = if axis == Axis::Both { k * k } else { k };
+                // With the packed guides (rgba32float, 128 bits) the pixel and
+                // each neighbour read one guide in place of depth and normal.
+                let guide = Fetches { coherent64: 2.0, ..Default::default() };
+                let fetches = if guides {
+                    guide + (guide + signal(1.0)) * (taps * covered)
+                } else {
+                    pass(normal + neighbour * taps)
+                };
+                (signal(1.0) + fetches, compute)
+            }
             // Per pixel (jbu.wgsl): its depth, then on covered pixels its
             // normal and KERNEL² neighbours; the resolve also reads the
             // pixel's albedo and direct light.
