@@ -20,14 +20,46 @@ fn field<'a>(record: &'a serde_json::Value, name: &str) -> &'a serde_json::Value
     record.get(name).unwrap_or_else(|| panic!("record without `{name}`: {record}"))
 }
 
+/// Whether the bench's line for `scene`'s 64-ray truth says it came from the
+/// cache (`None`: no such line).
+fn truth_cached(stderr: &str, scene: &str) -> Option<bool> {
+    let line = stderr.lines().find(|l| l.starts_with(&format!("ground truth {scene}: 64 rays/px")))?;
+    Some(line.ends_with("cached"))
+}
+
 #[test]
 fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
     let dir = std::env::temp_dir().join(format!("ssgi-bench-quick-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let (out, cache) = (dir.join("out"), dir.join("cache"));
     let (out_s, cache_s) = (out.to_string_lossy().into_owned(), cache.to_string_lossy().into_owned());
+    // The upsampling kernels first, on cornell alone: it traces cornell's
+    // truth, which the sweep after it then finds in the cache.
+    let upsampling = dir.join("upsampling").to_string_lossy().into_owned();
+    let args = ["bench", "--quick", "--upsampling", "--scenes", "cornell", "--out", &upsampling, "--cache", &cache_s];
+    let (code, _, stderr) = ssgi(&args);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(truth_cached(&stderr, "cornell"), Some(false), "{stderr}");
+    let json: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(dir.join("upsampling").join("results.json")).unwrap_or_else(|e| panic!("{e}")),
+    )
+    .unwrap_or_else(|e| panic!("upsampling results.json: {e}"));
+    let records = json["records"].as_array().unwrap_or_else(|| panic!("no upsampling records"));
+    for method in ["ssao", "ssdo"] {
+        // The converged reference configuration, then kernels 2, 3 and 5 at half resolution.
+        let kernels: Vec<_> = records
+            .iter()
+            .filter(|r| r["method"] == method && r["scale"] == 2)
+            .map(|r| r["upsample"].as_u64().unwrap_or(0))
+            .collect();
+        assert_eq!(kernels, [2, 3, 5], "{method}: {records:?}");
+    }
+
     let (code, stdout, stderr) = ssgi(&["bench", "--quick", "--out", &out_s, "--cache", &cache_s]);
     assert_eq!(code, 0, "stdout: {stdout}\nstderr: {stderr}");
+    // The sweep finds cornell's truth in the cache and traces the boxes'.
+    assert_eq!(truth_cached(&stderr, "cornell"), Some(true), "{stderr}");
+    assert_eq!(truth_cached(&stderr, "boxes"), Some(false), "{stderr}");
 
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap_or_else(|e| panic!("{e}")))
@@ -123,11 +155,6 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
             assert_eq!((png.width(), png.height()), (1000, 640));
         }
     }
-
-    // A second run finds the ground truth in the cache.
-    let (code, _, stderr) = ssgi(&["bench", "--quick", "--scenes", "cornell", "--out", &out_s, "--cache", &cache_s]);
-    assert_eq!(code, 0, "{stderr}");
-    assert!(stderr.contains("ground truth cornell: 64 rays/px") && stderr.contains("cached"), "{stderr}");
 
     // Tune picks from the results, prints the grid and emits its variants.
     let results = out.join("results.json");

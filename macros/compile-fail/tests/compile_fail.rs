@@ -1,10 +1,10 @@
 //! Broken templates and out-of-range grids fail the build with a readable
 //! message (the expected messages are the .stderr files next to each case).
-//! The cases expand `ssgi::variants!` as an app does, through `ssgi`; their
-//! crate depends on ssgi alone (one backend), so that trybuild checks them
-//! against few dependencies and not the whole workspace's. That a valid grid
-//! of another crate compiles and runs is `tests/variants.rs`'s
-//! `a_reduced_grid_generates_only_its_variants`.
+//! The cases expand the generator itself, `ssgi_macros::variants!` (what
+//! `ssgi::variants!` re-exports), and each fails inside it, so their crate
+//! depends on the generator alone and trybuild builds nothing else. That a
+//! valid grid of another crate compiles and runs, through `ssgi`, is
+//! `tests/variants.rs`'s `a_reduced_grid_generates_only_its_variants`.
 
 #[test]
 fn generator_errors_fail_the_build() {

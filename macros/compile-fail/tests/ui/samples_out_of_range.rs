@@ -1,9 +1,7 @@
 // 7 samples is not a multiple of the Halton period.
-static GRID: ssgi::Registry = ssgi::variants! {
-    method: [ssao],
-    samples: [10, 7],
-};
-
 fn main() {
-    let _ = &GRID;
+    let _grid = ssgi_macros::variants! {
+        method: [ssao],
+        samples: [10, 7],
+    };
 }

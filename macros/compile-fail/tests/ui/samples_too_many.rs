@@ -1,9 +1,7 @@
 // 60 samples is above the generated range.
-static GRID: ssgi::Registry = ssgi::variants! {
-    method: [ssdo],
-    samples: [60],
-};
-
 fn main() {
-    let _ = &GRID;
+    let _grid = ssgi_macros::variants! {
+        method: [ssdo],
+        samples: [60],
+    };
 }
