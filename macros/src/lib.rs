@@ -96,7 +96,7 @@ fn expand(invocation: &grid::Invocation) -> syn::Result<TokenStream> {
             let stage = match spec.stage {
                 Stage::Vertex => naga::ShaderStage::Vertex,
                 Stage::Fragment => naga::ShaderStage::Fragment,
-                _ => naga::ShaderStage::Compute,
+                Stage::Compute | Stage::Module => naga::ShaderStage::Compute,
             };
             let r = reflect::validate(&expanded, &name, spec.entry_point, stage).map_err(fail)?;
             (expanded.source.clone(), r, spec.entry_point)

@@ -2,7 +2,7 @@
 //! (importance.wgsl), and the tiles' classification into one list per
 //! sample count, with the indirect arguments of each (classify.wgsl).
 
-use super::{Pass, Spec};
+use super::{Pass, Spec, Stage};
 use crate::variant_key::Key;
 
 pub(super) const PASS: Pass = Pass {
@@ -16,7 +16,7 @@ pub(super) const PASS: Pass = Pass {
         });
         let classify =
             [(Key::ClassifyLevels, "build_levels"), (Key::Classify, "main"), (Key::ClassifyArgs, "write_args")]
-                .map(|(key, entry)| Spec { entry_point: entry, ..Spec::compute(key, "classify.wgsl") });
+                .map(|(key, entry)| Spec::compute(key, "classify.wgsl").entry(entry, Stage::Compute));
         importance.chain(classify).collect()
     },
 };

@@ -3,13 +3,13 @@
 
 use super::{Pass, Spec};
 use crate::constants::TILE_SIZE;
-use crate::variant_key::Key;
+use crate::variant_key::{Key, Signal};
 
 pub(super) const PASS: Pass = Pass {
     name: "composite",
     variants: |grid| {
         let signals = std::iter::once(None).chain(grid.signals().into_iter().map(Some));
-        let spec = |signal: Option<crate::variant_key::Signal>| {
+        let spec = |signal: Option<Signal>| {
             let s =
                 Spec::compute(Key::Composite { signal }, "composite.wgsl").param("TILE_SIZE", format!("{TILE_SIZE}u"));
             s.flags(signal.map_or(&["none"][..], |signal| signal.stage_flags()))

@@ -3,7 +3,7 @@
 
 use super::{Pass, Spec};
 use crate::constants::TILE_SIZE;
-use crate::variant_key::Key;
+use crate::variant_key::{Key, Signal};
 
 pub(super) const PASS: Pass = Pass {
     name: "temporal",
@@ -11,7 +11,7 @@ pub(super) const PASS: Pass = Pass {
         if !grid.temporal {
             return Vec::new();
         }
-        let spec = |signal: crate::variant_key::Signal, motion| {
+        let spec = |signal: Signal, motion| {
             let s = Spec::compute(Key::Temporal { signal, motion }, "temporal.wgsl")
                 .param("TILE_SIZE", format!("{TILE_SIZE}u"))
                 .flags(signal.stage_flags());
