@@ -6,7 +6,9 @@
 // the separable approximation (each pass weighs against its own centre).
 // With `guides` (a reduced scale) the geometry is the downsampling's packed
 // guides, view distance and decoded normal in one texel: one fetch a
-// neighbour, no division, no normalisation.
+// neighbour, no division, no normalisation. With `bent`, the bent normal
+// is averaged relative to each neighbour's normal (onto_normal): packed
+// with SSAO's visibility (`packed`), or SSDO's third signal.
 //#include common.wgsl
 
 //#if generic
@@ -22,8 +24,9 @@ const TILE_SIZE: u32 = 8u; //#param
 //#if guides
 @group(0) @binding(15) var guides_tex: texture_2d<f32>;
 //#endif
-// SSAO: r32float visibility; SSDO: rgba16float environment (and its bounce,
-// or with `ambient` the two summed in one signal).
+// SSAO: r32float visibility (`packed`: rgba16float, r the visibility, gba
+// the bent normal); SSDO: rgba16float environment (and its bounce, or with
+// `ambient` the two summed in one signal).
 //#if ssao
 @group(0) @binding(5) var signal_out: texture_storage_2d<r32float, write>;
 //#else
@@ -31,6 +34,9 @@ const TILE_SIZE: u32 = 8u; //#param
 //#endif
 //#if ssdo
 @group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
+//#if bent
+@group(0) @binding(21) var bent_out: texture_storage_2d<rgba16float, write>;
+//#endif
 //#endif
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
@@ -48,6 +54,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let center_signal = textureSampleLevel(signal_in, point_sampler, uv, 0.0);
     //#if ssdo
     let center_bounce = textureSampleLevel(bounce_in, point_sampler, uv, 0.0);
+    //#if bent
+    let center_bent = textureSampleLevel(bent_in, point_sampler, uv, 0.0);
+    //#endif
     //#endif
     //#if guides
     let guide = textureSampleLevel(guides_tex, point_sampler, uv, 0.0);
@@ -60,6 +69,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         textureStore(signal_out, pixel, center_signal);
         //#if ssdo
         textureStore(bounce_out, pixel, center_bounce);
+        //#if bent
+        textureStore(bent_out, pixel, center_bent);
+        //#endif
         //#endif
         return;
     }
@@ -84,9 +96,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if ambient
     var sum = vec3<f32>(0.0);
     //#endif
+    //#if packed
+    var sum = vec4<f32>(0.0);
+    //#endif
     //#if ssdo
     var sum = vec4<f32>(0.0);
     var bounce_sum = vec4<f32>(0.0);
+    //#if bent
+    var bent_sum = vec4<f32>(0.0);
+    //#endif
     //#endif
     var weight_sum = 0.0;
     let reach_y = select(half_kernel, 0, AXIS == 0u);
@@ -112,6 +130,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
             let geometry = geometry_log2_weight(frame, d0, scale0, n0, view_distance(frame, qd), qn);
             //#endif
+            //#if bent
+            //#if guides
+            let nq = qg.yzw;
+            //#else
+            let nq = qn;
+            //#endif
+            //#endif
             let w = bilateral_weight(f32(dx * dx + dy * dy) * spatial_log2 + geometry);
             //#if ssao
             sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).r;
@@ -119,9 +144,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             //#if ambient
             sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).rgb;
             //#endif
+            //#if packed
+            sum += w * onto_normal(textureSampleLevel(signal_in, point_sampler, quv, 0.0), nq, n0);
+            //#endif
             //#if ssdo
             sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
             bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
+            //#if bent
+            bent_sum += w * onto_normal(textureSampleLevel(bent_in, point_sampler, quv, 0.0), nq, n0);
+            //#endif
             //#endif
             weight_sum += w;
         }
@@ -134,8 +165,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if ambient
     textureStore(signal_out, pixel, vec4<f32>(sum * inv, 1.0));
     //#endif
+    //#if packed
+    textureStore(signal_out, pixel, sum * inv);
+    //#endif
     //#if ssdo
     textureStore(signal_out, pixel, sum * inv);
     textureStore(bounce_out, pixel, bounce_sum * inv);
+    //#if bent
+    textureStore(bent_out, pixel, bent_sum * inv);
+    //#endif
     //#endif
 }

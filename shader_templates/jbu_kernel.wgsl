@@ -29,9 +29,16 @@ const SCALE: u32 = 2u; //#param
 @group(0) @binding(15) var guides_tex: texture_2d<f32>;
 
 struct Upsampled {
+    // With `packed`: SSAO's visibility (r) and bent normal (gba).
     signal: vec4<f32>,
     // SSDO's bounce; 0 for SSAO.
     bounce: vec4<f32>,
+    //#if ssdo
+    //#if bent
+    // SSDO's bent normal: r the open fraction, gba the mean open direction.
+    bent: vec4<f32>,
+    //#endif
+    //#endif
 }
 
 // The signals upsampled to full-resolution pixel `pixel`, a surface at
@@ -62,6 +69,14 @@ fn jbu_upsample(pixel: vec2<i32>, depth: f32, n0: vec3<f32>) -> Upsampled {
     //#endif
     //#if ssdo
     var bounce_sum = vec4<f32>(0.0);
+    //#endif
+    //#if packed
+    var sum = vec4<f32>(0.0);
+    //#endif
+    //#if ssdo
+    //#if bent
+    var bent_sum = vec4<f32>(0.0);
+    //#endif
     //#endif
     var weight_sum = 0.0;
     // Kernel 2 is the bilinear footprint: the four texels around the pixel's
@@ -105,10 +120,27 @@ fn jbu_upsample(pixel: vec2<i32>, depth: f32, n0: vec3<f32>) -> Upsampled {
             //#if ssdo
             bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
             //#endif
+            // The bent normal relative to each texel's normal (onto_normal).
+            //#if packed
+            sum += w * onto_normal(textureSampleLevel(signal_in, point_sampler, quv, 0.0), guide.yzw, n0);
+            //#endif
+            //#if ssdo
+            //#if bent
+            bent_sum += w * onto_normal(textureSampleLevel(bent_in, point_sampler, quv, 0.0), guide.yzw, n0);
+            //#endif
+            //#endif
             weight_sum += w;
         }
     }
+    //#if ssdo
+    //#if bent
+    var up = Upsampled(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    //#else
     var up = Upsampled(vec4<f32>(0.0), vec4<f32>(0.0));
+    //#endif
+    //#else
+    var up = Upsampled(vec4<f32>(0.0), vec4<f32>(0.0));
+    //#endif
     if (weight_sum > 1.0e-6) {
         let inv = 1.0 / weight_sum;
         //#if ssao
@@ -120,14 +152,29 @@ fn jbu_upsample(pixel: vec2<i32>, depth: f32, n0: vec3<f32>) -> Upsampled {
         //#if ssdo
         up.signal = sum * inv;
         //#endif
+        //#if packed
+        up.signal = sum * inv;
+        //#endif
         //#if ssdo
         up.bounce = bounce_sum * inv;
+        //#if bent
+        up.bent = bent_sum * inv;
+        //#endif
         //#endif
     } else {
         let nearest_uv = (vec2<f32>(nearest) + 0.5) * texel;
         up.signal = textureSampleLevel(signal_in, point_sampler, nearest_uv, 0.0);
+        //#if bent
+        let nearest_normal = textureSampleLevel(guides_tex, point_sampler, nearest_uv, 0.0).yzw;
+        //#endif
+        //#if packed
+        up.signal = onto_normal(up.signal, nearest_normal, n0);
+        //#endif
         //#if ssdo
         up.bounce = textureSampleLevel(bounce_in, point_sampler, nearest_uv, 0.0);
+        //#if bent
+        up.bent = onto_normal(textureSampleLevel(bent_in, point_sampler, nearest_uv, 0.0), nearest_normal, n0);
+        //#endif
         //#endif
     }
     return up;

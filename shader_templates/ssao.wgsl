@@ -1,11 +1,19 @@
 // Screen-space ambient occlusion: the fraction of Halton directions whose
 // segment to the sample point the estimator finds open, cosine-weighted by
-// construction of the sample set.
+// construction of the sample set. With `bent`, also the bent normal: the
+// mean of the open directions, world space, unnormalised (its length is at
+// most the visibility, so the filter and upsampling average it linearly),
+// packed with the visibility in one rgba16float signal (r the visibility,
+// gba the bent normal).
 //#include common.wgsl
 
 //#include occlusion_inputs.wgsl
 //#include estimator.wgsl
+//#if bent
+@group(0) @binding(5) var occlusion_out: texture_storage_2d<rgba16float, write>;
+//#else
 @group(0) @binding(5) var occlusion_out: texture_storage_2d<r32float, write>;
+//#endif
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main(
@@ -16,7 +24,11 @@ fn main(
     // pixel, uv and depth of this invocation's tile-list entry
     //#include tile_pixel.wgsl
     if (is_background(frame, depth)) {
+        //#if bent
+        textureStore(occlusion_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 0.0));
+        //#else
         textureStore(occlusion_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 1.0));
+        //#endif
         return;
     }
     let p = world_position(frame, uv, depth);
@@ -46,6 +58,20 @@ fn main(
     let s = sin(angle);
 
     var occlusion = 0.0;
+    //#if bent
+    // In the tangent frame, turned to world space once after the loop.
+    var bent = vec3<f32>(0.0);
+    //#unroll SAMPLE_COUNT
+    {
+        let d = vec3<f32>(c * SAMPLE.x - s * SAMPLE.y, s * SAMPLE.x + c * SAMPLE.y, SAMPLE.z);
+        let blocked = sample_occluder(p, p + basis * d * (SAMPLE.w * radius), SAMPLE.w, pixel, radius, bias).z;
+        occlusion += blocked;
+        bent += (1.0 - blocked) * d;
+    }
+    //#endunroll
+    let visibility = clamp(1.0 - occlusion / f32(SAMPLE_COUNT), 0.0, 1.0);
+    textureStore(occlusion_out, pixel, vec4<f32>(visibility, basis * bent / f32(SAMPLE_COUNT)));
+    //#else
     //#unroll SAMPLE_COUNT
     {
         let d = vec3<f32>(c * SAMPLE.x - s * SAMPLE.y, s * SAMPLE.x + c * SAMPLE.y, SAMPLE.z);
@@ -54,5 +80,6 @@ fn main(
     //#endunroll
     let visibility = clamp(1.0 - occlusion / f32(SAMPLE_COUNT), 0.0, 1.0);
     textureStore(occlusion_out, pixel, vec4<f32>(visibility, 0.0, 0.0, 1.0));
+    //#endif
     //#endif
 }

@@ -6,7 +6,9 @@
 // With the `ambient` flag (an app that asks for the lighting alone) it stores
 // their sum in one signal: the lighting needs only environment + bounce, and
 // the filter and resolve are linear in it, so one texture is filtered and
-// read where the two-signal layout has two.
+// read where the two-signal layout has two. With `bent`, also the bent
+// normal, as ssao.wgsl computes it, as a third signal (r the open fraction,
+// gba the bent normal).
 //#include common.wgsl
 
 //#include occlusion_inputs.wgsl
@@ -17,6 +19,9 @@
 //#if !ambient
 // rgb: irradiance of the one-bounce indirect light.
 @group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
+//#endif
+//#if bent
+@group(0) @binding(21) var bent_out: texture_storage_2d<rgba16float, write>;
 //#endif
 
 // Direct radiance of the visible surface at `uv`, the light it bounces:
@@ -57,6 +62,9 @@ fn main(
         //#if !ambient
         textureStore(bounce_out, pixel, vec4<f32>(0.0));
         //#endif
+        //#if bent
+        textureStore(bent_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 0.0));
+        //#endif
         return;
     }
     let p = world_position(frame, uv, depth);
@@ -95,12 +103,18 @@ fn main(
     var environment = vec3<f32>(0.0);
     var bounce = vec3<f32>(0.0);
     var open = 0.0;
+    //#if bent
+    var bent = vec3<f32>(0.0);
+    //#endif
     //#unroll SAMPLE_COUNT
     {
         let w = basis * vec3<f32>(c * SAMPLE.x - s * SAMPLE.y, s * SAMPLE.x + c * SAMPLE.y, SAMPLE.z);
         let hit = sample_occluder(p, p + w * (SAMPLE.w * radius), SAMPLE.w, pixel, radius, bias);
         environment += environment_radiance(frame, w) * (1.0 - hit.z);
         open += 1.0 - hit.z;
+        //#if bent
+        bent += (1.0 - hit.z) * w;
+        //#endif
         if (hit.z > 0.0) {
             bounce += hit.z * occluder_bounce(p, n, hit.xy, hit.w, area);
         }
@@ -108,6 +122,9 @@ fn main(
     //#endunroll
     let inv_n = 1.0 / f32(SAMPLE_COUNT);
     let visibility = vec4<f32>(environment * (3.14159265 * inv_n), clamp(open * inv_n, 0.0, 1.0));
+    //#if bent
+    textureStore(bent_out, pixel, vec4<f32>(visibility.a, bent * inv_n));
+    //#endif
     //#endif
     //#if ambient
     textureStore(visibility_out, pixel, visibility + vec4<f32>(bounce * frame.bounce_strength, 0.0));

@@ -79,6 +79,9 @@ impl Shader {
 /// | nothing ([`Outputs::NONE`]) | none: the compute-resolution signals only ([`Pipeline::signal`](crate::Pipeline::signal)) | none |
 /// | the in-app resolve alone ([`Outputs::AMBIENT`]) | none: the app's own pass resolves ([`Pipeline::ambient`](crate::Pipeline::ambient)) | none |
 ///
+/// Bent normals ([`Outputs::bent_normals`]) ride with the occlusion: a third
+/// signal through the filter and the upsampling, beside the occlusion.
+///
 /// SSDO's upsampling writes its occlusion and bounce together, so asking for
 /// either gives both. At scale 1 the last compute-resolution stage writes
 /// the occlusion (and bounce) and the composite reads them.
@@ -99,26 +102,38 @@ pub struct Outputs {
     /// method; reads no albedo or direct light (the app's pass has them).
     #[cfg_attr(feature = "serde", serde(default))]
     pub ambient: bool,
+    /// Full-resolution bent normals, [`Pipeline::bent_normals`](crate::Pipeline::bent_normals):
+    /// the occlusion pass also averages its open directions, and the filter
+    /// and upsampling carry that as a third signal. Needs a Halton estimator
+    /// (not the bitmask), no temporal accumulation, and a grid with
+    /// `bent_normals: true`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub bent_normals: bool,
 }
 
 impl Outputs {
     /// The lighting, the occlusion and the bounce (the paper's separate
     /// upsampling and composite).
-    pub const ALL: Outputs = Outputs { lighting: true, occlusion: true, bounce: true, ambient: false };
+    pub const ALL: Outputs =
+        Outputs { lighting: true, occlusion: true, bounce: true, ambient: false, bent_normals: false };
     /// The lighting alone, through the fused resolve.
-    pub const LIGHTING: Outputs = Outputs { lighting: true, occlusion: false, bounce: false, ambient: false };
+    pub const LIGHTING: Outputs =
+        Outputs { lighting: true, occlusion: false, bounce: false, ambient: false, bent_normals: false };
     /// The full-resolution occlusion alone (and SSDO's bounce, which its
     /// upsampling writes with it): no albedo or direct light needed for SSAO.
-    pub const OCCLUSION: Outputs = Outputs { lighting: false, occlusion: true, bounce: false, ambient: false };
+    pub const OCCLUSION: Outputs =
+        Outputs { lighting: false, occlusion: true, bounce: false, ambient: false, bent_normals: false };
     /// No full-resolution output: the compute-resolution signals only.
-    pub const NONE: Outputs = Outputs { lighting: false, occlusion: false, bounce: false, ambient: false };
+    pub const NONE: Outputs =
+        Outputs { lighting: false, occlusion: false, bounce: false, ambient: false, bent_normals: false };
     /// The in-app resolve alone: no full-resolution pass of ssgi's; the
     /// app's own pass includes the module ([`Pipeline::ambient`](crate::Pipeline::ambient)).
-    pub const AMBIENT: Outputs = Outputs { lighting: false, occlusion: false, bounce: false, ambient: true };
+    pub const AMBIENT: Outputs =
+        Outputs { lighting: false, occlusion: false, bounce: false, ambient: true, bent_normals: false };
 
-    /// Whether any full-resolution signal (occlusion or bounce) is asked for.
+    /// Whether any full-resolution signal (occlusion, bounce or bent normals) is asked for.
     pub fn signals(self) -> bool {
-        self.occlusion || self.bounce
+        self.occlusion || self.bounce || self.bent_normals
     }
 
     /// Whether the lit result is asked for, from ssgi's resolve or the app's.
@@ -127,12 +142,18 @@ impl Outputs {
     }
 
     /// The comma list `ssgi render --outputs` takes: `final`, `occlusion`,
-    /// `bounce`, `ambient`.
+    /// `bounce`, `ambient`, `bent_normals`.
     pub fn names(self) -> Vec<&'static str> {
-        [(self.lighting, "final"), (self.occlusion, "occlusion"), (self.bounce, "bounce"), (self.ambient, "ambient")]
-            .into_iter()
-            .filter_map(|(on, name)| on.then_some(name))
-            .collect()
+        [
+            (self.lighting, "final"),
+            (self.occlusion, "occlusion"),
+            (self.bounce, "bounce"),
+            (self.ambient, "ambient"),
+            (self.bent_normals, "bent_normals"),
+        ]
+        .into_iter()
+        .filter_map(|(on, name)| on.then_some(name))
+        .collect()
     }
 }
 
@@ -144,7 +165,7 @@ impl Default for Outputs {
 
 impl std::str::FromStr for Outputs {
     type Err = String;
-    /// A comma list of `final`, `occlusion`, `bounce` and `ambient`, or `none`.
+    /// A comma list of `final`, `occlusion`, `bounce`, `ambient` and `bent_normals`, or `none`.
     fn from_str(s: &str) -> Result<Self, String> {
         let mut outputs = Outputs::NONE;
         for name in s.split(',').map(str::trim) {
@@ -153,10 +174,11 @@ impl std::str::FromStr for Outputs {
                 "occlusion" => outputs.occlusion = true,
                 "bounce" => outputs.bounce = true,
                 "ambient" => outputs.ambient = true,
+                "bent_normals" => outputs.bent_normals = true,
                 "none" => {}
                 _ => {
                     return Err(format!(
-                        "unknown output `{name}`: expected a comma list of final, occlusion, bounce, ambient (or none)"
+                        "unknown output `{name}`: expected a comma list of final, occlusion, bounce, ambient, bent_normals (or none)"
                     ))
                 }
             }
@@ -509,7 +531,29 @@ impl Config {
             }
         }
 
+        if self.outputs.bent_normals && self.method != Method::None {
+            // Averaged from the Halton set's directions, which the bitmask
+            // lacks; the temporal pass does not carry a third signal.
+            if !self.estimator.uses_halton_set() {
+                return Err(invalid(
+                    "outputs.bent_normals",
+                    format!("on with the {} estimator", self.estimator),
+                    "off, or an estimator with a Halton set (point, thickness, reach or march)",
+                ));
+            }
+            if self.temporal.is_some() {
+                return Err(invalid("outputs.bent_normals", "on with temporal accumulation", "off, or temporal off"));
+            }
+        }
+
         let grid = &registry.grid;
+        if self.outputs.bent_normals && self.method != Method::None && !grid.bent_normals {
+            return Err(Error::NotInGrid {
+                field: "outputs.bent_normals",
+                value: "on".into(),
+                generated: "no bent-normal variants (`bent_normals: true`)".into(),
+            });
+        }
         if self.temporal.is_some() && self.method != Method::None && !grid.temporal {
             return Err(Error::NotInGrid {
                 field: "temporal",

@@ -13,7 +13,7 @@ mod bitmask;
 use crate::halton;
 use crate::passes::{FrameUniforms, TemporalUniforms};
 use crate::Estimator;
-use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 
 /// A float image, `channels` values per texel, rows top to bottom.
 #[derive(Clone, Debug, PartialEq)]
@@ -308,6 +308,101 @@ pub fn ssao_with(f: &Frame, depth: &Image, normals: &Image, set: &[halton::Hemis
         }
     }
     out
+}
+
+/// The bent normal at the compute resolution as ssao.wgsl and ssdo.wgsl
+/// compute it with `bent` (Halton estimators): r the visibility, gba the
+/// mean of the open sample directions, world space (visibility 1 and 0 on
+/// the background).
+pub fn bent_normals(f: &Frame, depth: &Image, normals: &Image, samples: u32) -> Image {
+    let set = halton::hemisphere_samples(samples);
+    let mut out = Image::new(depth.width, depth.height, 4);
+    for y in 0..depth.height {
+        for x in 0..depth.width {
+            let Some(px) = pixel_setup(f, depth, normals, x, y) else {
+                out.store(x, y, Vec4::X);
+                continue;
+            };
+            let (blocked, open) = set.iter().fold((0.0, Vec3::ZERO), |(blocked, open), s| {
+                let d = sample_direction(&px, s);
+                let b = sample_occluder(f, depth, px.p, px.p + d * (s.radius * f.radius), s.radius, (x, y)).1;
+                (blocked + b, open + (1.0 - b) * d)
+            });
+            let n = set.len() as f32;
+            out.store(x, y, Vec4::new((1.0 - blocked / n).clamp(0.0, 1.0), open.x / n, open.y / n, open.z / n));
+        }
+    }
+    out
+}
+
+/// `onto_normal` in neighbourhood.wgsl, as images: the filter or the
+/// upsampling of a bent normal `bent` (r the visibility, gba the mean open
+/// direction) relative to each texel's normal is the filter (or upsampling)
+/// `average` of three images, the bent normal, its component s along its
+/// texel's normal n, and n·s, recombined at each output pixel with its own
+/// normal n0 as bent + n0·s − n·s. `normals` are the texels' (encoded), and
+/// `normal_at(x, y)` the output pixel's decoded normal.
+fn along_own_normal(
+    bent: &Image,
+    normals: &Image,
+    average: impl Fn(&[&Image]) -> Vec<Image>,
+    normal_at: impl Fn(u32, u32) -> Vec3,
+) -> Image {
+    let mut along = Image::new(bent.width, bent.height, 1);
+    let mut weighted = Image::new(bent.width, bent.height, 4);
+    for y in 0..bent.height {
+        for x in 0..bent.width {
+            let n = decode_normal(normals.load(x, y).truncate());
+            let s = bent.load(x, y).yzw().dot(n);
+            along.store(x, y, Vec4::splat(s));
+            weighted.store(x, y, (n * s).extend(0.0));
+        }
+    }
+    let [b, s, ns]: [Image; 3] = match average(&[bent, &along, &weighted]).try_into() {
+        Ok(images) => images,
+        Err(_) => unreachable!("three images in, three out"),
+    };
+    let mut out = b.clone();
+    for y in 0..b.height {
+        for x in 0..b.width {
+            let v = b.load(x, y);
+            let g = v.yzw() + normal_at(x, y) * s.load(x, y).x - ns.load(x, y).truncate();
+            out.store(x, y, Vec4::new(v.x, g.x, g.y, g.z));
+        }
+    }
+    out
+}
+
+/// The bilateral filter of a bent normal (see [`bent_normals`]) relative to
+/// each texel's normal, as bilateral.wgsl filters it with `bent`.
+pub fn bilateral_bent(f: &Frame, depth: &Image, normals: &Image, bent: &Image, kernel: u32, axis: u32) -> Image {
+    along_own_normal(
+        bent,
+        normals,
+        |images| bilateral(f, depth, normals, images, kernel, axis),
+        |x, y| decode_normal(normals.load(x, y).truncate()),
+    )
+}
+
+/// The joint bilateral upsampling of a bent normal relative to each texel's
+/// normal, onto each full-resolution pixel's own (jbu_kernel.wgsl with
+/// `bent`); background pixels get visibility 1 and a bent normal of 0.
+#[allow(clippy::too_many_arguments)]
+pub fn upsample_bent(
+    f: &Frame,
+    low_depth: &Image,
+    low_normals: &Image,
+    full_depth: &Image,
+    full_normals: &Image,
+    bent: &Image,
+    kernel: u32,
+    scale: u32,
+) -> Image {
+    let background = [Vec4::X, Vec4::ZERO, Vec4::ZERO];
+    let average = |images: &[&Image]| {
+        upsample(f, low_depth, low_normals, full_depth, full_normals, images, &background, kernel, scale)
+    };
+    along_own_normal(bent, low_normals, average, |x, y| decode_normal(full_normals.load(x, y).truncate()))
 }
 
 /// `occluder_radiance` in ssdo.wgsl: the direct light the surface at `uv`

@@ -31,18 +31,21 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // variant per tile size. SSDO twice: its environment and bounce
     // separate, and summed (`ssdo_ambient`). All of it once per estimator
     // (`estimator: [point, thickness, reach, march, bitmask]`), except that
-    // the bitmask, which has no Halton set, has no temporal phases.
-    assert_eq!(count(PassKind::Ssao), 4 * (5 * 10 + 2) + (5 * 2 + 2));
-    assert_eq!(count(PassKind::Ssdo), 2 * (4 * (5 * 10 + 2) + (5 * 2 + 2)));
+    // the bitmask, which has no Halton set, has no temporal phases. With
+    // the bent normal (`bent_normals: true`): once more per Halton
+    // estimator, phase 0 alone (SSDO's layout with it keeps the bounce apart).
+    assert_eq!(count(PassKind::Ssao), 4 * (5 * 10 + 2) + (5 * 2 + 2) + 4 * (5 * 2 + 2));
+    assert_eq!(count(PassKind::Ssdo), 2 * (4 * (5 * 10 + 2) + (5 * 2 + 2)) + 4 * (5 * 2 + 2));
     // The temporal pass: three signal layouts, by cameras or motion vectors.
     assert_eq!(count(PassKind::Temporal), 3 * 2);
-    // Three signal layouts × the separable x and y passes, and the 2D kernel
-    // (`filter_2d: true`); generic: one of each. Twice: at full resolution
-    // from the depth and normals, at a reduced scale from the packed guides.
-    assert_eq!(count(PassKind::Filter), 2 * (3 * 4 * 3 + 3 * 3));
-    // The separate upsampling for the two layouts that keep their signals
+    // Five signal layouts (three, and the two with the bent normal) × the
+    // separable x and y passes, and the 2D kernel (`filter_2d: true`);
+    // generic: one of each. Twice: at full resolution from the depth and
+    // normals, at a reduced scale from the packed guides.
+    assert_eq!(count(PassKind::Filter), 2 * (5 * 4 * 3 + 5 * 3));
+    // The separate upsampling for the four layouts that keep their signals
     // apart: 3 kernels (2, 3, 5) × 2 scales, and generic.
-    assert_eq!(count(PassKind::Upsample), 2 * 3 * 2 + 2);
+    assert_eq!(count(PassKind::Upsample), 4 * 3 * 2 + 4);
     // The fused resolve (the lighting alone) for the two layouts it can
     // read, SSAO's and SSDO's summed: 3 kernels × 2 scales, and generic.
     assert_eq!(count(PassKind::Resolve), 2 * 3 * 2 + 2);
@@ -55,8 +58,9 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // + 12 resolve + 4 composite + 21 in-app modules = 161 for the GI, 29 generic, 4 fetch rate
     // kernels, 120 occlusion variants of phases 1 to 4 and 6 temporal passes;
     // then the other three Halton estimators' copies of the 156 occlusion
-    // variants, and the bitmask's 36 (30 specialised, 6 generic; phase 0).
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 161 + 29 + 4 + 120 + 6 + 3 * 156 + 36);
+    // variants, and the bitmask's 36 (30 specialised, 6 generic; phase 0);
+    // then the bent normal's 96 occlusion, 60 filter and 14 upsampling variants.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 161 + 29 + 4 + 120 + 6 + 3 * 156 + 36 + 96 + 60 + 14);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();
@@ -140,8 +144,19 @@ fn default_grid_configs() -> Vec<Config> {
         Outputs { occlusion: true, ..Outputs::AMBIENT },
         Outputs { lighting: true, ..Outputs::AMBIENT },
     ];
-    let outputs =
-        [Outputs::ALL, Outputs::LIGHTING, Outputs::OCCLUSION, bounce, Outputs::NONE, in_app[0], in_app[1], in_app[2]];
+    let bent = [Outputs { bent_normals: true, ..Outputs::OCCLUSION }, Outputs { bent_normals: true, ..Outputs::ALL }];
+    let outputs = [
+        Outputs::ALL,
+        Outputs::LIGHTING,
+        Outputs::OCCLUSION,
+        bounce,
+        Outputs::NONE,
+        in_app[0],
+        in_app[1],
+        in_app[2],
+        bent[0],
+        bent[1],
+    ];
     // Each dimension in turn multiplies the configurations so far.
     let expand = |configs: Vec<Config>, each: &dyn Fn(Config) -> Vec<Config>| -> Vec<Config> {
         configs.into_iter().flat_map(each).collect()

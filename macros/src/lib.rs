@@ -154,7 +154,8 @@ fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
             list(quote! { [#(#l),*] })
         });
     let (estimators, adaptive, gbuffer, filter_2d) = (list(estimators), grid.adaptive, grid.gbuffer, grid.filter_2d);
-    let (generic, fetch_rate, temporal) = (grid.generic, grid.fetch_rate, grid.temporal);
+    let (generic, fetch_rate, temporal, bent_normals) =
+        (grid.generic, grid.fetch_rate, grid.temporal, grid.bent_normals);
     Ok(quote! {
         ::ssgi::registry::Grid {
             methods: #methods,
@@ -170,6 +171,7 @@ fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
             generic: #generic,
             fetch_rate: #fetch_rate,
             temporal: #temporal,
+            bent_normals: #bent_normals,
         }
     })
 }

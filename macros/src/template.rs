@@ -18,9 +18,10 @@ use std::collections::BTreeMap;
 /// signal), `generic` and `motion` (the temporal accumulation's reprojection
 /// by motion vectors), the occlusion estimator (`point`, `thickness`,
 /// `reach`, `march`, `bitmask`), `full` (the in-app resolve at full resolution,
-/// where there is nothing to upsample) and `guides` (the filter reads the
-/// downsampling's packed guides).
-pub const FLAGS: [&str; 13] = [
+/// where there is nothing to upsample), `guides` (the filter reads the
+/// downsampling's packed guides), `bent` (the signal carries the bent normal)
+/// and `packed` (SSAO's visibility and bent normal in one signal).
+pub const FLAGS: [&str; 15] = [
     "none",
     "ssao",
     "ssdo",
@@ -34,6 +35,8 @@ pub const FLAGS: [&str; 13] = [
     "bitmask",
     "full",
     "guides",
+    "bent",
+    "packed",
 ];
 
 /// Where a generated line came from, for error messages.

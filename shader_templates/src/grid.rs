@@ -40,6 +40,10 @@ pub struct Grid {
     /// `temporal:` temporal accumulation: the temporal pass, and the
     /// occlusion variants that take one subset of a larger set per frame.
     pub temporal: bool,
+    /// `bent_normals:` the occlusion, filter and upsampling variants that
+    /// also carry the bent normal ([`Signal::bent`]), for the grid's Halton
+    /// estimators (the bitmask has no sample directions to average).
+    pub bent_normals: bool,
 }
 
 impl Grid {
@@ -56,6 +60,21 @@ impl Grid {
             }
         }
         out
+    }
+
+    /// The signal layouts with the bent normal (none unless the grid asks).
+    pub fn bent_signals(&self) -> Vec<Signal> {
+        if !self.bent_normals {
+            return Vec::new();
+        }
+        self.methods
+            .iter()
+            .filter_map(|m| match m {
+                Method::Ssao => Some(Signal::SsaoBent),
+                Method::Ssdo => Some(Signal::SsdoBent),
+                Method::None => None,
+            })
+            .collect()
     }
 
     /// The scales below full resolution.

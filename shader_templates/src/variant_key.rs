@@ -111,6 +111,12 @@ pub enum Signal {
     /// SSDO's environment and bounce summed into one signal: only the
     /// lighting can be made from it, so it has no separate upsampling.
     SsdoSummed,
+    /// SSAO's visibility and its bent normal packed in one rgba16float
+    /// signal: r the visibility, gba the bent normal (see [`Signal::bent`]).
+    SsaoBent,
+    /// SSDO's environment and bounce apart, and the bent normal as a third
+    /// signal (rgba16float: r the open fraction, gba the bent normal).
+    SsdoBent,
 }
 
 impl Signal {
@@ -120,6 +126,40 @@ impl Signal {
             Signal::Ssao => "ssao",
             Signal::Ssdo => "ssdo",
             Signal::SsdoSummed => "ssdo_ambient",
+            Signal::SsaoBent => "ssao_bent",
+            Signal::SsdoBent => "ssdo_bent",
+        }
+    }
+
+    /// The method whose signal it is.
+    pub fn method(self) -> Method {
+        match self {
+            Signal::Ssao | Signal::SsaoBent => Method::Ssao,
+            Signal::Ssdo | Signal::SsdoSummed | Signal::SsdoBent => Method::Ssdo,
+        }
+    }
+
+    /// Whether it carries the bent normal: the cosine-weighted mean of the
+    /// open sample directions (world space, length at most the visibility),
+    /// which the filter and upsampling average relative to each texel's
+    /// normal. SSAO packs it with its visibility; SSDO carries it as a third
+    /// texture ([`Signal::bent_texture`]).
+    pub fn bent(self) -> bool {
+        matches!(self, Signal::SsaoBent | Signal::SsdoBent)
+    }
+
+    /// Whether the bent normal is a texture of its own (SSDO's), not packed
+    /// into the signal (SSAO's).
+    pub fn bent_texture(self) -> bool {
+        self == Signal::SsdoBent
+    }
+
+    /// The same layout without the bent normal.
+    pub fn without_bent(self) -> Signal {
+        match self {
+            Signal::SsaoBent => Signal::Ssao,
+            Signal::SsdoBent => Signal::Ssdo,
+            other => other,
         }
     }
 
@@ -129,6 +169,8 @@ impl Signal {
             Signal::Ssao => &["ssao"],
             Signal::Ssdo => &["ssdo"],
             Signal::SsdoSummed => &["ssdo", "ambient"],
+            Signal::SsaoBent => &["ssao", "bent"],
+            Signal::SsdoBent => &["ssdo", "bent"],
         }
     }
 
@@ -138,6 +180,8 @@ impl Signal {
             Signal::Ssao => &["ssao"],
             Signal::Ssdo => &["ssdo"],
             Signal::SsdoSummed => &["ambient"],
+            Signal::SsaoBent => &["packed", "bent"],
+            Signal::SsdoBent => &["ssdo", "bent"],
         }
     }
 }
@@ -423,7 +467,7 @@ impl Key {
             Key::Downsample { .. } => PassKind::Downsample,
             Key::Importance { .. } => PassKind::Importance,
             Key::ClassifyLevels | Key::Classify | Key::ClassifyArgs => PassKind::Classify,
-            Key::Occlusion { signal: Signal::Ssao, .. } => PassKind::Ssao,
+            Key::Occlusion { signal, .. } if signal.method() == Method::Ssao => PassKind::Ssao,
             Key::Occlusion { .. } => PassKind::Ssdo,
             Key::Temporal { .. } => PassKind::Temporal,
             Key::Filter { .. } => PassKind::Filter,

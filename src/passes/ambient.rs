@@ -25,7 +25,8 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], signal
     let config = p.config;
     // Always specialised: the module is compiled into the app's own pipeline.
     let upsampling = (config.scale > 1).then_some(Upsampling { kernel: config.upsample_kernel, scale: config.scale });
-    let variant = p.registry.get(Key::Ambient { signal: p.signal(), upsampling })?;
+    // The bent normal, if asked for too, is the upsampling's output, not the module's.
+    let variant = p.registry.get(Key::Ambient { signal: p.signal().without_bent(), upsampling })?;
     // The module's names carry the `ssgi_` prefix (see ambient.wgsl).
     let mut wiring = vec![
         ("ssgi_frame", Slot::Frame),
@@ -33,10 +34,10 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], signal
         ("ssgi_depth_tex", geometry[0].1),
         ("ssgi_normal_tex", geometry[1].1),
         ("ssgi_guides_tex", GUIDES.1),
-        ("ssgi_signal_in", Slot::Target(signal.0)),
+        ("ssgi_signal_in", Slot::Target(signal.signal)),
     ];
     if p.separate_bounce() {
-        wiring.push(("ssgi_bounce_in", Slot::Target(signal.1)));
+        wiring.push(("ssgi_bounce_in", Slot::Target(signal.bounce)));
     }
     p.plan.ambient = Some(PlannedModule { variant, wiring });
     Ok(())

@@ -23,7 +23,8 @@ pub(super) fn plan(p: &mut Planner) -> Result<(), Error> {
     if p.separate_bounce() {
         wiring.push(("bounce_tex", Slot::Target(Target::Bounce)));
     }
-    let key = Key::Composite { signal: (p.config.method != Method::None).then(|| p.signal()) };
+    // The bent normal, if asked for, plays no part in the lighting.
+    let key = Key::Composite { signal: (p.config.method != Method::None).then(|| p.signal().without_bent()) };
     p.pass(Some("composite"), key, wiring, Dispatch::Texels(Extent::Full))?;
     Ok(())
 }

@@ -14,7 +14,16 @@ pub(super) fn plan(
     geometry: &[(&'static str, Slot); 2],
     from: StageTargets,
 ) -> Result<StageTargets, Error> {
-    let to = if p.config.scale > 1 { (Target::Filtered, Target::FilteredBounce, Extent::Compute) } else { OUTPUT };
+    let to = if p.config.scale > 1 {
+        StageTargets {
+            signal: Target::Filtered,
+            bounce: Target::FilteredBounce,
+            bent: Target::FilteredBent,
+            extent: Extent::Compute,
+        }
+    } else {
+        OUTPUT
+    };
     // At a reduced scale the geometry comes from the downsampling's packed guides.
     let guides = p.config.scale > 1;
     let extra: &[(&'static str, Slot)] = if guides { &[GUIDES] } else { &[] };
@@ -27,15 +36,20 @@ pub(super) fn plan(
     if p.config.filter_2d {
         p.stage(to);
         let wiring = stage_wiring(p, geometry, from, to, extra);
-        p.pass(Some("filter"), key(p, Axis::Both), wiring, Dispatch::Texels(to.2))?;
+        p.pass(Some("filter"), key(p, Axis::Both), wiring, Dispatch::Texels(to.extent))?;
     } else {
-        let between = (Target::FilteredX, Target::FilteredXBounce, Extent::Compute);
+        let between = StageTargets {
+            signal: Target::FilteredX,
+            bounce: Target::FilteredXBounce,
+            bent: Target::FilteredXBent,
+            extent: Extent::Compute,
+        };
         p.stage(between);
         p.stage(to);
         let wiring = stage_wiring(p, geometry, from, between, extra);
-        p.pass(Some("filter_x"), key(p, Axis::X), wiring, Dispatch::Texels(between.2))?;
+        p.pass(Some("filter_x"), key(p, Axis::X), wiring, Dispatch::Texels(between.extent))?;
         let wiring = stage_wiring(p, geometry, between, to, extra);
-        p.pass(Some("filter_y"), key(p, Axis::Y), wiring, Dispatch::Texels(to.2))?;
+        p.pass(Some("filter_y"), key(p, Axis::Y), wiring, Dispatch::Texels(to.extent))?;
     }
     Ok(to)
 }

@@ -108,6 +108,14 @@ pub enum Target {
     Occlusion,
     /// Full-resolution bounce (SSDO).
     Bounce,
+    /// SSDO's bent normal from the occlusion pass (SSAO packs its own into [`Target::Raw`]).
+    RawBent,
+    /// The bent normal between the two passes of the separable filter.
+    FilteredXBent,
+    /// The bent normal after the bilateral filter.
+    FilteredBent,
+    /// SSDO's full-resolution bent normal (see [`Pipeline::bent_normals`]).
+    BentNormals,
     /// Full-resolution composite (the composite, or the fused resolve).
     Lighting,
 }
@@ -131,6 +139,10 @@ impl Target {
             Target::FilteredBounce => "filtered_bounce",
             Target::Occlusion => "occlusion",
             Target::Bounce => "bounce",
+            Target::RawBent => "raw_bent",
+            Target::FilteredXBent => "filtered_x_bent",
+            Target::FilteredBent => "filtered_bent",
+            Target::BentNormals => "bent_normals",
             Target::Lighting => "lighting",
         }
     }
@@ -607,8 +619,9 @@ impl Pipeline {
     }
 
     /// Full-resolution result of the method. SSAO: R32Float visibility in
-    /// [0, 1]. SSDO: Rgba16Float, rgb the environment irradiance through open
-    /// directions, a the open fraction. Background pixels hold 1 (visibility
+    /// [0, 1] (with [`Outputs::bent_normals`](crate::Outputs::bent_normals),
+    /// Rgba16Float: r the visibility, gba the bent normal). SSDO: Rgba16Float,
+    /// rgb the environment irradiance through open directions, a the open fraction. Background pixels hold 1 (visibility
     /// or open fraction). `None` for method `None`, and unless the app asked
     /// for a full-resolution signal ([`Outputs`](crate::Outputs)).
     pub fn occlusion(&self) -> Option<&wgpu::Texture> {
@@ -656,6 +669,22 @@ impl Pipeline {
     /// Full-resolution irradiance of SSDO's bounce (Rgba16Float, rgb).
     pub fn bounce(&self) -> Option<&wgpu::Texture> {
         self.target(Target::Bounce).filter(|_| self.config.outputs.signals())
+    }
+
+    /// Full-resolution bent normal, with [`Outputs::bent_normals`](crate::Outputs::bent_normals)
+    /// (Rgba16Float): r the visibility (SSDO: the open fraction), gba the
+    /// cosine-weighted mean of the open sample directions, world space,
+    /// filtered and upsampled relative to each texel's normal. Its direction
+    /// is the bent normal; its length is at most the visibility (0 where
+    /// every sample is blocked, and on the background), so normalise it
+    /// where it is used, falling back to the surface normal where it is 0.
+    /// SSAO packs it with its visibility: then it is the
+    /// [`occlusion`](Self::occlusion) texture itself.
+    pub fn bent_normals(&self) -> Option<&wgpu::Texture> {
+        if !self.config.outputs.bent_normals {
+            return None;
+        }
+        self.target(Target::BentNormals).or_else(|| self.target(Target::Occlusion))
     }
 
     /// Full-resolution outgoing radiance of the composite (Rgba16Float, linear).

@@ -18,12 +18,15 @@ pub(super) fn plan(
     p.stage(out);
     let mut wiring: Vec<_> = COMMON.iter().chain(geometry).copied().collect();
     if p.config.method == Method::Ssdo {
-        wiring.extend([("visibility_out", Slot::Target(out.0)), ("direct_tex", Slot::DirectLight)]);
+        wiring.extend([("visibility_out", Slot::Target(out.signal)), ("direct_tex", Slot::DirectLight)]);
         if p.separate_bounce() {
-            wiring.push(("bounce_out", Slot::Target(out.1)));
+            wiring.push(("bounce_out", Slot::Target(out.bounce)));
         }
     } else {
-        wiring.push(("occlusion_out", Slot::Target(out.0)));
+        wiring.push(("occlusion_out", Slot::Target(out.signal)));
+    }
+    if p.signal().bent_texture() {
+        wiring.push(("bent_out", Slot::Target(out.bent)));
     }
     // With temporal accumulation a specialised pass has one variant per
     // phase, each with its subset baked in, and runs its frame's; the generic

@@ -8,7 +8,7 @@
 //! key and its wiring) lives in the pass's own module.
 
 use super::ambient::PlannedModule;
-use super::planner::{Planner, OUTPUT};
+use super::planner::{Planner, StageTargets, OUTPUT};
 use super::{ambient, composite, downsample, filter, occlusion, temporal, upsample};
 use super::{AdaptiveBuffer, Dispatch, Extent, FrameSizes, Slot, Target};
 use crate::registry::{BindingType, Registry, Variant};
@@ -95,12 +95,18 @@ impl Plan {
             let filter = config.filter_kernel > 1;
             let reduced = config.scale > 1;
             let later = filter || reduced;
-            let raw = (Target::Raw, Target::RawBounce, Extent::Compute);
+            let raw = StageTargets {
+                signal: Target::Raw,
+                bounce: Target::RawBounce,
+                bent: Target::RawBent,
+                extent: Extent::Compute,
+            };
             let raw =
                 occlusion::plan(&mut p, &geometry, if later || config.temporal.is_some() { raw } else { OUTPUT })?;
             let accumulated = match config.temporal {
                 Some(t) => {
-                    let to = (Target::Accumulated, Target::AccumulatedBounce, Extent::Compute);
+                    // Config::validate: no bent normal with temporal accumulation.
+                    let to = StageTargets { signal: Target::Accumulated, bounce: Target::AccumulatedBounce, ..raw };
                     temporal::plan(&mut p, &geometry, raw, if later { to } else { OUTPUT }, t.motion_vectors)?
                 }
                 None => raw,
@@ -112,7 +118,7 @@ impl Plan {
             if config.outputs.ambient {
                 ambient::plan(&mut p, &geometry, filtered)?;
             }
-            p.plan.signal = Some((filtered.0, filtered.1));
+            p.plan.signal = Some((filtered.signal, filtered.bounce));
         }
         // The paper's separate composite, from the full-resolution outputs
         // (or, without GI, from the environment alone), unless the resolve made the lighting.
@@ -235,6 +241,7 @@ mod tests {
         upsample_kernel: [3],
         scale: [1, 2],
         adaptive: true,
+        bent_normals: true,
     };
 
     fn plan(config: Config) -> String {
@@ -306,6 +313,42 @@ mod tests {
             needs(Method::Ssao, Outputs::LIGHTING),
             InputNeeds { albedo: lighting, direct_light: lighting, ..none }
         );
+    }
+
+    #[test]
+    fn bent_normals_ride_the_occlusions_passes_and_leave_the_lighting_as_it_is() {
+        let bent = Outputs { bent_normals: true, ..Outputs::OCCLUSION };
+        assert_eq!(
+            plan(Config { method: Method::Ssao, outputs: bent, ..GRID.config() }),
+            "downsample: downsample_x2, ssao: ssao_bent_s10, filter_x: filter_ssao_bent_k5_x_guides, \
+             filter_y: filter_ssao_bent_k5_y_guides, upsample: upsample_ssao_bent_k3_x2"
+        );
+        // With the lighting: SSDO keeps its bounce apart, and the composite is the one without them.
+        let config = Config { method: Method::Ssdo, outputs: Outputs { lighting: true, ..bent }, ..GRID.config() };
+        let p = Plan::new(&GRID, &config).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            p.to_string(),
+            "downsample: downsample_x2, ssdo: ssdo_bent_s10, filter_x: filter_ssdo_bent_k5_x_guides, \
+             filter_y: filter_ssdo_bent_k5_y_guides, upsample: upsample_ssdo_bent_k3_x2, composite: composite_ssdo"
+        );
+        let bent_targets = [Target::RawBent, Target::FilteredXBent, Target::FilteredBent, Target::BentNormals];
+        assert!(bent_targets.iter().all(|&t| p.has(t)), "{:?}", p.targets);
+        // At full resolution the filter writes them.
+        let full = Config { method: Method::Ssao, scale: 1, outputs: bent, ..GRID.config() };
+        assert_eq!(plan(full), "ssao: ssao_bent_s10, filter_x: filter_ssao_bent_k5_x, filter_y: filter_ssao_bent_k5_y");
+    }
+
+    #[test]
+    fn bent_normals_need_a_halton_estimator_no_temporal_accumulation_and_a_grid_with_them() {
+        let bent = Config { outputs: Outputs { bent_normals: true, ..Outputs::OCCLUSION }, ..GRID.config() };
+        let message = plan(Config { estimator: crate::Estimator::Bitmask, ..bent });
+        assert!(message.contains("outputs.bent_normals") && message.contains("bitmask"), "{message}");
+        let message = plan(Config { temporal: Some(crate::Temporal::default()), ..bent });
+        assert!(message.contains("outputs.bent_normals") && message.contains("temporal"), "{message}");
+        static WITHOUT: Registry = crate::variants! { method: [ssao], samples: [10] };
+        let config = Config { scale: 1, filter_kernel: 1, ..bent };
+        let message = Plan::new(&WITHOUT, &config).map(|p| p.to_string()).unwrap_or_else(|e| e.to_string());
+        assert!(message.contains("bent_normals: true"), "{message}");
     }
 
     #[test]

@@ -9,11 +9,23 @@ use crate::registry::{Key, Registry};
 use crate::variant_key::{Signal, Upsampling};
 use crate::{Config, Error, Method, Shader};
 
-/// A stage's signal targets: (signal, bounce, extent).
-pub(super) type StageTargets = (Target, Target, Extent);
+/// A stage's signal targets: what a pass between the occlusion and the
+/// lighting reads or writes. Only those the configuration's signal layout
+/// carries are allocated and wired.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct StageTargets {
+    pub signal: Target,
+    /// SSDO's separate bounce.
+    pub bounce: Target,
+    /// SSDO's bent normal ([`Outputs::bent_normals`](crate::Outputs::bent_normals));
+    /// SSAO packs its own into the signal.
+    pub bent: Target,
+    pub extent: Extent,
+}
 
 /// The full-resolution outputs.
-pub(super) const OUTPUT: StageTargets = (Target::Occlusion, Target::Bounce, Extent::Full);
+pub(super) const OUTPUT: StageTargets =
+    StageTargets { signal: Target::Occlusion, bounce: Target::Bounce, bent: Target::BentNormals, extent: Extent::Full };
 
 /// A plan under construction, handed to each pass's `plan` in turn.
 pub(super) struct Planner<'a> {
@@ -67,16 +79,20 @@ impl Planner<'_> {
         self.plan.targets.push(TargetSpec { target, format, extent, alternating: true });
     }
 
-    /// Allocates a stage's signal (and SSDO's separate bounce).
-    pub fn stage(&mut self, (signal, bounce, extent): StageTargets) {
-        let format = if self.config.method == Method::Ssdo {
+    /// Allocates a stage's signal (and SSDO's separate bounce and bent normal).
+    pub fn stage(&mut self, stage: StageTargets) {
+        // SSAO's visibility alone is one channel; packed with its bent normal, four.
+        let format = if self.config.method == Method::Ssdo || self.signal().bent() {
             wgpu::TextureFormat::Rgba16Float
         } else {
             wgpu::TextureFormat::R32Float
         };
-        self.texture(signal, format, extent);
+        self.texture(stage.signal, format, stage.extent);
         if self.separate_bounce() {
-            self.texture(bounce, wgpu::TextureFormat::Rgba16Float, extent);
+            self.texture(stage.bounce, wgpu::TextureFormat::Rgba16Float, stage.extent);
+        }
+        if self.signal().bent_texture() {
+            self.texture(stage.bent, wgpu::TextureFormat::Rgba16Float, stage.extent);
         }
     }
 
@@ -87,8 +103,11 @@ impl Planner<'_> {
 
     /// The signal layout in the keys.
     pub fn signal(&self) -> Signal {
+        let bent = self.config.outputs.bent_normals;
         match self.config.method {
+            Method::Ssao if bent => Signal::SsaoBent,
             Method::Ssao => Signal::Ssao,
+            _ if bent => Signal::SsdoBent,
             _ if self.config.ssdo_summed() => Signal::SsdoSummed,
             _ => Signal::Ssdo,
         }
@@ -126,9 +145,12 @@ pub(super) fn stage_wiring(
     extra: &[(&'static str, Slot)],
 ) -> Vec<(&'static str, Slot)> {
     let mut wiring: Vec<_> = COMMON.iter().chain(geometry).chain(extra).copied().collect();
-    wiring.extend([("signal_in", Slot::Target(from.0)), ("signal_out", Slot::Target(to.0))]);
+    wiring.extend([("signal_in", Slot::Target(from.signal)), ("signal_out", Slot::Target(to.signal))]);
     if p.separate_bounce() {
-        wiring.extend([("bounce_in", Slot::Target(from.1)), ("bounce_out", Slot::Target(to.1))]);
+        wiring.extend([("bounce_in", Slot::Target(from.bounce)), ("bounce_out", Slot::Target(to.bounce))]);
+    }
+    if p.signal().bent_texture() {
+        wiring.extend([("bent_in", Slot::Target(from.bent)), ("bent_out", Slot::Target(to.bent))]);
     }
     wiring
 }

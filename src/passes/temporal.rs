@@ -26,23 +26,23 @@ pub(super) fn plan(
     } else {
         wgpu::TextureFormat::Rgba32Float
     };
-    p.alternating(to.0, format, to.2);
-    p.alternating(Target::HistoryGeometry, wgpu::TextureFormat::Rgba32Float, to.2);
+    p.alternating(to.signal, format, to.extent);
+    p.alternating(Target::HistoryGeometry, wgpu::TextureFormat::Rgba32Float, to.extent);
     let mut wiring: Vec<_> = COMMON.iter().chain(geometry).copied().collect();
     wiring.extend([
         ("temporal", Slot::Temporal),
-        ("signal_in", Slot::Target(from.0)),
-        ("signal_out", Slot::Target(to.0)),
-        ("history_in", Slot::Previous(to.0)),
+        ("signal_in", Slot::Target(from.signal)),
+        ("signal_out", Slot::Target(to.signal)),
+        ("history_in", Slot::Previous(to.signal)),
         ("geometry_in", Slot::Previous(Target::HistoryGeometry)),
         ("geometry_out", Slot::Target(Target::HistoryGeometry)),
     ]);
     if p.separate_bounce() {
-        p.alternating(to.1, wgpu::TextureFormat::Rgba32Float, to.2);
+        p.alternating(to.bounce, wgpu::TextureFormat::Rgba32Float, to.extent);
         wiring.extend([
-            ("bounce_in", Slot::Target(from.1)),
-            ("bounce_out", Slot::Target(to.1)),
-            ("bounce_history_in", Slot::Previous(to.1)),
+            ("bounce_in", Slot::Target(from.bounce)),
+            ("bounce_out", Slot::Target(to.bounce)),
+            ("bounce_history_in", Slot::Previous(to.bounce)),
         ]);
     }
     if motion_vectors {

@@ -23,11 +23,11 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], from: 
             GUIDES,
             ("albedo_tex", Slot::Albedo),
             ("direct_tex", Slot::DirectLight),
-            ("signal_in", Slot::Target(from.0)),
+            ("signal_in", Slot::Target(from.signal)),
             ("lighting_out", Slot::Target(Target::Lighting)),
         ]);
         if p.separate_bounce() {
-            wiring.push(("bounce_in", Slot::Target(from.1)));
+            wiring.push(("bounce_in", Slot::Target(from.bounce)));
         }
         p.pass(Some("resolve"), Key::Resolve { signal, upsampling }, wiring, Dispatch::Texels(Extent::Full))?;
     }

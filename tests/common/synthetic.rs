@@ -10,6 +10,8 @@ use ssgi::{Camera, Config, Gpu, Inputs, Pipeline, Registry};
 
 pub struct Texel {
     pub depth: f32,
+    /// World position of the surface (0 on the background).
+    pub position: Vec3,
     pub normal: [f32; 4],
     pub albedo: [f32; 4],
     pub direct: [f32; 4],
@@ -99,12 +101,15 @@ impl SyntheticGBuffer {
                         let clip = view_proj * (eye + dir * t).extend(1.0);
                         Texel {
                             depth: clip.z / clip.w,
+                            position: eye + dir * t,
                             normal: n.extend(0.0).to_array(),
                             albedo: a.extend(1.0).to_array(),
                             direct: (a * 0.6 * n.dot(sun).max(0.0)).extend(1.0).to_array(),
                         }
                     }
-                    None => Texel { depth: far, normal: [0.0; 4], albedo: [0.0; 4], direct: [0.0; 4] },
+                    None => {
+                        Texel { depth: far, position: Vec3::ZERO, normal: [0.0; 4], albedo: [0.0; 4], direct: [0.0; 4] }
+                    }
                 });
             }
         }
@@ -125,6 +130,7 @@ pub struct Outputs {
     pub app_lighting: Option<Image>,
     pub raw: Option<Image>,
     pub filtered: Option<Image>,
+    pub bent_normals: Option<Image>,
 }
 
 fn upload(gpu: &Gpu, w: u32, h: u32, format: wgpu::TextureFormat, bytes: &[u8], texel: u32) -> wgpu::TextureView {
@@ -207,6 +213,7 @@ pub fn run(gpu: &super::TestGpu, registry: &Registry, config: Config, g: &Synthe
         app_lighting: read(app_target.as_ref()),
         raw: read(pipeline.target(ssgi::Target::Raw)),
         filtered: read(pipeline.target(ssgi::Target::Filtered)),
+        bent_normals: read(pipeline.bent_normals()),
     }
 }
 

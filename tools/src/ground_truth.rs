@@ -12,6 +12,8 @@
 //!   the first surface the ray hits within t·R and L_o(q) its direct
 //!   radiance: albedo/π · light · max(n_q·l, 0), shadowed by a shadow ray
 //!   (the renderer uses a shadow map).
+//! - **Bent normal**: E[ω·(1 − hit)], the mean open direction of the same
+//!   rays (world space; its direction is the bent normal).
 //!
 //! Sampling: randomised quasi-Monte Carlo. Each pixel's rays are
 //! [`REPLICATES`] independently Owen-scrambled Sobol sets (sobol_burley,
@@ -95,10 +97,15 @@ pub struct GroundTruth {
     pub ao: Vec<f32>,
     /// SSDO ambient irradiance (environment through open directions + bounce), rgb.
     pub ambient: Vec<[f32; 3]>,
+    /// The mean open direction, world space (see the module's doc).
+    pub bent: Vec<[f32; 3]>,
     /// Estimated RMSE of `ao` from its own sampling (the replicates' spread).
     pub ao_noise: f32,
     /// Estimated RMSE of the normalised ambient luminance from sampling.
     pub ambient_noise: f32,
+    /// Estimated RMS angular error of the bent normal's direction from
+    /// sampling, degrees (the replicates' spread, across the mean vector).
+    pub bent_noise: f32,
 }
 
 /// What the ground truth depends on (all of it goes into the cache key).
@@ -142,9 +149,28 @@ fn environment_radiance(env: &EnvironmentLight, w: Vec3) -> Vec3 {
 /// doc): the noise estimate's degrees of freedom.
 pub const REPLICATES: u32 = 4;
 
-/// One pixel's estimate: AO, ambient irradiance, and the variance of each
-/// estimate from its replicates (for the noise estimate).
-type PixelTruth = (f32, [f32; 3], f32, f32);
+/// One pixel's estimate, and the variance of each estimate from its
+/// replicates (for the noise estimates).
+struct PixelTruth {
+    ao: f32,
+    ambient: [f32; 3],
+    bent: [f32; 3],
+    ao_variance: f32,
+    ambient_variance: f32,
+    /// Of the bent normal's direction, radians².
+    bent_variance: f32,
+}
+
+impl PixelTruth {
+    const NONE: PixelTruth = PixelTruth {
+        ao: f32::NAN,
+        ambient: [f32::NAN; 3],
+        bent: [f32::NAN; 3],
+        ao_variance: 0.0,
+        ambient_variance: 0.0,
+        bent_variance: 0.0,
+    };
+}
 
 /// Traces the ground truth, reporting progress as rows complete.
 pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) -> GroundTruth {
@@ -167,7 +193,7 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
                     let d = setup.depth[i];
                     let (sx, sy) = (x as u32 % setup.stride, y as u32 % setup.stride);
                     if d == far || !d.is_finite() || sx != setup.stride / 2 || sy != setup.stride / 2 {
-                        return (f32::NAN, [f32::NAN; 3], 0.0, 0.0);
+                        return PixelTruth::NONE;
                     }
                     let ndc = Vec4::new(
                         (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
@@ -184,6 +210,7 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
                     // Sums per replicate.
                     let mut blocked = [0.0f32; REPLICATES as usize];
                     let mut ambient = [Vec3::ZERO; REPLICATES as usize];
+                    let mut bent = [Vec3::ZERO; REPLICATES as usize];
                     for s in 0..n_samples {
                         let (replicate, index) = (s / per_replicate, s % per_replicate);
                         let seed = hash(hash(i as u32 ^ hash(setup.seed)) ^ replicate);
@@ -194,7 +221,10 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
                         let tmax = (0.1 + 0.9 * r) * setup.radius;
                         let r_index = replicate as usize;
                         match tracer.closest(origin, dir, tmax) {
-                            None => ambient[r_index] += environment_radiance(&setup.environment, dir),
+                            None => {
+                                ambient[r_index] += environment_radiance(&setup.environment, dir);
+                                bent[r_index] += dir;
+                            }
                             Some((dist, tri)) => {
                                 blocked[r_index] += 1.0;
                                 let q = origin + dir * dist;
@@ -215,7 +245,26 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
                     let amb_r = ambient.map(|a| a * (pi / per_replicate as f32));
                     let ao = ao_r.iter().sum::<f32>() / REPLICATES as f32;
                     let amb = amb_r.iter().sum::<Vec3>() / REPLICATES as f32;
-                    (ao, amb.to_array(), variance_of_mean(&ao_r), variance_of_mean(&amb_r.map(|a| luminance(a) / norm)))
+                    let bent_r = bent.map(|b| b / per_replicate as f32);
+                    let bent = bent_r.iter().sum::<Vec3>() / REPLICATES as f32;
+                    // The direction's variance: the replicates' spread across
+                    // the mean vector, over its length (small angles).
+                    let bent_variance = match bent.try_normalize() {
+                        Some(axis) => {
+                            let across = bent_r.map(|b| b - axis * b.dot(axis));
+                            let spread = [0, 1, 2].map(|c| variance_of_mean(&across.map(|v| v[c]))).iter().sum::<f32>();
+                            spread / bent.length_squared()
+                        }
+                        None => 0.0,
+                    };
+                    PixelTruth {
+                        ao,
+                        ambient: amb.to_array(),
+                        bent: bent.to_array(),
+                        ao_variance: variance_of_mean(&ao_r),
+                        ambient_variance: variance_of_mean(&amb_r.map(|a| luminance(a) / norm)),
+                        bent_variance,
+                    }
                 })
                 .collect();
             progress(1);
@@ -223,19 +272,21 @@ pub fn trace(setup: &Setup, tracer: &Tracer, progress: &(dyn Fn(u32) + Sync)) ->
         })
         .collect();
     let flat: Vec<_> = rows.into_iter().flatten().collect();
-    let covered = flat.iter().filter(|v| !v.0.is_nan()).count().max(1) as f64;
+    let covered = flat.iter().filter(|v| !v.ao.is_nan()).count().max(1) as f64;
     // RMSE of the estimate from its own sampling: the root of the mean
     // variance over the covered pixels.
     let noise = |f: fn(&PixelTruth) -> f32| {
-        (flat.iter().filter(|v| !v.0.is_nan()).map(|v| f64::from(f(v))).sum::<f64>() / covered).sqrt() as f32
+        (flat.iter().filter(|v| !v.ao.is_nan()).map(|v| f64::from(f(v))).sum::<f64>() / covered).sqrt() as f32
     };
     GroundTruth {
         width: setup.width,
         height: setup.height,
-        ao_noise: noise(|v| v.2),
-        ambient_noise: noise(|v| v.3),
-        ao: flat.iter().map(|v| v.0).collect(),
-        ambient: flat.iter().map(|v| v.1).collect(),
+        ao_noise: noise(|v| v.ao_variance),
+        ambient_noise: noise(|v| v.ambient_variance),
+        bent_noise: noise(|v| v.bent_variance).to_degrees(),
+        ao: flat.iter().map(|v| v.ao).collect(),
+        ambient: flat.iter().map(|v| v.ambient).collect(),
+        bent: flat.iter().map(|v| v.bent).collect(),
     }
 }
 
@@ -245,6 +296,9 @@ fn variance_of_mean(replicates: &[f32]) -> f32 {
     let mean = replicates.iter().sum::<f32>() / k;
     replicates.iter().map(|r| (r - mean) * (r - mean)).sum::<f32>() / (k * (k - 1.0))
 }
+
+/// f32s before the per-pixel values in the cache: width, height, three noises.
+const HEADER: usize = 5;
 
 /// Integer hash (the PCG output permutation, as common.wgsl's `hash_u32`).
 fn hash(v: u32) -> u32 {
@@ -259,7 +313,7 @@ pub fn cache_key(setup: &Setup) -> String {
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
     let bits =
         |v: &[f32], h: &mut std::collections::hash_map::DefaultHasher| v.iter().for_each(|f| f.to_bits().hash(h));
-    "ssgi-ground-truth-v2-replicated".hash(&mut hasher);
+    "ssgi-ground-truth-v3-bent".hash(&mut hasher);
     setup.scene.name.hash(&mut hasher);
     let m = &setup.scene.mesh;
     bits(&m.positions.iter().flatten().copied().collect::<Vec<_>>(), &mut hasher);
@@ -281,36 +335,41 @@ pub fn cache_key(setup: &Setup) -> String {
 }
 
 impl GroundTruth {
-    /// Little-endian f32s: width, height, noises, then ao and ambient.
+    /// Little-endian f32s: width, height, the three noises, then ao, ambient and bent.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut v: Vec<f32> = vec![self.width as f32, self.height as f32, self.ao_noise, self.ambient_noise];
+        let mut v: Vec<f32> =
+            vec![self.width as f32, self.height as f32, self.ao_noise, self.ambient_noise, self.bent_noise];
         v.extend(&self.ao);
         v.extend(self.ambient.iter().flatten());
+        v.extend(self.bent.iter().flatten());
         bytemuck::cast_slice(&v).to_vec()
     }
 
     /// Bytes of a `width` × `height` truth in the cache.
     pub fn cache_bytes(width: u32, height: u32) -> u64 {
-        4 * (4 + 4 * u64::from(width) * u64::from(height))
+        4 * (HEADER as u64 + 7 * u64::from(width) * u64::from(height))
     }
 
     pub fn from_bytes(bytes: &[u8]) -> Option<GroundTruth> {
-        if !bytes.len().is_multiple_of(4) || bytes.len() < 16 {
+        if !bytes.len().is_multiple_of(4) || bytes.len() < 4 * HEADER {
             return None;
         }
         let v: Vec<f32> = bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
         let (w, h) = (v[0] as u32, v[1] as u32);
         let n = (w * h) as usize;
-        if v.len() != 4 + 4 * n {
+        if v.len() != HEADER + 7 * n {
             return None;
         }
+        let triples = |v: &[f32]| v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
         Some(GroundTruth {
             width: w,
             height: h,
             ao_noise: v[2],
             ambient_noise: v[3],
-            ao: v[4..4 + n].to_vec(),
-            ambient: v[4 + n..].chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            bent_noise: v[4],
+            ao: v[HEADER..HEADER + n].to_vec(),
+            ambient: triples(&v[HEADER + n..HEADER + 4 * n]),
+            bent: triples(&v[HEADER + 4 * n..]),
         })
     }
 }

@@ -27,7 +27,8 @@ pub use error::{Error, Result};
 /// The default grid: both methods, every sample count, every kernel,
 /// scale and tile size, the adaptive passes, the 2D filter (for measuring against the
 /// separable one, which is the default), the generic variants and the fetch
-/// rate microbenchmark (for the bench) and the scene renderer's raster passes.
+/// rate microbenchmark (for the bench), the scene renderer's raster passes
+/// and the bent-normal variants.
 pub static DEFAULT_VARIANTS: ssgi::Registry = ssgi::variants! {
     method: [ssao, ssdo],
     estimator: [point, thickness, reach, march, bitmask],
@@ -42,4 +43,5 @@ pub static DEFAULT_VARIANTS: ssgi::Registry = ssgi::variants! {
     generic: true,
     fetch_rate: true,
     temporal: true,
+    bent_normals: true,
 };

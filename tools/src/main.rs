@@ -113,6 +113,12 @@ struct BenchArgs {
     /// `ssgi render --scene` frames it (same as --scenes with one entry).
     #[arg(long, conflicts_with = "scenes")]
     scene: Option<String>,
+    /// Only bent normals: their angular error to the ray-traced truth's per
+    /// scene, beside the plain normal's, and their cost against the
+    /// occlusion alone, interleaved (default 512x384, the cost on the dragon
+    /// at 1024x768; --quick: cornell at 96x72; pass --out).
+    #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal", "estimators", "in_app"])]
+    bent_normals: bool,
     /// --estimators: stand an OBJ scene on a ground plane.
     #[arg(long)]
     floor: bool,
@@ -258,7 +264,8 @@ struct ConfigArgs {
     #[arg(long, allow_negative_numbers = true)]
     memory_budget_mib: Option<u64>,
     /// The full-resolution outputs to compute, a comma list of `final`,
-    /// `occlusion`, `bounce`, `ambient`: `--outputs final` runs the fused
+    /// `occlusion`, `bounce`, `ambient`, `bent_normals` (bent_normals.png
+    /// and .exr; Halton estimators, no temporal): `--outputs final` runs the fused
     /// resolve (upsampling and composite in one pass) and writes final.png
     /// alone of the GI images; `--outputs ambient` the in-app resolve (ssgi
     /// up to the compute resolution, then the tools' own lighting pass with
@@ -358,7 +365,7 @@ fn emit<'a>(
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {
-    use ssgi_tools::bench::{self, estimators, in_app, run_or_report, temporal};
+    use ssgi_tools::bench::{self, bent_normals, estimators, in_app, run_or_report, temporal};
     if args.temporal {
         run_or_report(&args.out, args.report, || {
             let mut options = temporal::Options::full();
@@ -401,6 +408,24 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
                 (options.width, options.height) = (w, h);
             }
             in_app::run(&Gpu::new()?, &options)
+        })?;
+        return Ok(());
+    }
+    if args.bent_normals {
+        run_or_report(&args.out, args.report, || {
+            let cache = args.cache.clone();
+            let mut options =
+                if args.quick { bent_normals::Options::quick(cache) } else { bent_normals::Options::full(cache) };
+            if let Some(s) = args.scene_list() {
+                options.scenes = s;
+            }
+            if let Some((w, h)) = args.size {
+                (options.width, options.height) = (w, h);
+            }
+            if let Some(n) = args.gt_samples {
+                options.gt_samples = n;
+            }
+            bent_normals::run(&Gpu::new()?, &options)
         })?;
         return Ok(());
     }

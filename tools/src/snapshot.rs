@@ -84,11 +84,16 @@ pub fn write(gpu: &Gpu, frame: &SceneFrame, out: &Path, run: Run) -> Result<Summ
         let data = gpu.read_texture(occlusion)?;
         buffers.push(("occlusion", Stats::of(&data)));
         let channels = data.len() / n;
-        // SSAO: the visibility; SSDO: the open fraction of directions (alpha).
-        let visibility = |i: usize| if channels == 1 { data[i] } else { data[4 * i + 3] };
+        // SSAO: the visibility (r; packed with the bent normal, rgba); SSDO:
+        // the open fraction of directions (alpha).
+        let ssao = pipeline.config().method == ssgi::Method::Ssao;
+        let visibility = |i: usize| if ssao { data[channels * i] } else { data[4 * i + 3] };
         output::write_png_gray(&out.join("occlusion.png"), width, height, visibility)?;
-        let rgba: Vec<f32> =
-            if channels == 1 { data.iter().flat_map(|&v| [v, v, v, 1.0]).collect() } else { data.clone() };
+        let rgba: Vec<f32> = if ssao {
+            (0..n).flat_map(|i| [visibility(i), visibility(i), visibility(i), 1.0]).collect()
+        } else {
+            data.clone()
+        };
         output::write_exr(&out.join("occlusion.exr"), width, height, rgba)?;
     }
     if let Some(bounce) = pipeline.bounce() {
@@ -97,6 +102,18 @@ pub fn write(gpu: &Gpu, frame: &SceneFrame, out: &Path, run: Run) -> Result<Summ
         output::write_png_rgb(&out.join("bounce.png"), width, height, |i| {
             std::array::from_fn(|c| output::tonemap(data[4 * i + c], 4.0 * EXPOSURE))
         })?;
+    }
+    if let Some(bent) = pipeline.bent_normals() {
+        let data = gpu.read_texture(bent)?;
+        buffers.push(("bent_normals", Stats::of(&data)));
+        // The PNG shows the direction as normals.png shows normals (grey
+        // where it is 0: the background, and wherever every sample is
+        // blocked), as the viewer does; the EXR holds the mean vector in rgb.
+        output::write_png_rgb(&out.join("bent_normals.png"), width, height, |i| {
+            bent_direction(bent_vector(&data, i), [0.0; 3]).map(|c| c * 0.5 + 0.5)
+        })?;
+        let rgba = (0..n).flat_map(|i| bent_vector(&data, i).into_iter().chain([1.0])).collect();
+        output::write_exr(&out.join("bent_normals.exr"), width, height, rgba)?;
     }
     if let Some(lighting) = pipeline.lighting() {
         let data = gpu.read_texture(lighting)?;
@@ -150,6 +167,24 @@ pub fn write(gpu: &Gpu, frame: &SceneFrame, out: &Path, run: Run) -> Result<Summ
         .map_err(|e| Error::Output { path: out.join("summary.json"), message: e.to_string() })?;
     output::write_atomic(&out.join("summary.json"), |tmp| std::fs::write(tmp, json).map_err(|e| e.to_string()))?;
     Ok(summary)
+}
+
+/// Texel `i`'s mean open direction in [`Pipeline::bent_normals`]'s
+/// read-back (Rgba16Float: r the visibility, gba the direction).
+pub fn bent_vector(data: &[f32], i: usize) -> [f32; 3] {
+    [data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]]
+}
+
+/// The unit direction of a mean open direction `bent`, or `fallback` where
+/// it is (near) 0: what an app does with [`Pipeline::bent_normals`], falling
+/// back to the surface normal.
+pub fn bent_direction(bent: [f32; 3], fallback: [f32; 3]) -> [f32; 3] {
+    let b = glam::Vec3::from(bent);
+    if b.is_finite() && b.length_squared() > 1e-12 {
+        b.normalize().to_array()
+    } else {
+        fallback
+    }
 }
 
 /// Writes importance.png and tiles.png (the tile map, lighter where a tile

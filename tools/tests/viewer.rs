@@ -10,10 +10,10 @@ use std::process::Command;
 
 const SSGI: &str = env!("CARGO_BIN_EXE_ssgi");
 
-const BUFFERS: [&str; 7] = ["final", "occlusion", "bounce", "normals", "depth", "importance", "tiles"];
+const BUFFERS: [&str; 8] = ["final", "occlusion", "bounce", "normals", "depth", "importance", "tiles", "bent_normals"];
 
 /// The script: samples 20, back to 10 and to 20 again (a screenshot to
-/// compare with `ssgi render`), then each buffer with the text off (F1–F7;
+/// compare with `ssgi render`), then each buffer with the text off (F1–F8;
 /// adaptive sampling on for the importance map and the tiles), a resize, and
 /// a screenshot with the text for the README.
 fn script() -> String {
@@ -103,7 +103,8 @@ fn the_scripted_viewer_shows_every_buffer_resizes_and_matches_render() {
     }
     // ... and shows the buffer as `ssgi render` writes it (the display
     // pass's tone map and ramps are the PNG writer's, to a rounding step).
-    for (name, shown) in BUFFERS.iter().zip(&shown).take(4) {
+    let same_as_render = [0, 1, 2, 3, 7];
+    for (name, shown) in same_as_render.map(|i| (BUFFERS[i], &shown[i])) {
         let written = png(&out.join(name).join(format!("{name}.png")));
         let d = differences(shown, &written);
         let max = d.iter().copied().max().unwrap_or(0);

@@ -22,7 +22,7 @@ pub(super) const PASS: Pass = Pass {
             geometry.push(true);
         }
         let mut out = Vec::new();
-        for signal in grid.signals() {
+        for signal in grid.signals().into_iter().chain(grid.bent_signals()) {
             for &guides in &geometry {
                 for &axis in &axes {
                     for kernel in grid.with_generic(&grid.filter_kernels) {

@@ -1,23 +1,28 @@
 //! The occlusion pass (ssao.wgsl, ssdo.wgsl): one variant per signal layout,
 //! tile size, estimator and sample count, its Halton set baked in as
 //! unrolled literals; with temporal accumulation, one per phase of the
-//! temporal set.
+//! temporal set. The bent-normal layouts take the Halton estimators alone
+//! and no temporal phases (the temporal pass does not carry them).
 
 use super::{Pass, Spec};
 use crate::constants::TEMPORAL_PHASES;
 use crate::halton;
-use crate::variant_key::{Estimator, Key, Signal};
+use crate::variant_key::{Estimator, Key, Method, Signal};
 
 pub(super) const PASS: Pass = Pass {
     name: "occlusion",
     variants: |grid| {
         let mut out = Vec::new();
-        for signal in grid.signals() {
+        for signal in grid.signals().into_iter().chain(grid.bent_signals()) {
             for &tile in grid.tile_sizes.iter() {
                 for &estimator in grid.estimators.iter() {
+                    if signal.bent() && !estimator.uses_halton_set() {
+                        continue;
+                    }
                     // Phase 0 is uniform sampling's set; temporal accumulation
                     // adds the others, which the bitmask (no Halton set) lacks.
-                    let phases = if grid.temporal && estimator.uses_halton_set() { TEMPORAL_PHASES } else { 1 };
+                    let temporal = grid.temporal && estimator.uses_halton_set() && !signal.bent();
+                    let phases = if temporal { TEMPORAL_PHASES } else { 1 };
                     for phase in 0..phases {
                         out.extend(grid.samples.iter().map(|&n| spec(signal, estimator, Some(n), tile, phase)));
                     }
@@ -33,7 +38,7 @@ pub(super) const PASS: Pass = Pass {
 
 fn spec(signal: Signal, estimator: Estimator, samples: Option<u32>, tile: u32, phase: u32) -> Spec {
     let key = Key::Occlusion { signal, estimator, samples, tile, phase };
-    let template = if signal == Signal::Ssao { "ssao.wgsl" } else { "ssdo.wgsl" };
+    let template = if signal.method() == Method::Ssao { "ssao.wgsl" } else { "ssdo.wgsl" };
     let mut s = Spec::compute(key, template)
         .param("TILE_SIZE", format!("{tile}u"))
         .flags(&[estimator.flag()])

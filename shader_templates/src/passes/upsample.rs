@@ -11,12 +11,13 @@ pub(super) const PASS: Pass = Pass {
     name: "upsample",
     variants: |grid| {
         let mut out = Vec::new();
-        for signal in grid.signals() {
+        for signal in grid.signals().into_iter().chain(grid.bent_signals()) {
             for upsampling in grid.with_generic(&upsamplings(grid)) {
                 // The resolve runs for the lighting alone, where SSDO's
-                // signal is always summed (Config::ssdo_summed); the separate
-                // upsampling's outputs are the separate signals.
-                if signal != Signal::Ssdo {
+                // signal is always summed (Config::ssdo_summed) and no bent
+                // normal is asked for; the separate upsampling's outputs are
+                // the separate signals.
+                if !matches!(signal, Signal::Ssdo | Signal::SsaoBent | Signal::SsdoBent) {
                     out.push(spec(Key::Resolve { signal, upsampling }, "resolve.wgsl", signal, upsampling));
                 }
                 if signal != Signal::SsdoSummed {

@@ -298,11 +298,12 @@ pub(super) fn sparse_scene_truth(
     };
     let (gt, info) = ground_truth(&setup, cache)?;
     eprintln!(
-        "ground truth {}: {} rays/px, noise {:.4} (AO) {:.4} (SSDO), {}",
+        "ground truth {}: {} rays/px, noise {:.4} (AO) {:.4} (SSDO) {:.2}° (bent normal), {}",
         scene.name,
         info.samples,
         info.ao_noise,
         info.ambient_noise,
+        gt.bent_noise,
         if info.cached { "cached".to_string() } else { format!("{:.1} s", info.seconds) }
     );
     let ssdo = (0..covered.len())

@@ -21,11 +21,13 @@ pub enum Buffer {
     Importance,
     /// The sample count each tile took (adaptive sampling).
     Tiles,
+    /// The bent normal's direction (Halton estimators, temporal off).
+    BentNormals,
 }
 
 impl Buffer {
-    /// In key order (F1 to F7, and Tab's cycle).
-    pub const ALL: [Buffer; 7] = [
+    /// In key order (F1 to F8, and Tab's cycle).
+    pub const ALL: [Buffer; 8] = [
         Buffer::Final,
         Buffer::Occlusion,
         Buffer::Bounce,
@@ -33,6 +35,7 @@ impl Buffer {
         Buffer::Depth,
         Buffer::Importance,
         Buffer::Tiles,
+        Buffer::BentNormals,
     ];
 
     pub fn name(self) -> &'static str {
@@ -44,6 +47,7 @@ impl Buffer {
             Buffer::Depth => "depth",
             Buffer::Importance => "importance",
             Buffer::Tiles => "tiles",
+            Buffer::BentNormals => "bent_normals",
         }
     }
 
@@ -103,7 +107,7 @@ pub const KEYS: [(&str, &str); 20] = [
     ("t", "temporal accumulation on/off"),
     ("e", "estimator: point, thickness, reach, march, bitmask"),
     ("Tab", "next buffer (Shift+Tab: previous)"),
-    ("F1 .. F7", "final, occlusion, bounce, normals, depth, importance, tiles"),
+    ("F1 .. F8", "final, occlusion, bounce, normals, depth, importance, tiles, bent normals"),
     ("p", "screenshot: the files of ssgi render, and screen.png"),
     ("c", "print the configuration: ssgi render arguments, variants! grid"),
     ("h", "this key table on/off"),
@@ -117,7 +121,7 @@ pub const KEYS: [(&str, &str); 20] = [
 
 impl Action {
     /// The action of the key named `name` (a character, lower case, or
-    /// `Tab`, `F1` … `F7`, `Escape`); `shift` for Shift+Tab.
+    /// `Tab`, `F1` … `F8`, `Escape`); `shift` for Shift+Tab.
     pub fn for_key(name: &str, shift: bool) -> Option<Action> {
         Some(match name {
             "m" => Action::CycleMethod,
@@ -238,21 +242,27 @@ impl Controls {
             Action::ToggleText => self.text = !self.text,
             Action::Screenshot | Action::PrintConfig | Action::ResetCamera | Action::Quit => {}
         }
-        c.outputs = outputs_for(self.buffer, c.method, c.outputs);
+        c.outputs = outputs_for(self.buffer, &c);
         c
     }
 }
 
-/// What the pipeline computes while `buffer` is shown: the final image
-/// through the in-app resolve (the display pass lights it, so there is no
-/// full-resolution pass of ssgi's), the occlusion and bounce through the
-/// upsampling; the other buffers keep `current`.
-pub fn outputs_for(buffer: Buffer, method: Method, current: Outputs) -> Outputs {
+/// What the pipeline computes for `config` while `buffer` is shown: the
+/// final image through the in-app resolve (the display pass lights it, so
+/// there is no full-resolution pass of ssgi's), the occlusion and bounce
+/// through the upsampling, and the bent normals beside the occlusion where
+/// the configuration can make them; the other buffers keep its outputs.
+pub fn outputs_for(buffer: Buffer, config: &Config) -> Outputs {
+    let (method, current) = (config.method, config.outputs);
+    let signals = Outputs { occlusion: true, bounce: true, ..Outputs::NONE };
     match buffer {
         // Without GI the composite lights the environment alone.
         Buffer::Final if method == Method::None => Outputs::LIGHTING,
         Buffer::Final => Outputs::AMBIENT,
-        Buffer::Occlusion | Buffer::Bounce => Outputs { occlusion: true, bounce: true, ..Outputs::NONE },
+        Buffer::Occlusion | Buffer::Bounce => signals,
+        Buffer::BentNormals if config.estimator.uses_halton_set() && config.temporal.is_none() => {
+            Outputs { bent_normals: method != Method::None, ..signals }
+        }
         _ if method == Method::None && current.ambient => Outputs::LIGHTING,
         _ => current,
     }
@@ -291,11 +301,11 @@ mod tests {
     #[test]
     fn every_listed_key_has_an_action() {
         for name in
-            ["m", "1", "5", "a", "[", "]", "s", "f", "u", "t", "e", "Tab", "F1", "F7", "p", "c", "h", "o", "r", "q"]
+            ["m", "1", "5", "a", "[", "]", "s", "f", "u", "t", "e", "Tab", "F1", "F8", "p", "c", "h", "o", "r", "q"]
         {
             assert!(Action::for_key(name, false).is_some(), "{name}");
         }
-        assert_eq!(Action::for_key("F8", false), None);
+        assert_eq!(Action::for_key("F9", false), None);
         assert_eq!(Action::for_key("F0", false), None);
         assert_eq!(Action::for_key("6", false), None);
     }
@@ -321,7 +331,7 @@ mod tests {
         }
         assert_eq!(c.config.filter_kernel, start.filter_kernel);
         c.configured(Action::NextBuffer(-1));
-        assert_eq!(c.buffer, Buffer::Tiles);
+        assert_eq!(c.buffer, Buffer::BentNormals);
     }
 
     /// `e` visits every estimator, and skips the bitmask while temporal

@@ -42,6 +42,7 @@ const GRAY: u32 = 1;
 const NORMALS: u32 = 2;
 const DISTANCE: u32 = 3;
 const NOTHING: u32 = 4;
+const DIRECTIONS: u32 = 5;
 
 pub struct Display {
     pipeline: wgpu::RenderPipeline,
@@ -273,9 +274,10 @@ impl Display {
                 None => none("no lighting: --outputs does not list final"),
             },
             Buffer::Occlusion => match p.occlusion() {
-                // SSAO: the visibility (r); SSDO: the open fraction (a).
+                // SSAO: the visibility (r, also when packed with its bent
+                // normal); SSDO: the open fraction (a).
                 Some(t) => {
-                    let channel = if t.format() == wgpu::TextureFormat::R32Float { 0 } else { 3 };
+                    let channel = if config.method == Method::Ssao { 0 } else { 3 };
                     shown(t, ViewUniforms { mode: GRAY, channel, ..base })
                 }
                 None if config.method == Method::None => none("no occlusion: method none (press m)"),
@@ -286,6 +288,12 @@ impl Display {
                 None => none("no bounce: SSDO only, with occlusion or bounce in --outputs"),
             },
             Buffer::Normals => shown(&g.normals, ViewUniforms { mode: NORMALS, ..base }),
+            Buffer::BentNormals => match p.bent_normals() {
+                Some(t) => shown(t, ViewUniforms { mode: DIRECTIONS, ..base }),
+                None if config.method == Method::None => none("no bent normals: method none (press m)"),
+                None if config.temporal.is_some() => none("no bent normals with temporal accumulation (press t)"),
+                None => none("no bent normals with the bitmask estimator (press e)"),
+            },
             Buffer::Depth => {
                 let (x, y) = frame.camera.depth_linearization();
                 let eye = frame.camera.view.inverse().w_axis.truncate();

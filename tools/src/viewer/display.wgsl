@@ -20,6 +20,11 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
         case 2u: {
             c = clamp(v.rgb * 0.5 + 0.5, vec3<f32>(0.0), vec3<f32>(1.0));
         }
+        case 5u: {
+            // A mean direction in gba: its unit vector as normals show, grey where it is 0.
+            let b = select(vec3<f32>(0.0), normalize(v.gba), dot(v.gba, v.gba) > 1e-12);
+            c = clamp(b * 0.5 + 0.5, vec3<f32>(0.0), vec3<f32>(1.0));
+        }
         case 3u: {
             if v.r == view.far_depth {
                 c = vec3<f32>(1.0);

@@ -3,7 +3,8 @@
 // `ssgi render` writes its PNGs (tools/src/output.rs).
 
 struct View {
-    // 0 tonemapped rgb, 1 gray from one channel, 2 normals, 3 view distance, 4 nothing to show.
+    // 0 tonemapped rgb, 1 gray from one channel, 2 normals, 3 view distance, 4 nothing to show,
+    // 5 unit directions of the mean vectors in gba (bent normals).
     mode: u32,
     // Mode 1: the channel read (0 r, 3 a).
     channel: u32,

@@ -236,7 +236,7 @@ impl Viewer {
         let scene_name = options.scene.clone();
         let start = Instant::now();
         // The pipeline computes what the buffer shown needs: the final image first.
-        let outputs = controls::outputs_for(Buffer::Final, options.config.method, options.config.outputs);
+        let outputs = controls::outputs_for(Buffer::Final, &options.config);
         let temporal = options.config.temporal.map(|t| scene.temporal(t));
         let config = Config { outputs, temporal, ..options.config };
         let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, options.scene_radius, width, height)?;
@@ -522,7 +522,7 @@ impl Viewer {
         let mut lines = vec![
             format!("{}  {w}x{h}  {} ({:?})", self.frame.scene.name, info.name, info.backend),
             controls::summary(self.frame.pipeline.config()),
-            format!("showing {} (Tab, F1-F7)   h: keys", self.controls.buffer.name()),
+            format!("showing {} (Tab, F1-F8)   h: keys", self.controls.buffer.name()),
         ];
         let frame_ms: Vec<f64> = self.recent.iter().map(|(ms, _)| *ms).collect();
         let medians: Vec<f64> = (0..times.len())
