@@ -369,12 +369,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     if args.temporal {
         run_or_report(&args.out, args.report, || {
             let mut options = temporal::Options::full();
-            if let Some(s) = args.scene_list() {
-                options.scenes = s;
-            }
-            if let Some((w, h)) = args.size {
-                (options.width, options.height) = (w, h);
-            }
+            args.scenes_and_size(&mut options.scenes, (&mut options.width, &mut options.height));
             options.orbit_frames = args.orbit_frames.unwrap_or(options.orbit_frames);
             options.truth_rays = args.gt_samples.unwrap_or(options.truth_rays);
             options.cache = args.cache.clone();
@@ -401,12 +396,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
     if args.in_app {
         run_or_report(&args.out, args.report, || {
             let mut options = if args.quick { in_app::Options::quick() } else { in_app::Options::full() };
-            if let Some(s) = args.scene_list() {
-                options.scenes = s;
-            }
-            if let Some((w, h)) = args.size {
-                (options.width, options.height) = (w, h);
-            }
+            args.scenes_and_size(&mut options.scenes, (&mut options.width, &mut options.height));
             in_app::run(&Gpu::new()?, &options)
         })?;
         return Ok(());
@@ -416,12 +406,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
             let cache = args.cache.clone();
             let mut options =
                 if args.quick { bent_normals::Options::quick(cache) } else { bent_normals::Options::full(cache) };
-            if let Some(s) = args.scene_list() {
-                options.scenes = s;
-            }
-            if let Some((w, h)) = args.size {
-                (options.width, options.height) = (w, h);
-            }
+            args.scenes_and_size(&mut options.scenes, (&mut options.width, &mut options.height));
             if let Some(n) = args.gt_samples {
                 options.gt_samples = n;
             }
@@ -436,12 +421,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
             } else {
                 estimators::Options::full(args.cache.clone())
             };
-            if let Some(s) = args.scene_list() {
-                options.scenes = s;
-            }
-            if let Some((w, h)) = args.size {
-                (options.width, options.height) = (w, h);
-            }
+            args.scenes_and_size(&mut options.scenes, (&mut options.width, &mut options.height));
             if let Some(n) = args.gt_samples {
                 options.gt_samples = n;
             }
@@ -463,12 +443,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
             (.., true) => bench::Sweep::Upsampling,
             _ => bench::Sweep::All,
         };
-        if let Some(s) = args.scene_list() {
-            options.scenes = s;
-        }
-        if let Some((w, h)) = args.size {
-            (options.width, options.height) = (w, h);
-        }
+        args.scenes_and_size(&mut options.scenes, (&mut options.width, &mut options.height));
         if let Some(n) = args.gt_samples {
             options.gt_samples = n;
         }
@@ -482,6 +457,16 @@ impl BenchArgs {
     /// The scenes asked for: `--scene`, or `--scenes`.
     fn scene_list(&self) -> Option<Vec<String>> {
         self.scene.clone().map(|s| vec![s]).or_else(|| self.scenes.clone())
+    }
+
+    /// `--scene` / `--scenes` and `--size` over an experiment's defaults.
+    fn scenes_and_size(&self, scenes: &mut Vec<String>, (width, height): (&mut u32, &mut u32)) {
+        if let Some(s) = self.scene_list() {
+            *scenes = s;
+        }
+        if let Some((w, h)) = self.size {
+            (*width, *height) = (w, h);
+        }
     }
 }
 

@@ -20,7 +20,7 @@ use crate::snapshot::{bent_direction, bent_vector};
 use crate::Error;
 use glam::Vec3;
 use ssgi::{Gpu, Method, Outputs, Samples, VariantCache};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Where the truth's bent normal counts as bent: its angle to the normal, degrees.
@@ -289,9 +289,6 @@ impl super::results::BenchResults for BentResults {
     }
     fn markdown(&self) -> String {
         markdown(self)
-    }
-    fn charts(&self, _: &Path) -> Result<Vec<PathBuf>, Error> {
-        Ok(Vec::new())
     }
     fn summary(&self, _: usize) -> String {
         format!("{} judged, {} timed", self.accuracy.len(), self.cost.len())

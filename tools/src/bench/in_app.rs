@@ -14,7 +14,6 @@ use crate::scenes::Scene;
 use crate::timing::{median, quantile, time_submission};
 use crate::Error;
 use ssgi::{Gpu, Method, Outputs, Samples, VariantCache};
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// What `ssgi bench --in-app` runs.
@@ -347,9 +346,6 @@ impl super::results::BenchResults for InAppResults {
     }
     fn markdown(&self) -> String {
         markdown(self)
-    }
-    fn charts(&self, _: &Path) -> Result<Vec<PathBuf>, Error> {
-        Ok(Vec::new())
     }
     fn summary(&self, _: usize) -> String {
         format!("{} configurations", self.records.len())

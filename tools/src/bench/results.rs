@@ -211,8 +211,10 @@ pub trait BenchResults: serde::Serialize + serde::de::DeserializeOwned {
     /// The command line that made them.
     fn command_mut(&mut self) -> &mut String;
     fn markdown(&self) -> String;
-    /// Writes the charts into `out`, returning their paths.
-    fn charts(&self, out: &Path) -> Result<Vec<PathBuf>, Error>;
+    /// Writes the charts into `out`, returning their paths (none by default).
+    fn charts(&self, _out: &Path) -> Result<Vec<PathBuf>, Error> {
+        Ok(Vec::new())
+    }
     /// One line: what was measured, given how many charts were written.
     fn summary(&self, charts: usize) -> String;
 }
