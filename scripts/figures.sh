@@ -23,11 +23,15 @@ for s in dragon buddha cornell boxes; do
     done
     ./target/release/ssgi render --scene "$s" --samples adaptive --counts 20,30,40,50 --budget 30 --outputs final --out "$tmp/$s-ssdov-final" --timings > "$tmp/$s-ssdov-final.txt"
     convert "$tmp/$s-ssdo/final.png" "$tmp/$s-ssdov/final.png" "$tmp/$s-ssdov/importance.png" "$tmp/$s-ssdov/tiles.png" -resize 300x225 +append "$tmp/adaptive-$s.png"
+    # Bent normals beside the normals they bend (docs/bent-normals.md).
+    ./target/release/ssgi render --scene "$s" --method ssao --outputs occlusion,bent_normals --out "$tmp/$s-bent" > /dev/null
+    convert "$tmp/$s-bent/normals.png" "$tmp/$s-bent/bent_normals.png" -resize 400x300 +append "$tmp/bent-$s.png"
 done
 mkdir -p docs/images
 convert "$tmp"/row-{dragon,buddha,cornell,boxes}.png -append docs/images/figure2.png
 convert "$tmp"/buf-{dragon,buddha,cornell,boxes}.png -append docs/images/buffers.png
 convert "$tmp"/adaptive-{dragon,buddha,cornell,boxes}.png -append docs/images/adaptive.png
+convert "$tmp"/bent-{dragon,buddha,cornell,boxes}.png -append docs/images/bent_normals.png
 {
     echo "Device: $(grep -o '"device": "[^"]*"' "$tmp/dragon-ssdo/summary.json" | cut -d'"' -f4)"
     echo
@@ -45,4 +49,4 @@ convert "$tmp"/adaptive-{dragon,buddha,cornell,boxes}.png -append docs/images/ad
     done
 } > docs/timings.md
 rm -rf "$tmp"
-echo "wrote docs/images/figure2.png, buffers.png, adaptive.png and docs/timings.md"
+echo "wrote docs/images/figure2.png, buffers.png, adaptive.png, bent_normals.png and docs/timings.md"

@@ -79,8 +79,10 @@ impl Shader {
 /// | nothing ([`Outputs::NONE`]) | none: the compute-resolution signals only ([`Pipeline::signal`](crate::Pipeline::signal)) | none |
 /// | the in-app resolve alone ([`Outputs::AMBIENT`]) | none: the app's own pass resolves ([`Pipeline::ambient`](crate::Pipeline::ambient)) | none |
 ///
-/// Bent normals ([`Outputs::bent_normals`]) ride with the occlusion: a third
-/// signal through the filter and the upsampling, beside the occlusion.
+/// Bent normals ([`Outputs::bent_normals`]) ride with the occlusion through
+/// the filter and the upsampling: SSAO packs them into its signal (its
+/// occlusion texture is then Rgba16Float, r the visibility), SSDO carries
+/// them as a third signal.
 ///
 /// SSDO's upsampling writes its occlusion and bounce together, so asking for
 /// either gives both. At scale 1 the last compute-resolution stage writes
@@ -104,9 +106,10 @@ pub struct Outputs {
     pub ambient: bool,
     /// Full-resolution bent normals, [`Pipeline::bent_normals`](crate::Pipeline::bent_normals):
     /// the occlusion pass also averages its open directions, and the filter
-    /// and upsampling carry that as a third signal. Needs a Halton estimator
-    /// (not the bitmask), no temporal accumulation, and a grid with
-    /// `bent_normals: true`.
+    /// and upsampling carry that relative to each texel's normal, packed
+    /// with SSAO's visibility or as SSDO's third signal. Needs a Halton
+    /// estimator (not the bitmask), no temporal accumulation, and a grid
+    /// with `bent_normals: true`.
     #[cfg_attr(feature = "serde", serde(default))]
     pub bent_normals: bool,
 }
