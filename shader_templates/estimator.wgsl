@@ -16,6 +16,21 @@ fn thickness_weight(delta: f32, bias: f32, inv_thickness: f32) -> f32 {
     return clamp(2.0 - delta * inv_thickness, 0.0, 1.0);
 }
 
+//#if back
+// `thickness_weight` of a point `delta` behind a visible surface of its own
+// `thickness` (from the back-face layer, beside the depth in `depth_tex`;
+// see downsample.wgsl): 1 inside it, fading to 0 behind it over its
+// thickness but at most the assumed one (its back is known to a texel, and a
+// fade as long as a thick occluder would block the free space behind it).
+fn layer_weight(delta: f32, bias: f32, thickness: f32, radius: f32) -> f32 {
+    if (!(delta > bias)) {
+        return 0.0;
+    }
+    let fade = min(thickness, frame.thickness * radius);
+    return clamp((thickness + fade - delta) / fade, 0.0, 1.0);
+}
+
+//#endif
 // The occluder of the segment p → s, `reach` × the radius long: xy its uv, z
 // the occlusion weight in [0, 1], w the hardware depth there. Off screen,
 // behind the camera and the pixel's own texel are open (see project_sample).
@@ -28,7 +43,9 @@ fn sample_occluder(p: vec3<f32>, s: vec3<f32>, reach: f32, pixel: vec2<u32>, rad
     // with its thickness weight: a short segment tests its end point alone,
     // as thickness does. The segment is open only where every point is; its
     // occluder is the point that blocks most.
+    //#if !back
     let inv_thickness = 1.0 / (frame.thickness * radius);
+    //#endif
     let clip_p = frame.view_proj * vec4<f32>(p, 1.0);
     let clip_s = frame.view_proj * vec4<f32>(s, 1.0);
     let steps = max(u32(ceil(reach * f32(MARCH_STEPS))), 1u);
@@ -38,8 +55,14 @@ fn sample_occluder(p: vec3<f32>, s: vec3<f32>, reach: f32, pixel: vec2<u32>, rad
         // Projection is linear in clip space: the points are interpolated there.
         let q = project_clip(frame, mix(clip_p, clip_s, f32(k) / f32(steps)), pixel);
         if (q.w != 0.0) {
+            //#if back
+            let texel = textureSampleLevel(depth_tex, point_sampler, q.xy, 0.0);
+            let depth = texel.r;
+            let w = layer_weight(q.z - view_distance(frame, depth), bias, texel.g, radius);
+            //#else
             let depth = textureSampleLevel(depth_tex, point_sampler, q.xy, 0.0).r;
             let w = thickness_weight(q.z - view_distance(frame, depth), bias, inv_thickness);
+            //#endif
             if (w > hit.z) {
                 hit = vec4<f32>(q.xy, w, depth);
             }
@@ -52,10 +75,19 @@ fn sample_occluder(p: vec3<f32>, s: vec3<f32>, reach: f32, pixel: vec2<u32>, rad
     if (q.w == 0.0) {
         return vec4<f32>(0.0);
     }
+    //#if back
+    let texel = textureSampleLevel(depth_tex, point_sampler, q.xy, 0.0);
+    let depth = texel.r;
+    //#else
     let depth = textureSampleLevel(depth_tex, point_sampler, q.xy, 0.0).r;
+    //#endif
     let delta = q.z - view_distance(frame, depth);
     //#if thickness
+    //#if back
+    return vec4<f32>(q.xy, layer_weight(delta, bias, texel.g, radius), depth);
+    //#else
     return vec4<f32>(q.xy, thickness_weight(delta, bias, 1.0 / (frame.thickness * radius)), depth);
+    //#endif
     //#endif
     //#if reach
     // The visible surface hiding s, on the eye ray through it: blocking when
@@ -83,10 +115,11 @@ fn sample_occluder(p: vec3<f32>, s: vec3<f32>, reach: f32, pixel: vec2<u32>, rad
 // sample occupies, in a mask of 32 equal angular sectors of the slice's half
 // circle above the surface, the sectors between the direction of its front
 // (the visible surface) and of its back (that surface moved `thickness` ×
-// the radius away from the camera). The mask is read with the cosine
-// weights of its sectors (the projected solid angle a slice stands for), so
-// unoccluded gives exactly 1. Each slice reaches its own fraction of the
-// radius in [0.1, 1), as each of the truth's rays does.
+// the radius away from the camera, or the back-face layer's thickness). The
+// mask is read with the cosine weights of its sectors (the projected solid
+// angle a slice stands for), so unoccluded gives exactly 1. Each slice
+// reaches its own fraction of the radius in [0.1, 1), as each of the
+// truth's rays does.
 const BITMASK_STEPS: u32 = 6u; //#param
 
 // Slices a pixel marches: the sample count's depth fetches, rounded, at
@@ -176,7 +209,12 @@ fn bitmask_slice(
             // made from one texel's depth at another point's uv leaves the
             // surface (by 0.04 of the radius on a grazing plane) and occludes.
             let q_uv = (floor(step_uv * frame.compute_size) + 0.5) / frame.compute_size;
+            //#if back
+            let q_texel = textureSampleLevel(depth_tex, point_sampler, q_uv, 0.0);
+            let q_depth = q_texel.r;
+            //#else
             let q_depth = textureSampleLevel(depth_tex, point_sampler, q_uv, 0.0).r;
+            //#endif
             if (is_background(frame, q_depth)) {
                 continue;
             }
@@ -190,7 +228,11 @@ fn bitmask_slice(
             // slice): the texel centre lies a little off the slice, and
             // must still lie on the horizon when it lies in the tangent plane.
             let front = vec2<f32>(dot(delta, n) * inv_n, dot(delta, y));
+            //#if back
+            let behind = delta - v * q_texel.g;
+            //#else
             let behind = delta - back;
+            //#endif
             let rear = vec2<f32>(dot(behind, n) * inv_n, dot(behind, y));
             let a = atan2(front.y, front.x);
             // The back's angle unwrapped from the front's: the turn between them.

@@ -13,6 +13,10 @@ const MARCH_STEPS: u32 = 2u; //#param
 const SAMPLE: vec4<f32> = vec4<f32>(0.0, 0.0, 1.0, 1.0);
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
+//#if back
+// Hardware depth in r and, from the back-face layer, the thickness of the
+// surface shown in g (downsample.wgsl).
+//#endif
 @group(0) @binding(1) var depth_tex: texture_2d<f32>;
 @group(0) @binding(2) var normal_tex: texture_2d<f32>;
 @group(0) @binding(3) var point_sampler: sampler;

@@ -339,6 +339,14 @@ pub struct Config {
     /// the depth buffer shows, a fraction of the radius, (0, 64]. Default 0.5.
     #[cfg_attr(feature = "serde", serde(default = "default_thickness"))]
     pub thickness: f32,
+    /// Take each occluder's own thickness from the back-face layer
+    /// ([`Inputs::back_depth`](crate::Inputs::back_depth)) wherever it shows
+    /// the occluder's back, and the assumed `thickness` elsewhere. For the
+    /// estimators that assume a thickness (thickness, march, bitmask), with
+    /// uniform or adaptive sampling, no temporal accumulation and no bent
+    /// normals; needs a grid with `back_faces: true`. Default false.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub back_faces: bool,
     /// Compute resolution divisor: 1 (full), 2 (half) or 4 (quarter). Default 2.
     pub scale: u32,
     /// Tile edge in pixels at the compute resolution, 8 or 16: the unit the
@@ -394,6 +402,7 @@ impl Default for Config {
             bias: 0.0,
             estimator: Estimator::default(),
             thickness: default_thickness(),
+            back_faces: false,
             scale: 2,
             tile_size: 8,
             filter_kernel: 7,
@@ -549,7 +558,31 @@ impl Config {
             }
         }
 
+        if self.back_faces && self.method != Method::None {
+            if !self.estimator.uses_thickness() {
+                return Err(invalid(
+                    "back_faces",
+                    format!("on with the {} estimator", self.estimator),
+                    "off, or an estimator that assumes a thickness (thickness, march or bitmask)",
+                ));
+            }
+            // Not generated: the back-face variants bake uniform sampling's set alone.
+            if self.temporal.is_some() {
+                return Err(invalid("back_faces", "on with temporal accumulation", "off, or temporal off"));
+            }
+            if self.outputs.bent_normals {
+                return Err(invalid("back_faces", "on with outputs.bent_normals", "off, or bent normals off"));
+            }
+        }
+
         let grid = &registry.grid;
+        if self.back_faces && self.method != Method::None && !grid.back_faces {
+            return Err(Error::NotInGrid {
+                field: "back_faces",
+                value: "on".into(),
+                generated: "no back-face variants (`back_faces: true`)".into(),
+            });
+        }
         if self.outputs.bent_normals && self.method != Method::None && !grid.bent_normals {
             return Err(Error::NotInGrid {
                 field: "outputs.bent_normals",

@@ -128,11 +128,12 @@ impl Gpu {
     }
 
     /// Reads a 2D texture back as f32 channels (`channels` per texel):
-    /// R32Float, Rgba16Float, Rgba32Float, Rgba8Unorm and Depth32Float are supported.
+    /// R32Float, Rg32Float, Rgba16Float, Rgba32Float, Rgba8Unorm and Depth32Float are supported.
     pub fn read_texture(&self, texture: &wgpu::Texture) -> Result<Vec<f32>, Error> {
         let format = texture.format();
         let (bytes_per_texel, channels, aspect) = match format {
             wgpu::TextureFormat::R32Float => (4, 1, wgpu::TextureAspect::All),
+            wgpu::TextureFormat::Rg32Float => (8, 2, wgpu::TextureAspect::All),
             wgpu::TextureFormat::Rgba8Unorm => (4, 4, wgpu::TextureAspect::All),
             wgpu::TextureFormat::Depth32Float => (4, 1, wgpu::TextureAspect::DepthOnly),
             wgpu::TextureFormat::Rgba16Float => (8, 4, wgpu::TextureAspect::All),

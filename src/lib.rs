@@ -37,7 +37,8 @@
 //!     // (the lighting would need albedo and direct light too).
 //!     let config = ssgi::Config { outputs: ssgi::Outputs::OCCLUSION, radius: 0.5, ..VARIANTS.config() };
 //!     // The inputs a configuration reads are checked here; the frame size is theirs.
-//!     let inputs = ssgi::Inputs { depth, normals, albedo: None, direct_light: None, motion: None, camera, frame: 0 };
+//!     let inputs =
+//!         ssgi::Inputs { depth, normals, albedo: None, direct_light: None, motion: None, back_depth: None, camera, frame: 0 };
 //!     let pipeline = ssgi::Pipeline::new(device, queue, &VARIANTS, config, &inputs)?;
 //!     let mut encoder = device.create_command_encoder(&Default::default());
 //!     pipeline.encode(&mut encoder, &inputs)?;
@@ -99,7 +100,7 @@ pub use registry::Registry;
 /// | `samples` | sample counts from 10, 20, 30, 40, 50 | **required** |
 /// | `estimator` | occlusion estimators from `point`, `thickness`, `reach`, `march`, `bitmask` (see [`Estimator`]); variant names carry a suffix (`_point`, `_thick`, `_reach`, `_bitmask`) except the default's; the bitmask has no temporal phases | the default alone: `[march]` |
 /// | `filter_kernel` | odd kernel edges from 3, 5, 7, 9 | no filter variants: the grid runs `filter_kernel: 1` (no filter) only; `1` itself is not listed |
-/// | `upsample_kernel` | 3, 5 | none; **required** when `scale` lists 2 or 4 |
+/// | `upsample_kernel` | 2 (the bilinear footprint), 3, 5 | none; **required** when `scale` lists 2 or 4 |
 /// | `scale` | 1, 2, 4 (full, 1/2, 1/4 resolution) | `[1]` |
 /// | `tile_size` | 8, 16 (pixels at the compute resolution) | `[8]` |
 /// | `adaptive` | `true`, `false`: the importance map and tile classification (needs two or more `samples`) | `false` |
@@ -108,6 +109,8 @@ pub use registry::Registry;
 /// | `gbuffer` | `true`, `false`: the scene renderer's raster passes (ssgi-tools) | `false` |
 /// | `fetch_rate` | `true`, `false`: the bench's fetch rate microbenchmark | `false` |
 /// | `temporal` | `true`, `false`: temporal accumulation (the temporal pass, and an occlusion variant for each of the other four per-frame subsets of each count) | `false` |
+/// | `bent_normals` | `true`, `false`: the occlusion, filter and upsampling variants that also carry the bent normal ([`Outputs::bent_normals`]; Halton estimators, phase 0) | `false` |
+/// | `back_faces` | `true`, `false`: the occlusion variants of the estimators that assume a thickness (`thickness`, `march`, `bitmask`) that take each occluder's own from the back-face layer ([`Config::back_faces`]; phase 0, no bent normal), and the downsampling that packs it beside the depth (`_back`) | `false` |
 /// | `template_dir` | a directory, relative to the invoking file, whose `.wgsl` files replace the bundled templates of the same name | the bundled templates |
 ///
 /// Lists are in brackets (`samples: [10, 20]`), flags are `true`/`false`,

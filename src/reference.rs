@@ -22,7 +22,7 @@ pub struct Image {
     pub width: u32,
     /// Height in texels.
     pub height: u32,
-    /// Values per texel (1 to 4).
+    /// Values per texel (1, 2 or 4).
     pub channels: usize,
     /// `width × height × channels` values, row-major.
     pub data: Vec<f32>,
@@ -43,6 +43,7 @@ impl Image {
         let i = self.index(x, y);
         match self.channels {
             1 => Vec4::new(self.data[i], 0.0, 0.0, 1.0),
+            2 => Vec4::new(self.data[i], self.data[i + 1], 0.0, 1.0),
             _ => Vec4::new(self.data[i], self.data[i + 1], self.data[i + 2], self.data[i + 3]),
         }
     }
@@ -82,6 +83,10 @@ pub struct Frame {
     thickness: f32,
     /// The occlusion pass's estimator (a variant's, not a uniform).
     estimator: Estimator,
+    /// Whether the occlusion pass reads the back-face layer (a variant's):
+    /// then depth images carry it in their second channel (x the depth, y
+    /// the back-face layer's).
+    back_faces: bool,
 }
 
 impl Frame {
@@ -104,12 +109,55 @@ impl Frame {
             bounce_strength: u.bounce_strength,
             thickness: u.thickness,
             estimator: Estimator::default(),
+            back_faces: false,
         }
     }
 
     /// This frame with the occlusion pass's estimator `estimator`.
     pub fn with_estimator(self, estimator: Estimator) -> Frame {
         Frame { estimator, ..self }
+    }
+
+    /// This frame with the back-face layer read (`back_faces`): a
+    /// full-resolution depth image then holds the layer's depth in its
+    /// second channel ([`back_layer`] makes one), and a compute-resolution
+    /// one (from [`downsample`], at scale 1 too) each texel's thickness.
+    pub fn with_back_faces(self, back_faces: bool) -> Frame {
+        Frame { back_faces, ..self }
+    }
+
+    /// `occluder_thickness` in downsample.wgsl: the thickness of the surface
+    /// at hardware depth `d`, from the layer's depth `back` there.
+    fn occluder_thickness(&self, d: f32, back: f32) -> f32 {
+        if self.is_background(d) {
+            return 0.0;
+        }
+        if self.is_background(back) {
+            return 1.0e4 * self.radius;
+        }
+        let t = self.view_distance(back) - self.view_distance(d);
+        if t > 0.0 {
+            t
+        } else {
+            self.thickness * self.radius
+        }
+    }
+
+    /// The weight of a point `delta` behind the surface at `uv`:
+    /// `thickness_weight` at the assumed thickness, or estimator.wgsl's
+    /// `layer_weight` at the surface's own (the depth image's second channel).
+    fn occluder_weight(&self, depth: &Image, uv: Vec2, delta: f32) -> f32 {
+        let bias = self.bias * self.radius;
+        let assumed = self.thickness * self.radius;
+        if !self.back_faces {
+            return thickness_weight(delta, bias, 1.0 / assumed);
+        }
+        if !(delta > bias) {
+            return 0.0;
+        }
+        let thickness = depth.sample(uv).y;
+        let fade = thickness.min(assumed);
+        ((thickness + fade - delta) / fade).clamp(0.0, 1.0)
     }
 
     fn view_distance(&self, depth: f32) -> f32 {
@@ -215,14 +263,13 @@ fn thickness_weight(delta: f32, bias: f32, inv_thickness: f32) -> f32 {
 /// estimator.wgsl); the segment is `reach` × the radius long.
 fn sample_occluder(f: &Frame, depth: &Image, p: Vec3, s: Vec3, reach: f32, pixel: (u32, u32)) -> (Vec2, f32, f32) {
     let bias = f.bias * f.radius;
-    let inv_thickness = 1.0 / (f.thickness * f.radius);
     match f.estimator {
         Estimator::Point | Estimator::Thickness | Estimator::Reach => {
             let Some((uv, delta, d)) = project(f, depth, f.view_proj * s.extend(1.0), pixel) else {
                 return (Vec2::ZERO, 0.0, 0.0);
             };
             let w = match f.estimator {
-                Estimator::Thickness => thickness_weight(delta, bias, inv_thickness),
+                Estimator::Thickness => f.occluder_weight(depth, uv, delta),
                 _ if !(delta > bias) => 0.0,
                 Estimator::Reach => (2.0 - f.world_position(uv, d).distance(p) / (reach * f.radius)).clamp(0.0, 1.0),
                 _ => smoothstep(f.radius / delta),
@@ -240,7 +287,7 @@ fn sample_occluder(f: &Frame, depth: &Image, p: Vec3, s: Vec3, reach: f32, pixel
                 // Interpolated in clip space, with mix() as the shader computes it.
                 let t = k as f32 / steps as f32;
                 if let Some((uv, delta, d)) = project(f, depth, clip_p * (1.0 - t) + clip_s * t, pixel) {
-                    let w = thickness_weight(delta, bias, inv_thickness);
+                    let w = f.occluder_weight(depth, uv, delta);
                     if w > hit.1 {
                         hit = (uv, w, d);
                     }
@@ -662,10 +709,12 @@ pub fn composite(f: &Frame, depth: &Image, normals: &Image, albedo: &Image, dire
     out
 }
 
-/// Depth (one channel) and normals at 1/`scale`: each block's depth medoid.
+/// Depth (one channel; with the back-face layer two, the second its
+/// thickness from the layer at the same texel) and normals at 1/`scale`:
+/// each block's depth medoid.
 pub fn downsample(f: &Frame, full_depth: &Image, full_normals: &Image, scale: u32) -> (Image, Image) {
     let (lw, lh) = (f.compute.x as u32, f.compute.y as u32);
-    let mut depth = Image::new(lw, lh, 1);
+    let mut depth = Image::new(lw, lh, if f.back_faces { 2 } else { 1 });
     let mut normals = Image::new(lw, lh, 4);
     let max = (full_depth.width - 1, full_depth.height - 1);
     for y in 0..lh {
@@ -690,11 +739,25 @@ pub fn downsample(f: &Frame, full_depth: &Image, full_normals: &Image, scale: u3
                 }
             }
             let (qx, qy) = texel(best.0 as u32);
-            depth.store(x, y, Vec4::splat(depths[best.0]));
+            let thickness =
+                if f.back_faces { f.occluder_thickness(depths[best.0], full_depth.load(qx, qy).y) } else { 0.0 };
+            depth.store(x, y, Vec4::new(depths[best.0], thickness, 0.0, 1.0));
             normals.store(x, y, full_normals.load(qx, qy));
         }
     }
     (depth, normals)
+}
+
+/// A full-resolution depth image with the back-face layer's depth in its
+/// second channel, as [`downsample`] takes it with [`Frame::with_back_faces`].
+pub fn back_layer(depth: &Image, back: &Image) -> Image {
+    let mut out = Image::new(depth.width, depth.height, 4);
+    for y in 0..depth.height {
+        for x in 0..depth.width {
+            out.store(x, y, Vec4::new(depth.load(x, y).x, back.load(x, y).x, 0.0, 1.0));
+        }
+    }
+    out
 }
 
 /// Bins of the importance histogram (`HISTOGRAM_BINS` in common.wgsl).

@@ -72,6 +72,7 @@ fn ssdo_without_direct_light_is_a_missing_input_error_at_new() {
         albedo: None,
         direct_light: None,
         motion: None,
+        back_depth: None,
         camera,
         frame: 0,
     };

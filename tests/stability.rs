@@ -261,6 +261,35 @@ fn nan_and_inf_depth_and_light_give_defined_output() {
     }
 }
 
+/// A back-face layer that is NaN, infinite, out of range, in front of the
+/// surface, at the surface (no thickness) or just behind it: every
+/// estimator that takes it keeps its outputs defined.
+#[test]
+fn bad_and_degenerate_back_face_layers_give_defined_output() {
+    let gpu = common::gpu();
+    let mut g = SyntheticGBuffer::new(W, H, synthetic::standard_camera(W, H));
+    for (i, t) in g.texels.iter_mut().enumerate() {
+        t.back_depth = match i % 8 {
+            0 => f32::NAN,
+            1 => f32::INFINITY,
+            2 => f32::NEG_INFINITY,
+            3 => -0.5,
+            4 => t.depth * 0.5,
+            5 => t.depth,
+            6 => t.depth + 1e-7,
+            _ => 2.0,
+        };
+    }
+    for method in [Method::Ssao, Method::Ssdo] {
+        for estimator in [Estimator::Thickness, Estimator::March, Estimator::Bitmask] {
+            for scale in [1, 2] {
+                let config = Config { scale, estimator, back_faces: true, outputs: Outputs::ALL, ..base(method) };
+                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
+            }
+        }
+    }
+}
+
 #[test]
 fn isolated_pixel_keeps_its_own_value_through_filter_and_upsampling() {
     // Geometry covering one compute-resolution texel (one pixel at scale 1,

@@ -34,8 +34,10 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // the bitmask, which has no Halton set, has no temporal phases. With
     // the bent normal (`bent_normals: true`): once more per Halton
     // estimator, phase 0 alone (SSDO's layout with it keeps the bounce apart).
-    assert_eq!(count(PassKind::Ssao), 4 * (5 * 10 + 2) + (5 * 2 + 2) + 4 * (5 * 2 + 2));
-    assert_eq!(count(PassKind::Ssdo), 2 * (4 * (5 * 10 + 2) + (5 * 2 + 2)) + 4 * (5 * 2 + 2));
+    // With the back-face layer (`back_faces: true`): once more per estimator
+    // that assumes a thickness (thickness, march, bitmask), phase 0 alone.
+    assert_eq!(count(PassKind::Ssao), 4 * (5 * 10 + 2) + (5 * 2 + 2) + 4 * (5 * 2 + 2) + 3 * (5 * 2 + 2));
+    assert_eq!(count(PassKind::Ssdo), 2 * (4 * (5 * 10 + 2) + (5 * 2 + 2)) + 4 * (5 * 2 + 2) + 2 * 3 * (5 * 2 + 2));
     // The temporal pass: three signal layouts, by cameras or motion vectors.
     assert_eq!(count(PassKind::Temporal), 3 * 2);
     // Five signal layouts (three, and the two with the bent normal) × the
@@ -52,15 +54,18 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // The in-app resolve's modules: three layouts × (3 kernels × 2 scales,
     // and full resolution); never generic.
     assert_eq!(count(PassKind::Ambient), 3 * (3 * 2 + 1));
-    assert_eq!(count(PassKind::Downsample), 2 + 1);
+    // Two scales and generic, without and with the back-face layer, and the
+    // layer alone at full resolution.
+    assert_eq!(count(PassKind::Downsample), 2 * (2 + 1) + 1);
     assert_eq!(count(PassKind::FetchRate), 4);
     // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 72 filter + 12 upsample
     // + 12 resolve + 4 composite + 21 in-app modules = 161 for the GI, 29 generic, 4 fetch rate
     // kernels, 120 occlusion variants of phases 1 to 4 and 6 temporal passes;
     // then the other three Halton estimators' copies of the 156 occlusion
     // variants, and the bitmask's 36 (30 specialised, 6 generic; phase 0);
-    // then the bent normal's 96 occlusion, 60 filter and 14 upsampling variants.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 161 + 29 + 4 + 120 + 6 + 3 * 156 + 36 + 96 + 60 + 14);
+    // then the bent normal's 96 occlusion, 60 filter and 14 upsampling variants;
+    // then the back-face layer's 108 occlusion and 4 downsampling variants.
+    assert_eq!(DEFAULT_VARIANTS.variants.len(), 161 + 29 + 4 + 120 + 6 + 3 * 156 + 36 + 96 + 60 + 14 + 108 + 4);
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();
@@ -181,6 +186,7 @@ fn default_grid_configs() -> Vec<Config> {
     let c = expand(c, &|c| [Shader::Specialised, Shader::Generic].map(|shader| Config { shader, ..c }).into());
     let c = expand(c, &|c| temporal.map(|temporal| Config { temporal, ..c }).into());
     let c = expand(c, &|c| outputs.map(|outputs| Config { outputs, ..c }).into());
+    let c = expand(c, &|c| [false, true].map(|back_faces| Config { back_faces, ..c }).into());
     c.into_iter().filter(|c| c.validate(&DEFAULT_VARIANTS).is_ok()).collect()
 }
 

@@ -95,8 +95,8 @@ impl Parse for Invocation {
         let mut estimators = vec![Estimator::default()];
         let (mut samples, mut filter_kernels, mut upsample_kernels) = (Vec::new(), Vec::new(), Vec::new());
         let (mut scales, mut tile_sizes) = (vec![1], vec![8]);
-        let [mut adaptive, mut gbuffer, mut filter_2d, mut generic, mut fetch_rate, mut temporal, mut bent_normals] =
-            [false; 7];
+        let [mut adaptive, mut gbuffer, mut filter_2d, mut generic, mut fetch_rate, mut temporal, mut bent_normals, mut back_faces] =
+            [false; 8];
         let mut template_dir = None;
         let mut seen: Vec<String> = Vec::new();
         for Entry { key, value } in entries {
@@ -170,6 +170,7 @@ impl Parse for Invocation {
                 "fetch_rate" => fetch_rate = flag(&key, value)?,
                 "temporal" => temporal = flag(&key, value)?,
                 "bent_normals" => bent_normals = flag(&key, value)?,
+                "back_faces" => back_faces = flag(&key, value)?,
                 "template_dir" => match value {
                     Value::Str(s) => template_dir = Some((s.value(), s.span())),
                     _ => return Err(syn::Error::new(key.span(), "`template_dir` takes a string")),
@@ -178,7 +179,7 @@ impl Parse for Invocation {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown grid key `{name}`: expected method, estimator, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate, temporal, bent_normals or template_dir"
+                            "unknown grid key `{name}`: expected method, estimator, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate, temporal, bent_normals, back_faces or template_dir"
                         ),
                     ))
                 }
@@ -217,6 +218,7 @@ impl Parse for Invocation {
             fetch_rate,
             temporal,
             bent_normals,
+            back_faces,
         };
         Ok(Invocation { grid, template_dir })
     }

@@ -154,8 +154,8 @@ fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
             list(quote! { [#(#l),*] })
         });
     let (estimators, adaptive, gbuffer, filter_2d) = (list(estimators), grid.adaptive, grid.gbuffer, grid.filter_2d);
-    let (generic, fetch_rate, temporal, bent_normals) =
-        (grid.generic, grid.fetch_rate, grid.temporal, grid.bent_normals);
+    let (generic, fetch_rate, temporal, bent_normals, back_faces) =
+        (grid.generic, grid.fetch_rate, grid.temporal, grid.bent_normals, grid.back_faces);
     Ok(quote! {
         ::ssgi::registry::Grid {
             methods: #methods,
@@ -172,6 +172,7 @@ fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
             fetch_rate: #fetch_rate,
             temporal: #temporal,
             bent_normals: #bent_normals,
+            back_faces: #back_faces,
         }
     })
 }

@@ -176,6 +176,7 @@ fn binding_type(module: &naga::Module, var: &naga::GlobalVariable) -> Result<Tok
                 ImageClass::Storage { format, access } if !access.contains(StorageAccess::LOAD) => {
                     let format = match format {
                         naga::StorageFormat::R32Float => quote! { R32Float },
+                        naga::StorageFormat::Rg32Float => quote! { Rg32Float },
                         naga::StorageFormat::Rgba16Float => quote! { Rgba16Float },
                         naga::StorageFormat::Rgba32Float => quote! { Rgba32Float },
                         naga::StorageFormat::Rgba8Unorm => quote! { Rgba8Unorm },

@@ -20,8 +20,9 @@ use std::collections::BTreeMap;
 /// `reach`, `march`, `bitmask`), `full` (the in-app resolve at full resolution,
 /// where there is nothing to upsample), `guides` (the filter reads the
 /// downsampling's packed guides), `bent` (the signal carries the bent normal)
-/// and `packed` (SSAO's visibility and bent normal in one signal).
-pub const FLAGS: [&str; 15] = [
+/// `packed` (SSAO's visibility and bent normal in one signal) and `back`
+/// (the pass reads the back-face layer).
+pub const FLAGS: [&str; 16] = [
     "none",
     "ssao",
     "ssdo",
@@ -37,6 +38,7 @@ pub const FLAGS: [&str; 15] = [
     "guides",
     "bent",
     "packed",
+    "back",
 ];
 
 /// Where a generated line came from, for error messages.

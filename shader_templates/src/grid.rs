@@ -44,6 +44,11 @@ pub struct Grid {
     /// also carry the bent normal ([`Signal::bent`]), for the grid's Halton
     /// estimators (the bitmask has no sample directions to average).
     pub bent_normals: bool,
+    /// `back_faces:` the occlusion and downsampling variants that read the
+    /// back-face layer, for the grid's estimators that assume a thickness
+    /// (thickness, march, bitmask), uniform sampling without temporal
+    /// subsets and without bent normals.
+    pub back_faces: bool,
 }
 
 impl Grid {
@@ -75,6 +80,14 @@ impl Grid {
                 Method::None => None,
             })
             .collect()
+    }
+
+    /// The estimators with back-face variants (none unless the grid asks).
+    pub fn back_face_estimators(&self) -> Vec<Estimator> {
+        if !self.back_faces {
+            return Vec::new();
+        }
+        self.estimators.iter().copied().filter(|e| e.uses_thickness()).collect()
     }
 
     /// The scales below full resolution.

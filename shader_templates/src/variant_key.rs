@@ -244,7 +244,8 @@ impl Estimator {
         }
     }
 
-    /// Whether it reads the `thickness` setting.
+    /// Whether it reads the `thickness` setting, and so takes each
+    /// occluder's own thickness from a back-face layer where one is given.
     pub fn uses_thickness(self) -> bool {
         matches!(self, Estimator::Thickness | Estimator::March | Estimator::Bitmask)
     }
@@ -369,6 +370,9 @@ pub enum Key {
     Downsample {
         /// 2 or 4; `None`: generic.
         scale: Option<u32>,
+        /// Also the back-face layer's depth, at the front's representative
+        /// texel ([`Key::Occlusion::back_faces`]).
+        back_faces: bool,
     },
     /// The importance map, one value per `tile`-pixel tile.
     Importance {
@@ -397,6 +401,10 @@ pub enum Key {
         /// the set of uniform sampling. The generic variant reads its frame's
         /// subset from its uniform: always 0.
         phase: u32,
+        /// Reads the back-face layer (the depth of the nearest back faces):
+        /// an estimator that assumes a thickness takes each occluder's own
+        /// where the layer shows its back ([`Estimator::uses_thickness`]).
+        back_faces: bool,
     },
     /// Temporal accumulation: the history reprojected into this frame and
     /// blended with its signal, before the filter.
@@ -483,7 +491,7 @@ impl Key {
     pub fn is_generic(self) -> bool {
         matches!(
             self,
-            Key::Downsample { scale: None }
+            Key::Downsample { scale: None, .. }
                 | Key::Occlusion { samples: None, .. }
                 | Key::Filter { kernel: None, .. }
                 | Key::Upsample { upsampling: None, .. }
@@ -501,6 +509,15 @@ fn tile_suffix(tile: u32) -> String {
     }
 }
 
+/// Suffix of the keys that read the back-face layer.
+fn back_suffix(back_faces: bool) -> &'static str {
+    if back_faces {
+        "_back"
+    } else {
+        ""
+    }
+}
+
 impl fmt::Display for Key {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let jbu = |f: &mut fmt::Formatter<'_>, pass: &str, signal: Signal, u: Option<Upsampling>| match u {
@@ -511,18 +528,22 @@ impl fmt::Display for Key {
             Key::ShadowVertex => f.write_str("shadow_vertex"),
             Key::GbufferVertex => f.write_str("gbuffer_vertex"),
             Key::GbufferFragment => f.write_str("gbuffer_fragment"),
-            Key::Downsample { scale: Some(s) } => write!(f, "downsample_x{s}"),
-            Key::Downsample { scale: None } => f.write_str("downsample_generic"),
+            Key::Downsample { scale, back_faces } => {
+                let scale = scale.map_or("generic".to_string(), |s| format!("x{s}"));
+                write!(f, "downsample_{scale}{}", back_suffix(back_faces))
+            }
             Key::Importance { tile } => write!(f, "importance{}", tile_suffix(tile)),
             Key::ClassifyLevels => f.write_str("classify_levels"),
             Key::Classify => f.write_str("classify"),
             Key::ClassifyArgs => f.write_str("classify_args"),
-            Key::Occlusion { signal, estimator, samples: Some(n), tile, phase } => {
+            Key::Occlusion { signal, estimator, samples: Some(n), tile, phase, back_faces } => {
                 let phase = if phase > 0 { format!("_p{phase}") } else { String::new() };
-                write!(f, "{}_s{n}{}{}{phase}", signal.name(), estimator.suffix(), tile_suffix(tile))
+                let (e, t, b) = (estimator.suffix(), tile_suffix(tile), back_suffix(back_faces));
+                write!(f, "{}_s{n}{e}{b}{t}{phase}", signal.name())
             }
-            Key::Occlusion { signal, estimator, samples: None, tile, .. } => {
-                write!(f, "{}_generic{}{}", signal.name(), estimator.suffix(), tile_suffix(tile))
+            Key::Occlusion { signal, estimator, samples: None, tile, back_faces, .. } => {
+                let (e, t, b) = (estimator.suffix(), tile_suffix(tile), back_suffix(back_faces));
+                write!(f, "{}_generic{e}{b}{t}", signal.name())
             }
             Key::Temporal { signal, motion } => {
                 write!(f, "temporal_{}{}", signal.name(), if motion { "_motion" } else { "" })

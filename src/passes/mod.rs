@@ -60,6 +60,12 @@ pub struct Inputs<'a> {
     /// Outgoing radiance of the direct (shadowed) light in rgb; needed by
     /// SSDO's bounce and by the composite.
     pub direct_light: Option<&'a wgpu::TextureView>,
+    /// The back-face layer: hardware depth of the nearest back faces (the
+    /// scene drawn again with front faces culled, cleared to the far plane),
+    /// in the depth's projection and format. With
+    /// [`Config::back_faces`](crate::Config::back_faces), the estimators that
+    /// assume a thickness take each occluder's own from it.
+    pub back_depth: Option<&'a wgpu::TextureView>,
     /// Per-pixel motion in uv units (this frame's uv minus the previous
     /// frame's, y down) in rg, for moving objects; read by the temporal
     /// accumulation with [`Temporal::motion_vectors`](crate::Temporal::motion_vectors).
@@ -75,7 +81,9 @@ pub struct Inputs<'a> {
 /// The textures the pipeline allocates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Target {
-    /// Depth at the compute resolution (scale > 1).
+    /// Depth at the compute resolution (scale > 1); with
+    /// [`Config::back_faces`](crate::Config::back_faces), Rg32Float with each
+    /// texel's thickness in g (at scale 1 too, for the occlusion pass alone).
     LowDepth,
     /// Normals at the compute resolution (scale > 1).
     LowNormals,
@@ -182,6 +190,8 @@ pub(crate) enum Slot {
     DirectLight,
     /// The app's motion vectors.
     Motion,
+    /// The app's back-face layer.
+    BackDepth,
     /// `TemporalUniforms`.
     Temporal,
     /// A target; of an alternating one, this frame's texture.
@@ -839,6 +849,7 @@ impl Pipeline {
             Slot::Albedo => Resource::View(inputs?.albedo?),
             Slot::DirectLight => Resource::View(inputs?.direct_light?),
             Slot::Motion => Resource::View(inputs?.motion?),
+            Slot::BackDepth => Resource::View(inputs?.back_depth?),
             Slot::Temporal => Resource::Buffer(self.history.as_ref()?.uniforms()),
             Slot::Target(t) => Resource::View(&self.texture(t, false)?.view),
             Slot::Previous(t) => Resource::View(&self.texture(t, true)?.view),
@@ -876,6 +887,7 @@ fn check_inputs(inputs: &Inputs, needs: InputNeeds, size: (u32, u32)) -> Result<
         ("albedo", inputs.albedo, needs.albedo),
         ("direct_light", inputs.direct_light, needs.direct_light),
         ("motion", inputs.motion, needs.motion),
+        ("back_depth", inputs.back_depth, needs.back_depth),
     ] {
         match (view, needed_by) {
             (Some(v), _) => check(input, v)?,

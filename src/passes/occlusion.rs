@@ -43,6 +43,7 @@ pub(super) fn plan(
                 samples: p.specialised(samples),
                 tile: p.config.tile_size,
                 phase,
+                back_faces: p.config.back_faces,
             })
             .collect()
     };

@@ -66,6 +66,9 @@ pub struct InputNeeds {
     /// [`Inputs::motion`](super::Inputs::motion): read by the temporal
     /// accumulation with [`Temporal::motion_vectors`](crate::Temporal::motion_vectors).
     pub motion: Option<&'static str>,
+    /// [`Inputs::back_depth`](super::Inputs::back_depth): read with
+    /// [`Config::back_faces`](crate::Config::back_faces).
+    pub back_depth: Option<&'static str>,
 }
 
 /// The passes and textures of one configuration.
@@ -90,6 +93,13 @@ impl Plan {
             // Compute-resolution geometry: the app's own at scale 1.
             let geometry = if config.scale > 1 { downsample::plan(&mut p)? } else { [Slot::Depth, Slot::Normals] };
             let geometry = [("depth_tex", geometry[0]), ("normal_tex", geometry[1])];
+            // With the back-face layer the occlusion pass reads each texel's
+            // thickness beside its depth: at full resolution, packed for it alone.
+            let occlusion_geometry = if config.back_faces && config.scale == 1 {
+                [("depth_tex", downsample::plan_layer(&mut p)?), geometry[1]]
+            } else {
+                geometry
+            };
             // Each stage writes a new signal texture; at scale 1 the last one
             // writes the full-resolution outputs.
             let filter = config.filter_kernel > 1;
@@ -101,8 +111,11 @@ impl Plan {
                 bent: Target::RawBent,
                 extent: Extent::Compute,
             };
-            let raw =
-                occlusion::plan(&mut p, &geometry, if later || config.temporal.is_some() { raw } else { OUTPUT })?;
+            let raw = occlusion::plan(
+                &mut p,
+                &occlusion_geometry,
+                if later || config.temporal.is_some() { raw } else { OUTPUT },
+            )?;
             let accumulated = match config.temporal {
                 Some(t) => {
                     // Config::validate: no bent normal with temporal accumulation.
@@ -160,7 +173,7 @@ impl Plan {
             Slot::Buffer(_) => matches!(ty, B::Uniform | B::Storage { .. }),
             Slot::AllTiles | Slot::LevelTiles(_) => matches!(ty, B::Storage { .. }),
             Slot::Sampler => ty == B::Sampler,
-            Slot::Depth => matches!(ty, B::Texture | B::DepthTexture),
+            Slot::Depth | Slot::BackDepth => matches!(ty, B::Texture | B::DepthTexture),
             Slot::Normals | Slot::Albedo | Slot::DirectLight | Slot::Motion => ty == B::Texture,
             Slot::Previous(t) => ty == B::Texture && target_format(t).is_some(),
             Slot::Target(t) => match (ty, target_format(t)) {
@@ -175,7 +188,9 @@ impl Plan {
             Slot::Frame | Slot::Generic | Slot::Temporal | Slot::Buffer(_) | Slot::AllTiles | Slot::LevelTiles(_) => {
                 "a buffer of the binding's kind"
             }
-            Slot::Depth | Slot::Normals | Slot::Albedo | Slot::DirectLight | Slot::Motion => "a sampled texture",
+            Slot::Depth | Slot::BackDepth | Slot::Normals | Slot::Albedo | Slot::DirectLight | Slot::Motion => {
+                "a sampled texture"
+            }
         })
     }
 
@@ -198,6 +213,7 @@ impl Plan {
         let reader = |slot: Slot| {
             let pass = self.passes.iter().find(|p| p.wiring.iter().any(|&(_, s)| s == slot))?;
             Some(match pass.variant.key.pass() {
+                _ if slot == Slot::BackDepth => "the occlusion estimator (Config::back_faces)",
                 crate::registry::PassKind::Ssdo => "SSDO's bounce",
                 crate::registry::PassKind::Temporal => "the temporal accumulation (Temporal::motion_vectors)",
                 _ => "the lighting (Config::outputs.lighting)",
@@ -207,6 +223,7 @@ impl Plan {
             albedo: reader(Slot::Albedo),
             direct_light: reader(Slot::DirectLight),
             motion: reader(Slot::Motion),
+            back_depth: reader(Slot::BackDepth),
         }
     }
 
@@ -242,6 +259,7 @@ mod tests {
         scale: [1, 2],
         adaptive: true,
         bent_normals: true,
+        back_faces: true,
     };
 
     fn plan(config: Config) -> String {
@@ -274,7 +292,7 @@ mod tests {
             Config { method: Method::Ssao, scale: 1, filter_kernel: 1, outputs: Outputs::OCCLUSION, ..GRID.config() };
         let p = Plan::new(&GRID, &config).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(p.to_string(), "ssao: ssao_s10");
-        assert_eq!(p.inputs(), InputNeeds { albedo: None, direct_light: None, motion: None });
+        assert_eq!(p.inputs(), InputNeeds { albedo: None, direct_light: None, motion: None, back_depth: None });
         assert_eq!(p.targets.iter().map(|t| t.target).collect::<Vec<_>>(), [Target::Occlusion]);
     }
 
@@ -306,7 +324,7 @@ mod tests {
                 .unwrap_or_else(|e| panic!("{e}"))
         };
         let lighting = Some("the lighting (Config::outputs.lighting)");
-        let none = InputNeeds { albedo: None, direct_light: None, motion: None };
+        let none = InputNeeds { albedo: None, direct_light: None, motion: None, back_depth: None };
         assert_eq!(needs(Method::Ssao, Outputs::OCCLUSION), none);
         assert_eq!(needs(Method::Ssdo, Outputs::OCCLUSION), InputNeeds { direct_light: Some("SSDO's bounce"), ..none });
         assert_eq!(
@@ -349,6 +367,26 @@ mod tests {
         let config = Config { scale: 1, filter_kernel: 1, ..bent };
         let message = Plan::new(&WITHOUT, &config).map(|p| p.to_string()).unwrap_or_else(|e| e.to_string());
         assert!(message.contains("bent_normals: true"), "{message}");
+    }
+
+    #[test]
+    fn the_back_face_layer_becomes_a_thickness_beside_the_depth() {
+        let config = Config { method: Method::Ssao, back_faces: true, outputs: Outputs::OCCLUSION, ..GRID.config() };
+        let p = Plan::new(&GRID, &config).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            p.to_string(),
+            "downsample: downsample_x2_back, ssao: ssao_s10_back, filter_x: filter_ssao_k5_x_guides, \
+             filter_y: filter_ssao_k5_y_guides, upsample: upsample_ssao_k3_x2"
+        );
+        let depth = |p: &Plan| p.targets.iter().find(|t| t.target == Target::LowDepth).map(|t| t.format);
+        assert_eq!(depth(&p), Some(wgpu::TextureFormat::Rg32Float), "the thickness beside the depth");
+        let reads = Some("the occlusion estimator (Config::back_faces)");
+        assert_eq!(p.inputs().back_depth, reads);
+        // At full resolution the layer is packed for the occlusion pass alone.
+        let full = Config { scale: 1, filter_kernel: 1, ..config };
+        let p = Plan::new(&GRID, &full).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(p.to_string(), "back_faces: downsample_x1_back, ssao: ssao_s10_back");
+        assert_eq!((p.inputs().back_depth, depth(&p)), (reads, Some(wgpu::TextureFormat::Rg32Float)));
     }
 
     #[test]

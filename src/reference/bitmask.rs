@@ -92,7 +92,7 @@ fn slice(at: &At, angle: f32, reach: f32) -> Slice {
                 continue;
             }
             let front = Vec2::new(delta.dot(at.n) * inv_n, delta.dot(y));
-            let behind = delta - back;
+            let behind = if f.back_faces { delta - at.v * at.depth.sample(q_uv).y } else { delta - back };
             let rear = Vec2::new(behind.dot(at.n) * inv_n, behind.dot(y));
             let a = front.y.atan2(front.x);
             let b = a + (front.x * rear.y - front.y * rear.x).atan2(front.dot(rear));
@@ -252,6 +252,68 @@ mod tests {
                 assert!(off < if samples == 50 { 0.05 } else { 0.1 }, "{env} against {expected}");
                 assert_eq!(bounce, Vec3::ZERO);
             }
+        }
+    }
+
+    /// The back-face layer's thickness (estimator.wgsl's `occluder_thickness`):
+    /// a layer at the surface itself (every surface seen from its back)
+    /// keeps the assumed thickness, and one exactly the assumed thickness
+    /// behind it changes nothing; a thin layer only opens (floor pixels that
+    /// the wall blocked), and a layer with no back face anywhere (the floor
+    /// and the wall single-sided, nothing behind them) only blocks.
+    #[test]
+    fn the_layer_gives_each_occluder_its_own_thickness() {
+        let (w, h) = (96, 64);
+        let camera = Camera {
+            view: Mat4::look_at_rh(Vec3::new(-2.0, 1.5, 0.3), Vec3::new(1.0, 0.0, 0.0), Vec3::Y),
+            proj: Mat4::perspective_rh(0.9, w as f32 / h as f32, 0.1, 100.0),
+        };
+        let (depth, normals) = ray_cast(&camera, (w, h), Some(1.0));
+        let config = Config { radius: 1.0, thickness: 0.5, ..Config::default() };
+        let uniforms = frame_uniforms(&config, &camera, (w, h), (w, h));
+        // The layer `behind` (view distance) behind each texel's front; None: no back face.
+        let layer = |f: &Frame, behind: Option<f32>| {
+            let mut back = Image::new(w, h, 1);
+            for y in 0..h {
+                for x in 0..w {
+                    let d = depth.load(x, y).x;
+                    let b = match behind {
+                        Some(t) if d < 1.0 => (1.0 / (f.view_distance(d) + t) - f.lin.y) / f.lin.x,
+                        _ => 1.0,
+                    };
+                    back.store(x, y, glam::Vec4::splat(b));
+                }
+            }
+            // As the occlusion pass reads it: each texel's thickness beside its depth.
+            let f = Frame::new(&uniforms).with_back_faces(true);
+            super::super::downsample(&f, &super::super::back_layer(&depth, &back), &normals, 1).0
+        };
+        let mean = |i: &Image| i.data.iter().sum::<f32>() / i.data.len() as f32;
+        for estimator in [Estimator::Thickness, Estimator::March, Estimator::Bitmask] {
+            let f = Frame::new(&uniforms).with_estimator(estimator);
+            let without = super::super::ssao(&f, &depth, &normals, 20);
+            let f = f.with_back_faces(true);
+            let largest =
+                |a: &Image, b: &Image| a.data.iter().zip(&b.data).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
+            let at_surface = super::super::ssao(&f, &layer(&f, Some(0.0)), &normals, 20);
+            let off = largest(&at_surface, &without);
+            assert!(off <= 1e-5, "{estimator:?}: a layer at the surface moved a pixel by {off}");
+            let same = super::super::ssao(&f, &layer(&f, Some(0.5)), &normals, 20);
+            let off = largest(&same, &without);
+            assert!(off <= 1e-3, "{estimator:?}: the assumed thickness as a layer moved a pixel by {off}");
+            // A thinner occluder can only open a sample, a thicker one only block it.
+            let pixels = |a: &Image, b: &Image| a.data.iter().zip(&b.data).map(|(x, y)| x - y).collect::<Vec<f32>>();
+            let thin = super::super::ssao(&f, &layer(&f, Some(0.02)), &normals, 20);
+            let opened = pixels(&thin, &without);
+            assert!(opened.iter().all(|&d| d >= -1e-6), "{estimator:?}: a thin layer blocked a pixel");
+            assert!(mean(&thin) > mean(&without) + 0.01, "{estimator:?}: {} against {}", mean(&thin), mean(&without));
+            let none = super::super::ssao(&f, &layer(&f, None), &normals, 20);
+            let closed = pixels(&without, &none);
+            assert!(closed.iter().all(|&d| d >= -1e-6), "{estimator:?}: no back face opened a pixel");
+            // The bitmask's wall samples already occupy the wall's span between
+            // them at the assumed thickness (0.001 more at most here).
+            let most = closed.iter().copied().fold(0.0, f32::max);
+            assert!(estimator == Estimator::Bitmask || most > 0.01, "{estimator:?}: no pixel more blocked ({most})");
         }
     }
 

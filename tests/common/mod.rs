@@ -30,6 +30,7 @@ pub fn pipeline(
         albedo: Some(&albedo),
         direct_light: Some(&direct),
         motion: Some(&albedo),
+        back_depth: Some(&depth),
         camera: synthetic::standard_camera(w, h),
         frame: 0,
     };

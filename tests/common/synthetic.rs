@@ -15,6 +15,9 @@ pub struct Texel {
     pub normal: [f32; 4],
     pub albedo: [f32; 4],
     pub direct: [f32; 4],
+    /// The back-face layer (`Inputs::back_depth`): the far plane, no back
+    /// face anywhere, unless a test sets one.
+    pub back_depth: f32,
 }
 
 pub struct SyntheticGBuffer {
@@ -105,10 +108,19 @@ impl SyntheticGBuffer {
                             normal: n.extend(0.0).to_array(),
                             albedo: a.extend(1.0).to_array(),
                             direct: (a * 0.6 * n.dot(sun).max(0.0)).extend(1.0).to_array(),
+                            back_depth: far,
                         }
                     }
                     None => {
-                        Texel { depth: far, position: Vec3::ZERO, normal: [0.0; 4], albedo: [0.0; 4], direct: [0.0; 4] }
+                        let black = [0.0; 4];
+                        Texel {
+                            depth: far,
+                            position: Vec3::ZERO,
+                            normal: black,
+                            albedo: black,
+                            direct: black,
+                            back_depth: far,
+                        }
                     }
                 });
             }
@@ -151,6 +163,7 @@ pub struct Uploaded {
     normals: wgpu::TextureView,
     albedo: wgpu::TextureView,
     direct: wgpu::TextureView,
+    back_depth: wgpu::TextureView,
 }
 
 impl Uploaded {
@@ -161,6 +174,7 @@ impl Uploaded {
             albedo: Some(&self.albedo),
             direct_light: Some(&self.direct),
             motion: None,
+            back_depth: Some(&self.back_depth),
             camera,
             frame: 0,
         }
@@ -171,6 +185,7 @@ impl SyntheticGBuffer {
     pub fn upload(&self, gpu: &Gpu) -> Uploaded {
         let (w, h) = (self.width, self.height);
         let depth: Vec<f32> = self.texels.iter().map(|t| t.depth).collect();
+        let back_depth: Vec<f32> = self.texels.iter().map(|t| t.back_depth).collect();
         let rgba = |f: fn(&Texel) -> [f32; 4]| self.texels.iter().flat_map(f).collect::<Vec<f32>>();
         let f32x4 = wgpu::TextureFormat::Rgba32Float;
         Uploaded {
@@ -178,6 +193,7 @@ impl SyntheticGBuffer {
             normals: upload(gpu, w, h, f32x4, bytemuck::cast_slice(&rgba(|t| t.normal)), 16),
             albedo: upload(gpu, w, h, f32x4, bytemuck::cast_slice(&rgba(|t| t.albedo)), 16),
             direct: upload(gpu, w, h, f32x4, bytemuck::cast_slice(&rgba(|t| t.direct)), 16),
+            back_depth: upload(gpu, w, h, wgpu::TextureFormat::R32Float, bytemuck::cast_slice(&back_depth), 4),
         }
     }
 }

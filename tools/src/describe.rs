@@ -38,6 +38,9 @@ pub fn render_args(scene: &str, config: &Config, (width, height): (u32, u32), sc
     if config.thickness != default.thickness {
         args.push(format!("--thickness {}", config.thickness));
     }
+    if config.back_faces {
+        args.push("--back-faces".into());
+    }
     if config.bias != default.bias {
         args.push(format!("--bias {}", config.bias));
     }
@@ -92,6 +95,12 @@ pub fn grid(config: &Config) -> String {
     }
     if config.temporal.is_some() {
         lines.push("temporal: true".into());
+    }
+    if config.outputs.bent_normals {
+        lines.push("bent_normals: true".into());
+    }
+    if config.back_faces {
+        lines.push("back_faces: true".into());
     }
     let body: String = lines.iter().map(|l| format!("    {l},\n")).collect();
     format!("ssgi::variants! {{\n{body}}}")

@@ -167,7 +167,8 @@ impl SceneFrame {
     ) -> Result<Self, Error> {
         config.environment = scene.environment;
         let plan = Self::checked_plan(gpu, registry, &config, (width, height))?;
-        let renderer = Renderer::new(&gpu.device, &gpu.queue, registry, &scene, width, height)?;
+        let mut renderer = Renderer::new(&gpu.device, &gpu.queue, registry, &scene, width, height)?;
+        renderer.set_back_faces(config.back_faces)?;
         let camera = scene.camera(width, height);
         let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &renderer.gbuffer.inputs(camera), &cache)?;
         let app = AppLit::of(gpu, &pipeline);
@@ -210,6 +211,12 @@ impl SceneFrame {
             .filter(|v| !self.cache.contains(v))
             .map(|v| v.name)
             .collect();
+        if self.renderer.set_back_faces(config.back_faces)? {
+            // A new G-buffer: drawn again, for a caller that runs the GI alone.
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            self.renderer.encode_at(&mut encoder, &self.camera, self.time);
+            gpu.queue.submit([encoder.finish()]);
+        }
         let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &self.inputs(), &self.cache)?;
         self.app = AppLit::of(gpu, &pipeline);
         self.pipeline = pipeline;

@@ -27,8 +27,8 @@ pub use error::{Error, Result};
 /// The default grid: both methods, every sample count, every kernel,
 /// scale and tile size, the adaptive passes, the 2D filter (for measuring against the
 /// separable one, which is the default), the generic variants and the fetch
-/// rate microbenchmark (for the bench), the scene renderer's raster passes
-/// and the bent-normal variants.
+/// rate microbenchmark (for the bench), the scene renderer's raster passes,
+/// the bent-normal variants and those that read the back-face layer.
 pub static DEFAULT_VARIANTS: ssgi::Registry = ssgi::variants! {
     method: [ssao, ssdo],
     estimator: [point, thickness, reach, march, bitmask],
@@ -44,4 +44,5 @@ pub static DEFAULT_VARIANTS: ssgi::Registry = ssgi::variants! {
     fetch_rate: true,
     temporal: true,
     bent_normals: true,
+    back_faces: true,
 };

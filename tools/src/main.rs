@@ -119,6 +119,13 @@ struct BenchArgs {
     /// at 1024x768; --quick: cornell at 96x72; pass --out).
     #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal", "estimators", "in_app"])]
     bent_normals: bool,
+    /// Only the back-face layer: each estimator that assumes a thickness
+    /// with and without it against the ray-traced truth (converged and at
+    /// the paper's settings), its occlusion pass and GI against march's and
+    /// the extra raster, interleaved (default: the four scenes and the held-out
+    /// CornellBox-Original.obj at 512x384; --quick: cornell at 96x72; pass --out).
+    #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal", "estimators", "in_app", "bent_normals"])]
+    back_faces: bool,
     /// --estimators: stand an OBJ scene on a ground plane.
     #[arg(long)]
     floor: bool,
@@ -240,14 +247,19 @@ struct ConfigArgs {
     /// World-space GI radius (default: the scene's).
     #[arg(long, allow_negative_numbers = true)]
     radius: Option<f32>,
-    /// How a sample counts as blocked: point (the paper's), thickness, reach
-    /// or march (see docs/estimators.md).
+    /// How a sample counts as blocked: point (the paper's), thickness, reach,
+    /// march or bitmask (see docs/estimators.md).
     #[arg(long, default_value_t = Config::default().estimator, value_parser = str::parse::<ssgi::Estimator>)]
     estimator: ssgi::Estimator,
-    /// Thickness assumed behind the depth buffer by the thickness and march
-    /// estimators, a fraction of the radius, (0, 64].
+    /// Thickness assumed behind the depth buffer by the thickness, march and
+    /// bitmask estimators, a fraction of the radius, (0, 64].
     #[arg(long, default_value_t = Config::default().thickness, allow_negative_numbers = true)]
     thickness: f32,
+    /// Draw the back-face layer (the scene again, front faces culled) and
+    /// take each occluder's own thickness from it where it shows the
+    /// occluder's back (thickness, march and bitmask estimators).
+    #[arg(long)]
+    back_faces: bool,
     /// Depth bias, a fraction of the radius, [0, 1).
     #[arg(long, default_value_t = Config::default().bias, allow_negative_numbers = true)]
     bias: f32,
@@ -365,7 +377,7 @@ fn emit<'a>(
 }
 
 fn run_bench(args: &BenchArgs) -> Result<(), Error> {
-    use ssgi_tools::bench::{self, bent_normals, estimators, in_app, run_or_report, temporal};
+    use ssgi_tools::bench::{self, back_faces, bent_normals, estimators, in_app, run_or_report, temporal};
     if args.temporal {
         run_or_report(&args.out, args.report, || {
             let mut options = temporal::Options::full();
@@ -411,6 +423,19 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
                 options.gt_samples = n;
             }
             bent_normals::run(&Gpu::new()?, &options)
+        })?;
+        return Ok(());
+    }
+    if args.back_faces {
+        run_or_report(&args.out, args.report, || {
+            let cache = args.cache.clone();
+            let mut options =
+                if args.quick { back_faces::Options::quick(cache) } else { back_faces::Options::full(cache) };
+            args.scenes_and_size(&mut options.scenes, (&mut options.width, &mut options.height));
+            if let Some(n) = args.gt_samples {
+                options.gt_samples = n;
+            }
+            back_faces::run(&Gpu::new()?, &options)
         })?;
         return Ok(());
     }
@@ -535,6 +560,7 @@ impl ConfigArgs {
             radius: self.radius.unwrap_or(1.0),
             estimator: self.estimator,
             thickness: self.thickness,
+            back_faces: self.back_faces,
             bias: self.bias,
             scale: self.scale,
             tile_size: self.tile_size,

@@ -99,6 +99,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         albedo: None,
         direct_light: Some(&direct), // SSDO's bounce reads it
         motion: None,
+        back_depth: None,
         camera,
         frame: 0,
     };

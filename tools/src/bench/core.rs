@@ -244,6 +244,21 @@ impl SceneTruth {
     /// The error against this truth of `frame`'s pipeline (judged outputs),
     /// run once more.
     pub(super) fn errors(&self, gpu: &Gpu, frame: &SceneFrame, method: Method) -> Result<Errors, Error> {
+        let values = self.judged(gpu, frame, method)?;
+        Ok(metrics::compare(&values, self.reference(method), self.gt.width, self.gt.height))
+    }
+
+    /// The truth of `method`'s judged value, per pixel (NaN where uncovered).
+    pub(super) fn reference(&self, method: Method) -> &[f32] {
+        if method == Method::Ssao {
+            &self.gt.ao
+        } else {
+            &self.ssdo
+        }
+    }
+
+    /// `frame`'s pipeline (judged outputs) run once more: its judged value per pixel.
+    pub(super) fn judged(&self, gpu: &Gpu, frame: &SceneFrame, method: Method) -> Result<Vec<f32>, Error> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         frame.pipeline.encode(&mut encoder, &frame.inputs())?;
         gpu.queue.submit([encoder.finish()]);
@@ -251,9 +266,7 @@ impl SceneTruth {
         let p = &frame.pipeline;
         let occlusion = gpu.read_texture(p.occlusion().ok_or_else(|| Error::gpu("no occlusion output"))?)?;
         let bounce = p.bounce().map(|b| gpu.read_texture(b)).transpose()?;
-        let values = judged(method, &occlusion, bounce.as_deref(), &self.normals, &self.covered, &self.environment);
-        let reference = if method == Method::Ssao { &self.gt.ao } else { &self.ssdo };
-        Ok(metrics::compare(&values, reference, self.gt.width, self.gt.height))
+        Ok(judged(method, &occlusion, bounce.as_deref(), &self.normals, &self.covered, &self.environment))
     }
 }
 

@@ -1,8 +1,10 @@
 //! `ssgi bench` and `ssgi tune`, in parts: the shared core (cases, the
 //! ray-traced truth, judging), one module per experiment (the sweep, the
-//! estimators, temporal accumulation, the in-app resolve, bent normals; the fetch rate and the interleaved
+//! estimators, temporal accumulation, the in-app resolve, bent normals, the
+//! back-face layer; the fetch rate and the interleaved
 //! ratios they time with), the typed results, the report and the charts.
 
+pub mod back_faces;
 pub mod bent_normals;
 mod charts;
 mod core;

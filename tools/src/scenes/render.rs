@@ -1,7 +1,8 @@
 //! The scene renderer: the G-buffer an app would hand to ssgi. A shadow map
 //! from the directional light, then one raster pass writing depth, world
 //! normals, albedo and the shadowed direct light; for a scene with a moving
-//! part, its vertices moved each frame and a pass of motion vectors.
+//! part, its vertices moved each frame and a pass of motion vectors; on
+//! request, the back-face layer (the depth of the nearest back faces).
 
 use super::{Scene, SceneMotion};
 use crate::Error;
@@ -43,6 +44,9 @@ pub struct GBuffer {
     /// frame, last frame's view distance), with their view and the motion
     /// pass's own depth.
     pub motion: Option<(wgpu::Texture, wgpu::TextureView, wgpu::TextureView)>,
+    /// The back-face layer (Depth32Float) and its view, where asked for
+    /// ([`Renderer::set_back_faces`]).
+    pub back_depth: Option<(wgpu::Texture, wgpu::TextureView)>,
 }
 
 impl GBuffer {
@@ -58,16 +62,16 @@ impl GBuffer {
         Self::FORMATS.iter().map(|&f| ssgi::memory::texture_bytes(f, width, height)).sum()
     }
 
-    /// ... with motion vectors and their depth, if `motion`.
-    fn bytes_with(width: u32, height: u32, motion: bool) -> u64 {
-        let extra = [wgpu::TextureFormat::Rgba32Float, wgpu::TextureFormat::Depth32Float]
-            .map(|f| ssgi::memory::texture_bytes(f, width, height))
-            .iter()
-            .sum::<u64>();
-        Self::bytes(width, height) + if motion { extra } else { 0 }
+    /// ... with motion vectors and their depth, if `motion`, and the
+    /// back-face layer, if `back_faces`.
+    fn bytes_with(width: u32, height: u32, motion: bool, back_faces: bool) -> u64 {
+        let bytes = |f| ssgi::memory::texture_bytes(f, width, height);
+        let vectors = bytes(wgpu::TextureFormat::Rgba32Float) + bytes(wgpu::TextureFormat::Depth32Float);
+        let back = bytes(wgpu::TextureFormat::Depth32Float);
+        Self::bytes(width, height) + if motion { vectors } else { 0 } + if back_faces { back } else { 0 }
     }
 
-    fn new(device: &wgpu::Device, width: u32, height: u32, motion: bool) -> Self {
+    fn new(device: &wgpu::Device, width: u32, height: u32, motion: bool, back_faces: bool) -> Self {
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
             | wgpu::TextureUsages::TEXTURE_BINDING
             | wgpu::TextureUsages::COPY_SRC;
@@ -86,7 +90,12 @@ impl GBuffer {
             let view = vectors.create_view(&Default::default());
             (vectors, view, depth.create_view(&Default::default()))
         });
-        GBuffer { depth, normals, albedo, direct, views, motion }
+        let back_depth = back_faces.then(|| {
+            let t = make("gbuffer back-face depth", wgpu::TextureFormat::Depth32Float);
+            let view = t.create_view(&Default::default());
+            (t, view)
+        });
+        GBuffer { depth, normals, albedo, direct, views, motion, back_depth }
     }
 
     /// The G-buffer as ssgi's inputs, seen by `camera` (frame 0; motion
@@ -99,6 +108,7 @@ impl GBuffer {
             albedo: Some(albedo),
             direct_light: Some(direct),
             motion: self.motion.as_ref().map(|m| &m.1),
+            back_depth: self.back_depth.as_ref().map(|b| &b.1),
             camera,
             frame: 0,
         }
@@ -118,6 +128,10 @@ pub struct Renderer {
     shadow_group: wgpu::BindGroup,
     gbuffer_pipeline: wgpu::RenderPipeline,
     gbuffer_group: wgpu::BindGroup,
+    /// The back-face layer's depth-only pass: the G-buffer's vertex stage
+    /// with front faces culled. Drawn when the G-buffer has the layer.
+    back_pipeline: wgpu::RenderPipeline,
+    back_group: wgpu::BindGroup,
     light_view_proj: Mat4,
     light_dir: Vec3,
     light_color: Vec3,
@@ -220,7 +234,8 @@ impl Renderer {
         let pipeline = |label: &str,
                         variants: &[&'static ssgi::registry::Variant],
                         targets: &[Option<wgpu::ColorTargetState>],
-                        bias| {
+                        bias,
+                        cull_mode| {
             let layout = group_layout(device, label, variants);
             let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some(label),
@@ -259,14 +274,16 @@ impl Renderer {
             (pipeline, layout)
         };
         let shadow_bias = wgpu::DepthBiasState { constant: 2, slope_scale: 2.0, clamp: 0.0 };
-        let (shadow_pipeline, shadow_layout) = pipeline("shadow", &[shadow_vs], &[], shadow_bias);
+        let (shadow_pipeline, shadow_layout) = pipeline("shadow", &[shadow_vs], &[], shadow_bias, cull_mode);
         let targets = [
             Some(wgpu::TextureFormat::Rgba16Float.into()),
             Some(wgpu::TextureFormat::Rgba8Unorm.into()),
             Some(wgpu::TextureFormat::Rgba16Float.into()),
         ];
         let (gbuffer_pipeline, gbuffer_layout) =
-            pipeline("gbuffer", &[gbuffer_vs, gbuffer_fs], &targets, Default::default());
+            pipeline("gbuffer", &[gbuffer_vs, gbuffer_fs], &targets, Default::default(), cull_mode);
+        let (back_pipeline, back_layout) =
+            pipeline("back faces", &[gbuffer_vs], &[], Default::default(), Some(wgpu::Face::Front));
         let lookup = |name: &str| match name {
             "scene" => Some(Resource::Buffer(&uniforms)),
             "shadow_map" => Some(Resource::View(&shadow_view)),
@@ -275,6 +292,7 @@ impl Renderer {
         };
         let shadow_group = bind_group(device, &shadow_layout, &[shadow_vs], lookup)?;
         let gbuffer_group = bind_group(device, &gbuffer_layout, &[gbuffer_vs, gbuffer_fs], lookup)?;
+        let back_group = bind_group(device, &back_layout, &[gbuffer_vs], lookup)?;
         let motion = scene.motion.clone().map(|part| {
             let base = vertex_data[part.first_vertex..].to_vec();
             MotionPass::new(device, part, base, vertex_layout.clone(), cull_mode)
@@ -291,6 +309,8 @@ impl Renderer {
             shadow_group,
             gbuffer_pipeline,
             gbuffer_group,
+            back_pipeline,
+            back_group,
             light_view_proj,
             light_dir,
             light_color: scene.light_color,
@@ -299,8 +319,8 @@ impl Renderer {
                 device,
                 "the scene's G-buffer",
                 (width, height),
-                GBuffer::bytes_with(width, height, motion.is_some()),
-                || GBuffer::new(device, width, height, motion.is_some()),
+                GBuffer::bytes_with(width, height, motion.is_some(), false),
+                || GBuffer::new(device, width, height, motion.is_some(), false),
             )?,
             motion,
         })
@@ -309,11 +329,28 @@ impl Renderer {
     /// Reallocates the G-buffer at `width` × `height` (the shadow map and
     /// the mesh stay). On an error the renderer keeps its previous G-buffer.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), Error> {
+        self.reallocate(width, height, self.gbuffer.back_depth.is_some())
+    }
+
+    /// Draws the back-face layer ([`ssgi::Inputs::back_depth`]) with the
+    /// G-buffer from now on, or stops. Returns whether the G-buffer was
+    /// reallocated (and so is to be drawn again). On an error the renderer
+    /// keeps its previous G-buffer.
+    pub fn set_back_faces(&mut self, on: bool) -> Result<bool, Error> {
+        if self.gbuffer.back_depth.is_some() == on {
+            return Ok(false);
+        }
+        let (w, h) = (self.gbuffer.depth.width(), self.gbuffer.depth.height());
+        self.reallocate(w, h, on)?;
+        Ok(true)
+    }
+
+    fn reallocate(&mut self, width: u32, height: u32, back_faces: bool) -> Result<(), Error> {
         let moving = self.motion.is_some();
-        let bytes = GBuffer::bytes_with(width, height, moving);
+        let bytes = GBuffer::bytes_with(width, height, moving, back_faces);
         ssgi::memory::check(&self.device, "the scene's G-buffer", (width, height), bytes, None, 0)?;
         self.gbuffer = ssgi::memory::allocate(&self.device, "the scene's G-buffer", (width, height), bytes, || {
-            GBuffer::new(&self.device, width, height, moving)
+            GBuffer::new(&self.device, width, height, moving, back_faces)
         })?;
         Ok(())
     }
@@ -369,6 +406,15 @@ impl Renderer {
         });
         self.draw(&mut pass, &self.gbuffer_pipeline, &self.gbuffer_group);
         drop(pass);
+        if let Some((_, back)) = &self.gbuffer.back_depth {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("back faces"),
+                color_attachments: &[],
+                depth_stencil_attachment: depth_attachment(back, camera.far_depth(), wgpu::StoreOp::Store),
+                ..Default::default()
+            });
+            self.draw(&mut pass, &self.back_pipeline, &self.back_group);
+        }
         if let (Some(m), Some((_, vectors, depth))) = (&self.motion, &self.gbuffer.motion) {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("motion vectors"),

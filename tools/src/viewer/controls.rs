@@ -78,6 +78,8 @@ pub enum Action {
     /// point → thickness → reach → march → bitmask (without temporal
     /// accumulation) → point.
     CycleEstimator,
+    /// The back-face layer ([`Config::back_faces`]) on or off.
+    ToggleBackFaces,
     /// Show this buffer.
     Show(Buffer),
     /// The next (+1) or previous (−1) buffer.
@@ -96,7 +98,7 @@ pub enum Action {
 }
 
 /// Every key: its name (as a script writes it), and what it does.
-pub const KEYS: [(&str, &str); 20] = [
+pub const KEYS: [(&str, &str); 21] = [
     ("m", "method: none, SSAO, SSDO"),
     ("1 .. 5", "10, 20, 30, 40, 50 samples (uniform)"),
     ("a", "adaptive sampling on/off (per tile, from the importance map)"),
@@ -106,6 +108,7 @@ pub const KEYS: [(&str, &str); 20] = [
     ("u", "upsampling kernel: 2 (bilinear footprint), 3, 5"),
     ("t", "temporal accumulation on/off"),
     ("e", "estimator: point, thickness, reach, march, bitmask"),
+    ("b", "back-face layer on/off (thickness, march, bitmask; no temporal)"),
     ("Tab", "next buffer (Shift+Tab: previous)"),
     ("F1 .. F8", "final, occlusion, bounce, normals, depth, importance, tiles, bent normals"),
     ("p", "screenshot: the files of ssgi render, and screen.png"),
@@ -134,6 +137,7 @@ impl Action {
             "u" => Action::CycleUpsample,
             "t" => Action::ToggleTemporal,
             "e" => Action::CycleEstimator,
+            "b" => Action::ToggleBackFaces,
             "Tab" => Action::NextBuffer(if shift { -1 } else { 1 }),
             "p" => Action::Screenshot,
             "c" => Action::PrintConfig,
@@ -224,6 +228,7 @@ impl Controls {
                 let at = usable.iter().position(|&e| e == c.estimator).map_or(0, |i| i + 1);
                 c.estimator = usable[at % usable.len()];
             }
+            Action::ToggleBackFaces => c.back_faces = !c.back_faces,
             Action::ToggleTemporal => {
                 c.temporal = match c.temporal {
                     Some(t) => {
@@ -288,8 +293,9 @@ pub fn summary(config: &Config) -> String {
         Some(t) => format!("on ({} frames)", t.max_history),
         None => "off".into(),
     };
+    let back = if config.back_faces { " + back faces" } else { "" };
     format!(
-        "{method}, {samples}, {} estimator, scale 1/{}, filter {filter}{upsample}, temporal {temporal}",
+        "{method}, {samples}, {} estimator{back}, scale 1/{}, filter {filter}{upsample}, temporal {temporal}",
         config.estimator, config.scale
     )
 }
