@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{diff, read};
+use common::read;
 use ssgi::reference::{self, Frame};
 use ssgi::{Config, Error, Estimator, Method, Outputs, Samples, Target};
 use ssgi_tools::frame::SceneFrame;
@@ -55,29 +55,18 @@ fn raw_outputs(name: &str, method: Method, estimator: Estimator, scale: u32) -> 
     let off = low_depth.data.iter().zip(&depth.data).filter(|(c, g)| (*c - *g).abs() > 1e-5 * c.abs().max(1.0)).count();
     assert_eq!(off, 0, "{name} 1/{scale}: {off} packed values differ from the reference's");
     let normals = if scale > 1 { t(Target::LowNormals) } else { read(&gpu, &g.normals) };
-    let raw = if scale > 1 || method == Method::Ssdo { Target::Raw } else { Target::Occlusion };
+    // Unfiltered: at full resolution the occlusion pass writes the outputs themselves.
+    let (raw, raw_bounce) =
+        if scale > 1 { (Target::Raw, Target::RawBounce) } else { (Target::Occlusion, Target::Bounce) };
     let pairs = match method {
         Method::Ssao => vec![("visibility", reference::ssao(&f, &depth, &normals, 20), t(raw))],
         _ => {
             let direct = read(&gpu, &g.direct);
             let (vis, bounce) = reference::ssdo(&f, &depth, &normals, &direct, 20);
-            let bounce_target = if scale > 1 { Target::RawBounce } else { Target::Bounce };
-            let raw = if scale > 1 { Target::Raw } else { Target::Occlusion };
-            vec![("visibility", vis, t(raw)), ("bounce", bounce, t(bounce_target))]
+            vec![("visibility", vis, t(raw)), ("bounce", bounce, t(raw_bounce))]
         }
     };
-    pairs
-        .into_iter()
-        .map(|(what, cpu, gpu_img)| {
-            assert!(gpu_img.data.iter().all(|v| v.is_finite()), "{name} {estimator:?} {what}: non-finite output");
-            let d = diff(&cpu, &gpu_img, 1e-2);
-            eprintln!(
-                "{name} {method:?} {estimator:?} 1/{scale} {what}: mean {:.2e} max {:.2e} above {:.4}",
-                d.mean, d.max, d.above
-            );
-            (what.to_string(), d.mean, d.above)
-        })
-        .collect()
+    common::compare_outputs(&format!("{name} {method:?} {estimator:?} 1/{scale}"), pairs)
 }
 
 /// tests/estimators.rs' tolerance: mean |Δ| ≤ 2e-3, ≤ 2 % of texels off by more than 1e-2.

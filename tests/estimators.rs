@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{diff, read};
+use common::read;
 use ssgi::reference::{self, Frame};
 use ssgi::{Config, Error, Estimator, Method, Samples, Target};
 use ssgi_tools::frame::SceneFrame;
@@ -36,18 +36,7 @@ fn raw_outputs(name: &str, method: Method, estimator: Estimator, thickness: f32,
             vec![("visibility", vis, t(Target::Raw)), ("bounce", bounce, t(Target::RawBounce))]
         }
     };
-    pairs
-        .into_iter()
-        .map(|(what, cpu, gpu_img)| {
-            assert!(gpu_img.data.iter().all(|v| v.is_finite()), "{name} {estimator:?} {what}: non-finite output");
-            let d = diff(&cpu, &gpu_img, 1e-2);
-            eprintln!(
-                "{name} {method:?} {estimator:?} {what}: mean {:.2e} max {:.2e} above {:.4}",
-                d.mean, d.max, d.above
-            );
-            (what.to_string(), d.mean, d.above)
-        })
-        .collect()
+    common::compare_outputs(&format!("{name} {method:?} {estimator:?}"), pairs)
 }
 
 /// The tolerance of tests/gpu_matches_cpu.rs: a sample landing on a texel

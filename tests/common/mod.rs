@@ -93,6 +93,21 @@ pub fn read(gpu: &Gpu, texture: &wgpu::Texture) -> Image {
     Image { width: texture.width(), height: texture.height(), channels, data }
 }
 
+/// Each (what, CPU reference, GPU output) pair of a pass's outputs, checked
+/// finite and compared: (what, mean |Δ|, fraction of texels off by more
+/// than 1e-2), each printed under `label`.
+pub fn compare_outputs(label: &str, pairs: Vec<(&str, Image, Image)>) -> Vec<(String, f32, f32)> {
+    pairs
+        .into_iter()
+        .map(|(what, cpu, gpu_img)| {
+            assert!(gpu_img.data.iter().all(|v| v.is_finite()), "{label} {what}: non-finite output");
+            let d = diff(&cpu, &gpu_img, 1e-2);
+            eprintln!("{label} {what}: mean {:.2e} max {:.2e} above {:.4}", d.mean, d.max, d.above);
+            (what.to_string(), d.mean, d.above)
+        })
+        .collect()
+}
+
 /// Per-value absolute differences of two images of the same shape.
 pub struct Diff {
     pub max: f32,
