@@ -20,7 +20,7 @@ use super::ratio::{self, Pair, Ratio};
 use super::results::TruthInfo;
 use crate::frame::SceneFrame;
 use crate::scenes::Scene;
-use crate::timing::{median, quantile, time_submission};
+use crate::timing::time_submission;
 use crate::Error;
 use ssgi::{Config, Estimator, Gpu, Method, VariantCache};
 use std::path::{Path, PathBuf};
@@ -93,19 +93,6 @@ pub struct ErrorRecord {
     pub paper_mean_error: f32,
 }
 
-/// The scene renderer's raster with the layer (B) against without (A).
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-pub struct RasterCost {
-    pub scene: String,
-    pub without_ms: f64,
-    pub with_ms: f64,
-    /// Median (quartiles) of the per-round ratios.
-    pub ratio: f64,
-    pub q1: f64,
-    pub q3: f64,
-    pub rounds: usize,
-}
-
 /// The chosen setting.
 #[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Choice {
@@ -126,7 +113,8 @@ pub struct BackFaceResults {
     /// Per scene and method, each setting's occlusion pass and GI against
     /// march's without the layer, at the paper's settings.
     pub ratios: Vec<Ratio>,
-    pub raster: Vec<RasterCost>,
+    /// The scene renderer's raster with the layer (B) against without (A).
+    pub raster: Vec<Ratio>,
     pub choice: Option<Choice>,
     /// Per scene, where march's converged SSAO error changes with the layer
     /// (not kept in results.json: the pictures are written with the run).
@@ -266,7 +254,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<BackFaceResults, Error> {
 
 /// The scene renderer's raster of `a` (without the layer) and `b` (with),
 /// interleaved, each the fastest of the options' repeats.
-fn raster_cost(gpu: &Gpu, scene: &str, a: &SceneFrame, b: &SceneFrame, options: &Options) -> Result<RasterCost, Error> {
+fn raster_cost(gpu: &Gpu, scene: &str, a: &SceneFrame, b: &SceneFrame, options: &Options) -> Result<Ratio, Error> {
     let time = |f: &SceneFrame| -> Result<f64, Error> {
         let mut best = f64::INFINITY;
         for _ in 0..options.repeats.max(1) {
@@ -290,20 +278,12 @@ fn raster_cost(gpu: &Gpu, scene: &str, a: &SceneFrame, b: &SceneFrame, options: 
             ta.push(time(a)?);
         }
     }
-    let mut ratios: Vec<f64> = ta.iter().zip(&tb).map(|(a, b)| b / a).collect();
-    ratios.sort_by(|x, y| x.total_cmp(y));
-    let cost = RasterCost {
-        scene: scene.to_string(),
-        without_ms: median(&ta),
-        with_ms: median(&tb),
-        ratio: quantile(&ratios, 0.5),
-        q1: quantile(&ratios, 0.25),
-        q3: quantile(&ratios, 0.75),
-        rounds: options.rounds,
-    };
+    let cost = Ratio::of_rounds(scene, ["back faces / none", "without", "with", "raster"], &ta, &tb);
     eprintln!(
-        "[back faces] {scene} raster with / without: {:.2} ({:.1} against {:.1} ms)",
-        cost.ratio, cost.with_ms, cost.without_ms
+        "[back faces] {scene} raster with / without: {} ({:.1} against {:.1} ms)",
+        cost.spread(),
+        cost.b_ms,
+        cost.a_ms
     );
     Ok(cost)
 }
@@ -386,10 +366,7 @@ pub fn markdown(r: &BackFaceResults) -> String {
          shadow map is drawn once, before the rounds):\n\n| scene | without ms | with ms | with / without |\n|---|---|---|---|\n",
     );
     for c in &r.raster {
-        md.push_str(&format!(
-            "| {} | {:.1} | {:.1} | {:.2} ({:.2}–{:.2}) |\n",
-            c.scene, c.without_ms, c.with_ms, c.ratio, c.q1, c.q3
-        ));
+        md.push_str(&format!("| {} | {:.1} | {:.1} | {} |\n", c.scene, c.a_ms, c.b_ms, c.spread()));
     }
     if let Some(c) = r.choice {
         md.push_str(&targets(r, c));

@@ -114,28 +114,35 @@ pub fn measure_best_of(
         if a_ms.iter().chain(&b_ms).any(|&t| t <= 0.0) {
             continue;
         }
-        let mut ratios: Vec<f64> = a_ms.iter().zip(&b_ms).map(|(ta, tb)| tb / ta).collect();
-        ratios.sort_by(|x, y| x.total_cmp(y));
-        out.push(Ratio {
-            scene: scene.to_string(),
-            name: pair.name.clone(),
-            a: pair.a.1.clone(),
-            b: pair.b.1.clone(),
-            pass: pass.to_string(),
-            a_ms: median(&a_ms),
-            b_ms: median(&b_ms),
-            ratio: quantile(&ratios, 0.5),
-            q1: quantile(&ratios, 0.25),
-            q3: quantile(&ratios, 0.75),
-            min: ratios.first().copied().unwrap_or(f64::NAN),
-            max: ratios.last().copied().unwrap_or(f64::NAN),
-            rounds,
-        });
+        let labels = [pair.name.as_str(), pair.a.1.as_str(), pair.b.1.as_str(), pass];
+        out.push(Ratio::of_rounds(scene, labels, &a_ms, &b_ms));
     }
     Ok(out)
 }
 
 impl Ratio {
+    /// The ratio of interleaved rounds' times `a_ms[i]`, `b_ms[i]` (ms),
+    /// labelled [name, a, b, pass].
+    pub fn of_rounds(scene: &str, [name, a, b, pass]: [&str; 4], a_ms: &[f64], b_ms: &[f64]) -> Ratio {
+        let mut ratios: Vec<f64> = a_ms.iter().zip(b_ms).map(|(ta, tb)| tb / ta).collect();
+        ratios.sort_by(|x, y| x.total_cmp(y));
+        Ratio {
+            scene: scene.to_string(),
+            name: name.to_string(),
+            a: a.to_string(),
+            b: b.to_string(),
+            pass: pass.to_string(),
+            a_ms: median(a_ms),
+            b_ms: median(b_ms),
+            ratio: quantile(&ratios, 0.5),
+            q1: quantile(&ratios, 0.25),
+            q3: quantile(&ratios, 0.75),
+            min: ratios.first().copied().unwrap_or(f64::NAN),
+            max: ratios.last().copied().unwrap_or(f64::NAN),
+            rounds: ratios.len(),
+        }
+    }
+
     /// "1.52 (1.41–1.60)": the median and the interquartile range.
     pub fn spread(&self) -> String {
         format!("{:.2} ({:.2}–{:.2})", self.ratio, self.q1, self.q3)
