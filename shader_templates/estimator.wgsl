@@ -188,7 +188,9 @@ fn bitmask_slice(
     let inv_n = 1.0 / max(length_n, 1.0e-6);
     let x = select(v, (v * nv + across * na) * inv_n, length_n > 1.0e-6);
     let y = select(across, (across * nv - v * na) * inv_n, length_n > 1.0e-6);
+    //#if !back
     let back = v * (frame.thickness * radius);
+    //#endif
 
     var mask = 0u;
     var out: BitmaskSlice;

@@ -220,6 +220,14 @@ mod tests {
         (depth, normals)
     }
 
+    /// A camera that sees the floor run up to the wall x = 1 (`ray_cast`'s), from in front of it.
+    fn corner_camera(w: u32, h: u32) -> Camera {
+        Camera {
+            view: Mat4::look_at_rh(Vec3::new(-2.0, 1.5, 0.3), Vec3::new(1.0, 0.0, 0.0), Vec3::Y),
+            proj: Mat4::perspective_rh(0.9, w as f32 / h as f32, 0.1, 100.0),
+        }
+    }
+
     /// An open plane is unoccluded: its own samples lie in its tangent plane,
     /// which rounds to no sector, so visibility is 1 (to rounding) and the
     /// environment light is the unoccluded cosine integral.
@@ -264,10 +272,7 @@ mod tests {
     #[test]
     fn the_layer_gives_each_occluder_its_own_thickness() {
         let (w, h) = (96, 64);
-        let camera = Camera {
-            view: Mat4::look_at_rh(Vec3::new(-2.0, 1.5, 0.3), Vec3::new(1.0, 0.0, 0.0), Vec3::Y),
-            proj: Mat4::perspective_rh(0.9, w as f32 / h as f32, 0.1, 100.0),
-        };
+        let camera = corner_camera(w, h);
         let (depth, normals) = ray_cast(&camera, (w, h), Some(1.0));
         let config = Config { radius: 1.0, thickness: 0.5, ..Config::default() };
         let uniforms = frame_uniforms(&config, &camera, (w, h), (w, h));
@@ -342,10 +347,7 @@ mod tests {
     #[test]
     fn a_corner_matches_the_analytic_visibility() {
         let (w, h) = (192, 128);
-        let camera = Camera {
-            view: Mat4::look_at_rh(Vec3::new(-2.0, 1.5, 0.3), Vec3::new(1.0, 0.0, 0.0), Vec3::Y),
-            proj: Mat4::perspective_rh(0.9, w as f32 / h as f32, 0.1, 100.0),
-        };
+        let camera = corner_camera(w, h);
         // The floor up to the wall x = 1, and the wall above it.
         let (depth, normals) = ray_cast(&camera, (w, h), Some(1.0));
         let config = Config { radius: 1.0, thickness: 64.0, ..Config::default() };

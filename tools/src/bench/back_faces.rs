@@ -176,11 +176,11 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<BackFaceResults, Error> {
                             ..with_setting(case.config(JUDGED), setting, back)
                         };
                         frame.reconfigure(gpu, &crate::DEFAULT_VARIANTS, config)?;
-                        truth.errors(gpu, frame, method)
+                        let values = truth.judged(gpu, frame, method)?;
+                        Ok((truth.compare(&values, method), values))
                     };
-                    let c = judge(&mut frame, converged(method))?;
+                    let (c, values) = judge(&mut frame, converged(method))?;
                     if method == Method::Ssao && setting == march {
-                        let values = truth.judged(gpu, &frame, method)?;
                         let error: Vec<f32> =
                             values.iter().zip(truth.reference(method)).map(|(v, t)| (v - t).abs()).collect();
                         match results.change_maps.iter_mut().find(|m| m.scene == scene.name) {
@@ -193,7 +193,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<BackFaceResults, Error> {
                             }),
                         }
                     }
-                    let p = judge(&mut frame, paper(method))?;
+                    let (p, _) = judge(&mut frame, paper(method))?;
                     eprintln!(
                         "[back faces] {} {} {}: converged {:.4} ({:+.4}), paper {:.4} ({:+.4})",
                         scene.name,

@@ -244,8 +244,12 @@ impl SceneTruth {
     /// The error against this truth of `frame`'s pipeline (judged outputs),
     /// run once more.
     pub(super) fn errors(&self, gpu: &Gpu, frame: &SceneFrame, method: Method) -> Result<Errors, Error> {
-        let values = self.judged(gpu, frame, method)?;
-        Ok(metrics::compare(&values, self.reference(method), self.gt.width, self.gt.height))
+        Ok(self.compare(&self.judged(gpu, frame, method)?, method))
+    }
+
+    /// The error against this truth of `method`'s judged `values` (see [`judged`](Self::judged)).
+    pub(super) fn compare(&self, values: &[f32], method: Method) -> Errors {
+        metrics::compare(values, self.reference(method), self.gt.width, self.gt.height)
     }
 
     /// The truth of `method`'s judged value, per pixel (NaN where uncovered).
