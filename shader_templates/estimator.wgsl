@@ -39,7 +39,7 @@ fn layer_weight(delta: f32, bias: f32, thickness: f32, radius: f32) -> f32 {
 //#if !bitmask
 fn sample_occluder(p: vec3<f32>, s: vec3<f32>, reach: f32, pixel: vec2<u32>, radius: f32, bias: f32) -> vec4<f32> {
     //#if march
-    // Steps of at most radius / MARCH_STEPS from p to s, each point blocking
+    // Steps of at most radius / MARCH_STEPS (the variant's) from p to s, each point blocking
     // with its thickness weight: a short segment tests its end point alone,
     // as thickness does. The segment is open only where every point is; its
     // occluder is the point that blocks most.

@@ -1,6 +1,9 @@
 //! The one settings struct of an ssgi [`Pipeline`](crate::Pipeline).
 
-use crate::constants::{one_of, FILTER_KERNELS, MAX_HISTORY, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
+use crate::constants::{
+    one_of, DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, MAX_HISTORY, SAMPLE_COUNTS, SCALES, TILE_SIZES,
+    UPSAMPLE_KERNELS,
+};
 use crate::registry::Registry;
 pub use crate::variant_key::{Estimator, Method};
 use crate::Error;
@@ -339,6 +342,18 @@ pub struct Config {
     /// the depth buffer shows, a fraction of the radius, (0, 64]. Default 0.5.
     #[cfg_attr(feature = "serde", serde(default = "default_thickness"))]
     pub thickness: f32,
+    /// The `march` estimator's steps per radius along each sample's
+    /// segment: 2, 4 or 8, each a variant of its own (the grid's
+    /// `march_steps:` must hold it). More steps miss fewer thin occluders
+    /// (buddha's folds) at more depth fetches a sample: 1.6, 2.7 and 4.9 at
+    /// 2, 4 and 8 on the 10-sample Halton set. Alone they also find more
+    /// assumed-thick solids that are not there; with [`Config::back_faces`]
+    /// they pay: measured against the ray-traced truth (docs/estimators.md
+    /// in the repository), 4 steps with the layer had a lower error than 2
+    /// on every scene at 1.07–1.13× the GI's time on lavapipe, 8 lower again
+    /// on most at up to 1.34×. Ignored by the other estimators. Default 2.
+    #[cfg_attr(feature = "serde", serde(default = "default_march_steps"))]
+    pub march_steps: u32,
     /// Take each occluder's own thickness from the back-face layer
     /// ([`Inputs::back_depth`](crate::Inputs::back_depth)) wherever it shows
     /// the occluder's back, and the assumed `thickness` elsewhere. For the
@@ -402,6 +417,7 @@ impl Default for Config {
             bias: 0.0,
             estimator: Estimator::default(),
             thickness: default_thickness(),
+            march_steps: DEFAULT_MARCH_STEPS,
             back_faces: false,
             scale: 2,
             tile_size: 8,
@@ -422,6 +438,11 @@ impl Default for Config {
 
 fn default_thickness() -> f32 {
     0.5
+}
+
+#[cfg(feature = "serde")]
+fn default_march_steps() -> u32 {
+    DEFAULT_MARCH_STEPS
 }
 
 fn invalid(field: &'static str, value: impl std::fmt::Display, expected: &str) -> Error {
@@ -489,6 +510,9 @@ impl Config {
         }
         if !(self.thickness > 0.0 && self.thickness <= 64.0) {
             return Err(invalid("thickness", self.thickness, "a fraction of the radius in (0, 64]"));
+        }
+        if !MARCH_STEPS.contains(&self.march_steps) {
+            return Err(invalid("march_steps", self.march_steps, &one_of(&MARCH_STEPS)));
         }
         if !SCALES.contains(&self.scale) {
             return Err(invalid("scale", self.scale, &one_of(&SCALES)));
@@ -626,6 +650,10 @@ impl Config {
                 value: self.estimator.name().to_string(),
                 generated: list(&grid.estimators.iter().map(|e| e.name()).collect::<Vec<_>>()),
             });
+        }
+        let marches = self.method != Method::None && self.estimator == Estimator::March;
+        if marches && !grid.march_steps.contains(&self.march_steps) {
+            return Err(not_in_grid("march_steps", self.march_steps, list(&grid.march_steps)));
         }
         for n in self.samples.counts() {
             if specialised && !grid.samples.contains(&n) {

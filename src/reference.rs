@@ -83,6 +83,8 @@ pub struct Frame {
     thickness: f32,
     /// The occlusion pass's estimator (a variant's, not a uniform).
     estimator: Estimator,
+    /// March's steps per radius (a variant's).
+    march_steps: u32,
     /// Whether the occlusion pass reads the back-face layer (a variant's):
     /// then depth images carry it in their second channel (x the depth, y
     /// the back-face layer's).
@@ -109,6 +111,7 @@ impl Frame {
             bounce_strength: u.bounce_strength,
             thickness: u.thickness,
             estimator: Estimator::default(),
+            march_steps: crate::constants::DEFAULT_MARCH_STEPS,
             back_faces: false,
         }
     }
@@ -116,6 +119,11 @@ impl Frame {
     /// This frame with the occlusion pass's estimator `estimator`.
     pub fn with_estimator(self, estimator: Estimator) -> Frame {
         Frame { estimator, ..self }
+    }
+
+    /// This frame with march's `march_steps` steps per radius.
+    pub fn with_march_steps(self, march_steps: u32) -> Frame {
+        Frame { march_steps, ..self }
     }
 
     /// This frame with the back-face layer read (`back_faces`): a
@@ -279,9 +287,9 @@ fn sample_occluder(f: &Frame, depth: &Image, p: Vec3, s: Vec3, reach: f32, pixel
         // ssao_with and ssdo_with take the bitmask's own path (bitmask.rs).
         Estimator::Bitmask => unreachable!("the bitmask estimator has no segments"),
         Estimator::March => {
-            // Steps of at most R / MARCH_STEPS along the segment, `reach` × R long.
+            // Steps of at most R / march_steps along the segment, `reach` × R long.
             let (clip_p, clip_s) = (f.view_proj * p.extend(1.0), f.view_proj * s.extend(1.0));
-            let steps = Estimator::March.depth_fetches(reach);
+            let steps = Estimator::March.depth_fetches(reach, f.march_steps);
             let (mut hit, mut open) = ((Vec2::ZERO, 0.0, 0.0), 1.0);
             for k in 1..=steps {
                 // Interpolated in clip space, with mix() as the shader computes it.

@@ -15,17 +15,42 @@ use ssgi_tools::DEFAULT_VARIANTS;
 const W: u32 = 64;
 const H: u32 = 48;
 
+/// The occlusion settings of a test: the estimator, its assumed thickness and bias, march's steps.
+#[derive(Clone, Copy, Debug)]
+struct Setting {
+    estimator: Estimator,
+    thickness: f32,
+    bias: f32,
+    march_steps: u32,
+}
+
+impl Setting {
+    fn of(estimator: Estimator) -> Setting {
+        let d = Config::default();
+        Setting { estimator, thickness: d.thickness, bias: d.bias, march_steps: d.march_steps }
+    }
+}
+
 /// The raw occlusion outputs of the GPU and of the reference, SSAO's
 /// visibility or SSDO's visibility and bounce.
-fn raw_outputs(name: &str, method: Method, estimator: Estimator, thickness: f32, bias: f32) -> Vec<(String, f32, f32)> {
+fn raw_outputs(name: &str, method: Method, s: Setting) -> Vec<(String, f32, f32)> {
     let gpu = common::gpu();
     let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
-    let config =
-        Config { method, estimator, thickness, bias, samples: Samples::Uniform(20), scale: 2, ..Config::default() };
+    let Setting { estimator, thickness, bias, march_steps } = s;
+    let config = Config {
+        method,
+        estimator,
+        thickness,
+        bias,
+        march_steps,
+        samples: Samples::Uniform(20),
+        scale: 2,
+        ..Config::default()
+    };
     let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
     frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
     let p = &frame.pipeline;
-    let f = Frame::new(&p.frame_uniforms(&frame.camera)).with_estimator(estimator);
+    let f = Frame::new(&p.frame_uniforms(&frame.camera)).with_estimator(estimator).with_march_steps(march_steps);
     let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
     let (low_depth, low_normals) = (t(Target::LowDepth), t(Target::LowNormals));
     let pairs = match method {
@@ -36,7 +61,7 @@ fn raw_outputs(name: &str, method: Method, estimator: Estimator, thickness: f32,
             vec![("visibility", vis, t(Target::Raw)), ("bounce", bounce, t(Target::RawBounce))]
         }
     };
-    common::compare_outputs(&format!("{name} {method:?} {estimator:?}"), pairs)
+    common::compare_outputs(&format!("{name} {method:?} {s:?}"), pairs)
 }
 
 /// The tolerance of tests/gpu_matches_cpu.rs: a sample landing on a texel
@@ -44,8 +69,12 @@ fn raw_outputs(name: &str, method: Method, estimator: Estimator, thickness: f32,
 /// moving a pixel by at most 1/N; mean |Δ| ≤ 2e-3 and ≤ 2 % of texels off by
 /// more than 1e-2.
 fn check(name: &str, method: Method, estimator: Estimator) {
-    for (what, mean, above) in raw_outputs(name, method, estimator, 0.5, 0.0) {
-        assert!(mean <= 2e-3 && above <= 0.02, "{name} {method:?} {estimator:?} {what}: mean {mean} above {above}");
+    check_setting(name, method, Setting::of(estimator));
+}
+
+fn check_setting(name: &str, method: Method, s: Setting) {
+    for (what, mean, above) in raw_outputs(name, method, s) {
+        assert!(mean <= 2e-3 && above <= 0.02, "{name} {method:?} {s:?} {what}: mean {mean} above {above}");
     }
 }
 
@@ -97,6 +126,19 @@ fn march_ssdo_matches_reference() {
     check("dragon", Method::Ssdo, Estimator::March);
 }
 
+/// March at 4 and 8 steps per radius (`march_steps`), each its own variant
+/// with the count baked in, against the reference stepping as often.
+#[test]
+fn march_at_each_step_count_matches_reference() {
+    for march_steps in [4, 8] {
+        let s = Setting { march_steps, ..Setting::of(Estimator::March) };
+        check_setting("cornell", Method::Ssao, s);
+        check_setting("dragon", Method::Ssdo, s);
+    }
+    let v = DEFAULT_VARIANTS.find("ssao_s10_m8").unwrap_or_else(|e| panic!("{e}"));
+    assert!(v.wgsl.contains("const MARCH_STEPS: u32 = 8u;"), "ssao_s10_m8 does not bake 8 steps");
+}
+
 #[test]
 fn bitmask_ssao_matches_reference() {
     check("cornell", Method::Ssao, Estimator::Bitmask);
@@ -124,16 +166,44 @@ fn temporal_accumulation_with_the_bitmask_is_refused_by_name() {
 /// 0 and the largest bias: finite outputs that still match the reference.
 #[test]
 fn extreme_settings_stay_finite_and_match() {
-    for (thickness, bias) in [(1e-6, 0.0), (64.0, 0.0), (1e-6, 0.999), (64.0, 0.999)] {
-        for estimator in Estimator::ALL {
-            for (what, mean, above) in raw_outputs("boxes", Method::Ssdo, estimator, thickness, bias) {
-                assert!(
-                    mean <= 2e-3 && above <= 0.02,
-                    "thickness {thickness} bias {bias} {estimator:?} {what}: mean {mean} above {above}"
-                );
+    // Every estimator, and march at its most steps too.
+    let most_steps = Setting { march_steps: 8, ..Setting::of(Estimator::March) };
+    let settings = Estimator::ALL.map(Setting::of).into_iter().chain([most_steps]);
+    for setting in settings {
+        for (thickness, bias) in [(1e-6, 0.0), (64.0, 0.0), (1e-6, 0.999), (64.0, 0.999)] {
+            let s = Setting { thickness, bias, ..setting };
+            for (what, mean, above) in raw_outputs("boxes", Method::Ssdo, s) {
+                assert!(mean <= 2e-3 && above <= 0.02, "{s:?} {what}: mean {mean} above {above}");
             }
         }
     }
+}
+
+/// A step count outside 2, 4, 8, or one the grid did not generate, is
+/// refused by name; the other estimators ignore it.
+#[test]
+fn bad_and_missing_march_steps_are_named() {
+    for march_steps in [0, 1, 3, 16] {
+        let Err(err) = Config { march_steps, ..Config::default() }.validate(&DEFAULT_VARIANTS) else {
+            panic!("march_steps {march_steps} was accepted");
+        };
+        assert!(matches!(err, Error::InvalidConfig { field: "march_steps", .. }), "{march_steps}: {err}");
+        assert!(err.to_string().contains("2, 4 or 8"), "{err}");
+    }
+    static TWO_STEPS: ssgi::Registry =
+        ssgi::variants! { method: [ssao], estimator: [point, march], samples: [10], scale: [1] };
+    let config = Config { method: Method::Ssao, scale: 1, filter_kernel: 1, march_steps: 4, ..Config::default() };
+    let Err(err) = config.validate(&TWO_STEPS) else { panic!("4 steps in a grid of 2 was accepted") };
+    assert!(matches!(err, Error::NotInGrid { field: "march_steps", .. }), "{err}");
+    assert!(err.to_string().contains("[2]") && err.to_string().contains("add it to the grid"), "{err}");
+    let point = Config { estimator: Estimator::Point, ..config };
+    if let Err(e) = point.validate(&TWO_STEPS) {
+        panic!("the point estimator, which takes no steps, was refused for march_steps: {e}");
+    }
+    static FOUR_STEPS: ssgi::Registry =
+        ssgi::variants! { method: [ssao], samples: [10], scale: [1], march_steps: [2, 4] };
+    assert_eq!(config.validate(&FOUR_STEPS).map_err(|e| e.to_string()), Ok(()));
+    assert!(FOUR_STEPS.find("ssao_s10_m4").is_ok() && FOUR_STEPS.find("ssao_s10").is_ok());
 }
 
 #[test]

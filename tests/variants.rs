@@ -3,7 +3,7 @@
 
 use ssgi::passes::Plan;
 use ssgi::registry::{PassKind, Stage};
-use ssgi::{Adaptive, Config, Error, Method, Outputs, Samples, Shader, Temporal};
+use ssgi::{Adaptive, Config, Error, Estimator, Method, Outputs, Samples, Shader, Temporal};
 use ssgi_tools::emit::{translate, Format};
 use ssgi_tools::DEFAULT_VARIANTS;
 
@@ -36,8 +36,10 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // estimator, phase 0 alone (SSDO's layout with it keeps the bounce apart).
     // With the back-face layer (`back_faces: true`): once more per estimator
     // that assumes a thickness (thickness, march, bitmask), phase 0 alone.
-    assert_eq!(count(PassKind::Ssao), 4 * (5 * 10 + 2) + (5 * 2 + 2) + 4 * (5 * 2 + 2) + 3 * (5 * 2 + 2));
-    assert_eq!(count(PassKind::Ssdo), 2 * (4 * (5 * 10 + 2) + (5 * 2 + 2)) + 4 * (5 * 2 + 2) + 2 * 3 * (5 * 2 + 2));
+    // March counts once per step count (`march_steps: [2, 4, 8]`): six
+    // Halton estimators, five that assume a thickness.
+    assert_eq!(count(PassKind::Ssao), 6 * (5 * 10 + 2) + (5 * 2 + 2) + 6 * (5 * 2 + 2) + 5 * (5 * 2 + 2));
+    assert_eq!(count(PassKind::Ssdo), 2 * (6 * (5 * 10 + 2) + (5 * 2 + 2)) + 6 * (5 * 2 + 2) + 2 * 5 * (5 * 2 + 2));
     // The temporal pass: three signal layouts, by cameras or motion vectors.
     assert_eq!(count(PassKind::Temporal), 3 * 2);
     // Five signal layouts (three, and the two with the bent normal) × the
@@ -64,8 +66,12 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // then the other three Halton estimators' copies of the 156 occlusion
     // variants, and the bitmask's 36 (30 specialised, 6 generic; phase 0);
     // then the bent normal's 96 occlusion, 60 filter and 14 upsampling variants;
-    // then the back-face layer's 108 occlusion and 4 downsampling variants.
-    assert_eq!(DEFAULT_VARIANTS.variants.len(), 161 + 29 + 4 + 120 + 6 + 3 * 156 + 36 + 96 + 60 + 14 + 108 + 4);
+    // then the back-face layer's 108 occlusion and 4 downsampling variants;
+    // then march's at 4 and 8 steps: twice its 156, 24 bent and 36 back-face ones.
+    assert_eq!(
+        DEFAULT_VARIANTS.variants.len(),
+        161 + 29 + 4 + 120 + 6 + 3 * 156 + 36 + 96 + 60 + 14 + 108 + 4 + 2 * (156 + 24 + 36)
+    );
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
     keys.dedup();
@@ -171,6 +177,10 @@ fn default_grid_configs() -> Vec<Config> {
         std::iter::once(Method::None).chain(g.methods.iter().copied()).map(|method| Config { method, ..c }).collect()
     });
     let c = expand(c, &|c| g.estimators.iter().map(|&estimator| Config { estimator, ..c }).collect());
+    let c = expand(c, &|c| {
+        let steps = if c.estimator == Estimator::March { &g.march_steps[..] } else { &g.march_steps[..1] };
+        steps.iter().map(|&march_steps| Config { march_steps, ..c }).collect()
+    });
     let c = expand(c, &|c| samples.iter().map(|&samples| Config { samples, ..c }).collect());
     let c = expand(c, &|c| filters.iter().map(|&filter_kernel| Config { filter_kernel, ..c }).collect());
     let c = expand(c, &|c| g.scales.iter().map(|&scale| Config { scale, ..c }).collect());

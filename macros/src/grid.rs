@@ -3,7 +3,9 @@
 //! parameter allows.
 
 use proc_macro2::Span;
-use ssgi_templates::constants::{FILTER_KERNELS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS};
+use ssgi_templates::constants::{
+    DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS,
+};
 use ssgi_templates::grid::Grid;
 use ssgi_templates::variant_key::{Estimator, Method};
 use syn::parse::{Parse, ParseStream};
@@ -93,6 +95,7 @@ impl Parse for Invocation {
         let entries = Punctuated::<Entry, Token![,]>::parse_terminated(input)?;
         let mut methods = Vec::new();
         let mut estimators = vec![Estimator::default()];
+        let mut march_steps = vec![DEFAULT_MARCH_STEPS];
         let (mut samples, mut filter_kernels, mut upsample_kernels) = (Vec::new(), Vec::new(), Vec::new());
         let (mut scales, mut tile_sizes) = (vec![1], vec![8]);
         let [mut adaptive, mut gbuffer, mut filter_2d, mut generic, mut fetch_rate, mut temporal, mut bent_normals, mut back_faces] =
@@ -146,6 +149,9 @@ impl Parse for Invocation {
                         return Err(syn::Error::new(key.span(), "`estimator` is empty: list `point`, `thickness`, `reach`, `march` or `bitmask`"));
                     }
                 }
+                "march_steps" => {
+                    march_steps = ints(&key, value, &MARCH_STEPS, "the march estimator takes 2, 4 or 8 steps per radius")?
+                }
                 "samples" => {
                     samples = ints(
                         &key,
@@ -179,7 +185,7 @@ impl Parse for Invocation {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown grid key `{name}`: expected method, estimator, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate, temporal, bent_normals, back_faces or template_dir"
+                            "unknown grid key `{name}`: expected method, estimator, march_steps, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate, temporal, bent_normals, back_faces or template_dir"
                         ),
                     ))
                 }
@@ -203,9 +209,13 @@ impl Parse for Invocation {
         if adaptive && samples.len() < 2 {
             return Err(syn::Error::new(Span::call_site(), "`adaptive: true` needs at least two sample counts"));
         }
+        if march_steps != [DEFAULT_MARCH_STEPS] && !estimators.contains(&Estimator::March) {
+            return Err(syn::Error::new(Span::call_site(), "`march_steps` needs `march` in `estimator`"));
+        }
         let grid = Grid {
             methods: methods.into(),
             estimators: estimators.into(),
+            march_steps: march_steps.into(),
             samples: samples.into(),
             filter_kernels: filter_kernels.into(),
             upsample_kernels: upsample_kernels.into(),

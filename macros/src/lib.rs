@@ -148,11 +148,18 @@ fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
     let methods = grid.methods.iter().map(debug_tokens).collect::<syn::Result<Vec<_>>>()?;
     let methods = list(quote! { [#(::ssgi::Method::#methods),*] });
     let estimators = debug_tokens(&grid.estimators)?;
-    let [samples, filter_kernels, upsample_kernels, scales, tile_sizes] =
-        [&grid.samples, &grid.filter_kernels, &grid.upsample_kernels, &grid.scales, &grid.tile_sizes].map(|l| {
-            let l = l.iter();
-            list(quote! { [#(#l),*] })
-        });
+    let [march_steps, samples, filter_kernels, upsample_kernels, scales, tile_sizes] = [
+        &grid.march_steps,
+        &grid.samples,
+        &grid.filter_kernels,
+        &grid.upsample_kernels,
+        &grid.scales,
+        &grid.tile_sizes,
+    ]
+    .map(|l| {
+        let l = l.iter();
+        list(quote! { [#(#l),*] })
+    });
     let (estimators, adaptive, gbuffer, filter_2d) = (list(estimators), grid.adaptive, grid.gbuffer, grid.filter_2d);
     let (generic, fetch_rate, temporal, bent_normals, back_faces) =
         (grid.generic, grid.fetch_rate, grid.temporal, grid.bent_normals, grid.back_faces);
@@ -160,6 +167,7 @@ fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
         ::ssgi::registry::Grid {
             methods: #methods,
             estimators: #estimators,
+            march_steps: #march_steps,
             samples: #samples,
             filter_kernels: #filter_kernels,
             upsample_kernels: #upsample_kernels,

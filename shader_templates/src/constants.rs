@@ -32,11 +32,15 @@ pub const MAX_LEVELS: u32 = 8;
 pub const TEMPORAL_PHASES: u32 = 5;
 /// The longest temporal history, in frames, a configuration may ask for.
 pub const MAX_HISTORY: u32 = 255;
-/// The `march` estimator steps along each sample's segment by at most
-/// radius / MARCH_STEPS, the sample point included: with 2, a segment longer
-/// than half the radius tests its midpoint and its end, a shorter one its
-/// end alone.
-pub const MARCH_STEPS: u32 = 2;
+/// The step counts a `march` variant may bake in: it steps along each
+/// sample's segment by at most radius / steps, the sample point included.
+/// With 2, a segment longer than half the radius tests its midpoint and its
+/// end, a shorter one its end alone; more steps find thinner occluders at
+/// more depth fetches ([`Estimator::depth_fetches`](crate::variant_key::Estimator::depth_fetches)).
+pub const MARCH_STEPS: [u32; 3] = [2, 4, 8];
+/// The default step count of the `march` estimator (variant names carry
+/// `_m4`, `_m8` for the others).
+pub const DEFAULT_MARCH_STEPS: u32 = 2;
 /// The `bitmask` estimator marches each slice this many steps on either
 /// side of the pixel, evenly spaced out to the slice's reach. Chosen by the
 /// truth (docs/estimators.md): 6 steps over fewer slices beat 3, 4 and 12
@@ -58,7 +62,8 @@ pub fn one_of(values: &[u32]) -> String {
 
 /// The constants a template may declare with `//#param`, as WGSL literals.
 pub const WGSL: [(&str, u32); 6] = [
-    ("MARCH_STEPS", MARCH_STEPS),
+    // March's variants set their own; the others never read it.
+    ("MARCH_STEPS", DEFAULT_MARCH_STEPS),
     ("BITMASK_STEPS", BITMASK_STEPS),
     ("HISTOGRAM_BINS", HISTOGRAM_BINS),
     ("MAX_LEVELS", MAX_LEVELS),
@@ -68,3 +73,4 @@ pub const WGSL: [(&str, u32); 6] = [
 
 const _: () = assert!(MAX_SAMPLES == SAMPLE_COUNTS[SAMPLE_COUNTS.len() - 1]);
 const _: () = assert!(SAMPLE_COUNTS.len() as u32 <= MAX_LEVELS);
+const _: () = assert!(MARCH_STEPS[0] == DEFAULT_MARCH_STEPS);

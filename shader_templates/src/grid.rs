@@ -16,6 +16,8 @@ pub struct Grid {
     pub methods: Cow<'static, [Method]>,
     /// `estimator:` the occlusion estimators.
     pub estimators: Cow<'static, [Estimator]>,
+    /// `march_steps:` the march estimator's steps per radius (2, 4, 8).
+    pub march_steps: Cow<'static, [u32]>,
     /// `samples:` uniform sample counts (10 to 50, multiples of 10).
     pub samples: Cow<'static, [u32]>,
     /// `filter_kernel:` bilateral filter kernels (3 to 9, odd); empty: no filter.
@@ -88,6 +90,16 @@ impl Grid {
             return Vec::new();
         }
         self.estimators.iter().copied().filter(|e| e.uses_thickness()).collect()
+    }
+
+    /// The step counts of `estimator`'s variants: the grid's for march,
+    /// 0 (no steps) for the others ([`Estimator::key_march_steps`]).
+    pub fn march_steps_of(&self, estimator: Estimator) -> Vec<u32> {
+        if estimator == Estimator::March {
+            self.march_steps.to_vec()
+        } else {
+            vec![0]
+        }
     }
 
     /// The scales below full resolution.

@@ -5,7 +5,7 @@
 //! variant's name (`ssao_s10`, `filter_ssdo_k7_x`, `resolve_ssdo_ambient_k3_x2`),
 //! which `ssgi variants list` prints and file names use.
 
-use crate::constants::{BITMASK_STEPS, MARCH_STEPS, TILE_SIZE};
+use crate::constants::{BITMASK_STEPS, DEFAULT_MARCH_STEPS, TILE_SIZE};
 use std::fmt;
 
 /// Which pass a variant implements.
@@ -210,10 +210,11 @@ pub enum Estimator {
     Reach,
     /// The ray test the ground truth makes, against a depth buffer of
     /// assumed thickness: points along the segment from the pixel to the
-    /// sample point, at most radius / [`MARCH_STEPS`]
-    /// apart and the sample point last, each tested as `Thickness` tests
-    /// its point; the segment is blocked if any is. A segment shorter than
-    /// one step tests its sample point alone ([`Estimator::depth_fetches`]).
+    /// sample point, at most radius / steps apart (2, 4 or 8 steps per
+    /// radius, [`MARCH_STEPS`](crate::constants::MARCH_STEPS), a variant
+    /// each) and the sample point last, each tested as `Thickness` tests its
+    /// point; the segment is blocked if any is. A segment shorter than one
+    /// step tests its sample point alone ([`Estimator::depth_fetches`]).
     #[default]
     March,
     /// The visibility bitmask (Therrien, Levesque and Gilet 2023): in place
@@ -252,12 +253,12 @@ impl Estimator {
 
     /// Depth fetches for a sample whose segment is `reach` × the radius long
     /// (a [`HemisphereSample`](crate::halton::HemisphereSample)'s `radius`):
-    /// march steps by at most radius / [`MARCH_STEPS`], the others test the
+    /// march steps by at most radius / `march_steps`, the others test the
     /// sample point alone. estimator.wgsl computes the same count.
     /// The bitmask has no segments: see [`Estimator::pixel_depth_fetches`].
-    pub fn depth_fetches(self, reach: f32) -> u32 {
+    pub fn depth_fetches(self, reach: f32, march_steps: u32) -> u32 {
         match self {
-            Estimator::March => ((reach * MARCH_STEPS as f32).ceil() as u32).max(1),
+            Estimator::March => ((reach * march_steps as f32).ceil() as u32).max(1),
             _ => 1,
         }
     }
@@ -265,10 +266,24 @@ impl Estimator {
     /// Depth fetches of one pixel at `samples` samples, at most (an
     /// off-screen step fetches nothing): the Halton set's segments, or the
     /// bitmask's slices × 2 × [`BITMASK_STEPS`].
-    pub fn pixel_depth_fetches(self, samples: u32) -> u32 {
+    pub fn pixel_depth_fetches(self, samples: u32, march_steps: u32) -> u32 {
         match self {
             Estimator::Bitmask => Estimator::bitmask_slices(samples) * 2 * BITMASK_STEPS,
-            _ => crate::halton::hemisphere_samples(samples).iter().map(|s| self.depth_fetches(s.radius)).sum(),
+            _ => crate::halton::hemisphere_samples(samples)
+                .iter()
+                .map(|s| self.depth_fetches(s.radius, march_steps))
+                .sum(),
+        }
+    }
+
+    /// The step count a variant of this estimator bakes in: `march_steps`
+    /// for march, 0 for the others (they take no steps), so that a key
+    /// never differs by a setting its shader ignores.
+    pub fn key_march_steps(self, march_steps: u32) -> u32 {
+        if self == Estimator::March {
+            march_steps
+        } else {
+            0
         }
     }
 
@@ -391,6 +406,9 @@ pub enum Key {
         signal: Signal,
         /// How a sample counts as blocked.
         estimator: Estimator,
+        /// March's steps per radius (2, 4, 8), baked in; 0 for the other
+        /// estimators ([`Estimator::key_march_steps`]).
+        march_steps: u32,
         /// Samples per pixel, baked in; `None`: generic.
         samples: Option<u32>,
         /// Tile edge in pixels (the workgroup edge).
@@ -509,6 +527,15 @@ fn tile_suffix(tile: u32) -> String {
     }
 }
 
+/// Suffix of march's keys at other than the default step count.
+fn steps_suffix(march_steps: u32) -> String {
+    if march_steps == 0 || march_steps == DEFAULT_MARCH_STEPS {
+        String::new()
+    } else {
+        format!("_m{march_steps}")
+    }
+}
+
 /// Suffix of the keys that read the back-face layer.
 fn back_suffix(back_faces: bool) -> &'static str {
     if back_faces {
@@ -536,14 +563,16 @@ impl fmt::Display for Key {
             Key::ClassifyLevels => f.write_str("classify_levels"),
             Key::Classify => f.write_str("classify"),
             Key::ClassifyArgs => f.write_str("classify_args"),
-            Key::Occlusion { signal, estimator, samples: Some(n), tile, phase, back_faces } => {
+            Key::Occlusion { signal, estimator, march_steps, samples: Some(n), tile, phase, back_faces } => {
                 let phase = if phase > 0 { format!("_p{phase}") } else { String::new() };
-                let (e, t, b) = (estimator.suffix(), tile_suffix(tile), back_suffix(back_faces));
-                write!(f, "{}_s{n}{e}{b}{t}{phase}", signal.name())
+                let (e, m) = (estimator.suffix(), steps_suffix(march_steps));
+                let (t, b) = (tile_suffix(tile), back_suffix(back_faces));
+                write!(f, "{}_s{n}{e}{m}{b}{t}{phase}", signal.name())
             }
-            Key::Occlusion { signal, estimator, samples: None, tile, back_faces, .. } => {
-                let (e, t, b) = (estimator.suffix(), tile_suffix(tile), back_suffix(back_faces));
-                write!(f, "{}_generic{e}{b}{t}", signal.name())
+            Key::Occlusion { signal, estimator, march_steps, samples: None, tile, back_faces, .. } => {
+                let (e, m) = (estimator.suffix(), steps_suffix(march_steps));
+                let (t, b) = (tile_suffix(tile), back_suffix(back_faces));
+                write!(f, "{}_generic{e}{m}{b}{t}", signal.name())
             }
             Key::Temporal { signal, motion } => {
                 write!(f, "temporal_{}{}", signal.name(), if motion { "_motion" } else { "" })

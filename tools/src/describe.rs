@@ -38,6 +38,9 @@ pub fn render_args(scene: &str, config: &Config, (width, height): (u32, u32), sc
     if config.thickness != default.thickness {
         args.push(format!("--thickness {}", config.thickness));
     }
+    if config.estimator == ssgi::Estimator::March && config.march_steps != default.march_steps {
+        args.push(format!("--march-steps {}", config.march_steps));
+    }
     if config.back_faces {
         args.push("--back-faces".into());
     }
@@ -72,6 +75,9 @@ pub fn grid(config: &Config) -> String {
     let mut lines = vec![format!("method: [{}]", method.name())];
     if config.estimator != ssgi::Estimator::default() {
         lines.push(format!("estimator: [{}]", config.estimator.name()));
+    }
+    if config.estimator == ssgi::Estimator::March && config.march_steps != Config::default().march_steps {
+        lines.push(format!("march_steps: [{}]", config.march_steps));
     }
     lines.push(format!("samples: [{}]", samples.join(", ")));
     if config.filter_kernel > 1 {

@@ -119,10 +119,11 @@ struct BenchArgs {
     /// at 1024x768; --quick: cornell at 96x72; pass --out).
     #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal", "estimators", "in_app"])]
     bent_normals: bool,
-    /// Only the back-face layer: each estimator that assumes a thickness
-    /// with and without it against the ray-traced truth (converged and at
-    /// the paper's settings), its occlusion pass and GI against march's and
-    /// the extra raster, interleaved (default: the four scenes and the held-out
+    /// Only the back-face layer and march's step count: each estimator that
+    /// assumes a thickness (march at 2, 4 and 8 steps) with and without the
+    /// layer against the ray-traced truth (converged and at the paper's
+    /// settings), its occlusion pass and GI against march's default and the
+    /// extra raster, interleaved (default: the four scenes and the held-out
     /// CornellBox-Original.obj at 512x384; --quick: cornell at 96x72; pass --out).
     #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal", "estimators", "in_app", "bent_normals"])]
     back_faces: bool,
@@ -255,6 +256,10 @@ struct ConfigArgs {
     /// bitmask estimators, a fraction of the radius, (0, 64].
     #[arg(long, default_value_t = Config::default().thickness, allow_negative_numbers = true)]
     thickness: f32,
+    /// The march estimator's steps per radius along each sample's segment:
+    /// 2, 4 or 8 (more find thinner occluders, at more depth fetches).
+    #[arg(long, default_value_t = Config::default().march_steps)]
+    march_steps: u32,
     /// Draw the back-face layer (the scene again, front faces culled) and
     /// take each occluder's own thickness from it where it shows the
     /// occluder's back (thickness, march and bitmask estimators).
@@ -560,6 +565,7 @@ impl ConfigArgs {
             radius: self.radius.unwrap_or(1.0),
             estimator: self.estimator,
             thickness: self.thickness,
+            march_steps: self.march_steps,
             back_faces: self.back_faces,
             bias: self.bias,
             scale: self.scale,

@@ -1,5 +1,5 @@
 //! The occlusion pass (ssao.wgsl, ssdo.wgsl): one variant per signal layout,
-//! tile size, estimator and sample count, its Halton set baked in as
+//! tile size, estimator (march: per step count) and sample count, its Halton set baked in as
 //! unrolled literals; with temporal accumulation, one per phase of the
 //! temporal set. The bent-normal layouts take the Halton estimators alone
 //! and no temporal phases (the temporal pass does not carry them); so do
@@ -7,6 +7,7 @@
 
 use super::{Pass, Spec};
 use crate::constants::TEMPORAL_PHASES;
+use crate::grid::Grid;
 use crate::halton;
 use crate::variant_key::{Estimator, Key, Method, Signal};
 
@@ -16,7 +17,7 @@ pub(super) const PASS: Pass = Pass {
         let mut out = Vec::new();
         for signal in grid.signals().into_iter().chain(grid.bent_signals()) {
             for &tile in grid.tile_sizes.iter() {
-                for &estimator in grid.estimators.iter() {
+                for (estimator, steps) in estimators(grid, grid.estimators.iter().copied()) {
                     if signal.bent() && !estimator.uses_halton_set() {
                         continue;
                     }
@@ -24,11 +25,12 @@ pub(super) const PASS: Pass = Pass {
                     // adds the others, which the bitmask (no Halton set) lacks.
                     let temporal = grid.temporal && estimator.uses_halton_set() && !signal.bent();
                     let phases = if temporal { TEMPORAL_PHASES } else { 1 };
+                    let v = |samples, phase| spec(signal, (estimator, steps), samples, tile, phase, false);
                     for phase in 0..phases {
-                        out.extend(grid.samples.iter().map(|&n| spec(signal, estimator, Some(n), tile, phase, false)));
+                        out.extend(grid.samples.iter().map(|&n| v(Some(n), phase)));
                     }
                     if grid.generic {
-                        out.push(spec(signal, estimator, None, tile, 0, false));
+                        out.push(v(None, 0));
                     }
                 }
             }
@@ -37,7 +39,7 @@ pub(super) const PASS: Pass = Pass {
         // temporal phases, no bent normal), to keep the grid's expansion small.
         for signal in grid.signals() {
             for &tile in grid.tile_sizes.iter() {
-                for estimator in grid.back_face_estimators() {
+                for estimator in estimators(grid, grid.back_face_estimators().into_iter()) {
                     for samples in grid.with_generic(&grid.samples) {
                         out.push(spec(signal, estimator, samples, tile, 0, true));
                     }
@@ -48,13 +50,30 @@ pub(super) const PASS: Pass = Pass {
     },
 };
 
-fn spec(signal: Signal, estimator: Estimator, samples: Option<u32>, tile: u32, phase: u32, back_faces: bool) -> Spec {
-    let key = Key::Occlusion { signal, estimator, samples, tile, phase, back_faces };
+/// Each estimator with each step count the grid gives it (march's steps, 0
+/// for the others).
+fn estimators(grid: &Grid, estimators: impl Iterator<Item = Estimator>) -> Vec<(Estimator, u32)> {
+    estimators.flat_map(|e| grid.march_steps_of(e).into_iter().map(move |steps| (e, steps))).collect()
+}
+
+fn spec(
+    signal: Signal,
+    (estimator, march_steps): (Estimator, u32),
+    samples: Option<u32>,
+    tile: u32,
+    phase: u32,
+    back_faces: bool,
+) -> Spec {
+    let key = Key::Occlusion { signal, estimator, march_steps, samples, tile, phase, back_faces };
     let template = if signal.method() == Method::Ssao { "ssao.wgsl" } else { "ssdo.wgsl" };
     let mut s = Spec::compute(key, template)
         .param("TILE_SIZE", format!("{tile}u"))
         .flags(&[estimator.flag()])
         .flags(signal.occlusion_flags());
+    // The other estimators never read MARCH_STEPS (the shared default stands).
+    if march_steps > 0 {
+        s = s.param("MARCH_STEPS", format!("{march_steps}u"));
+    }
     if back_faces {
         s = s.flags(&["back"]);
     }

@@ -2,6 +2,7 @@
 //! key pressed in the window and a `key` line of a script go through the
 //! same [`Action::for_key`], so a script replays exactly what a user does.
 
+use ssgi::constants::MARCH_STEPS;
 use ssgi::{Adaptive, Config, Estimator, Method, Outputs, Samples, Temporal};
 
 /// The buffer the window shows.
@@ -75,8 +76,8 @@ pub enum Action {
     CycleUpsample,
     /// Temporal accumulation on or off.
     ToggleTemporal,
-    /// point → thickness → reach → march → bitmask (without temporal
-    /// accumulation) → point.
+    /// point → thickness → reach → march at 2, 4, 8 steps → bitmask
+    /// (without temporal accumulation) → point.
     CycleEstimator,
     /// The back-face layer ([`Config::back_faces`]) on or off.
     ToggleBackFaces,
@@ -107,7 +108,7 @@ pub const KEYS: [(&str, &str); 21] = [
     ("f", "filter kernel: off, 3, 5, 7, 9"),
     ("u", "upsampling kernel: 2 (bilinear footprint), 3, 5"),
     ("t", "temporal accumulation on/off"),
-    ("e", "estimator: point, thickness, reach, march, bitmask"),
+    ("e", "estimator: point, thickness, reach, march (2, 4, 8 steps), bitmask"),
     ("b", "back-face layer on/off (thickness, march, bitmask; no temporal)"),
     ("Tab", "next buffer (Shift+Tab: previous)"),
     ("F1 .. F8", "final, occlusion, bounce, normals, depth, importance, tiles, bent normals"),
@@ -223,10 +224,23 @@ impl Controls {
             Action::CycleUpsample => c.upsample_kernel = next(&[2, 3, 5], c.upsample_kernel),
             Action::CycleEstimator => {
                 // Temporal accumulation takes subsets of a Halton set, which the bitmask lacks.
-                let usable: Vec<Estimator> =
-                    Estimator::ALL.into_iter().filter(|e| c.temporal.is_none() || e.uses_halton_set()).collect();
-                let at = usable.iter().position(|&e| e == c.estimator).map_or(0, |i| i + 1);
-                c.estimator = usable[at % usable.len()];
+                let usable: Vec<(Estimator, u32)> = Estimator::ALL
+                    .into_iter()
+                    .filter(|e| c.temporal.is_none() || e.uses_halton_set())
+                    .flat_map(|e| MARCH_STEPS.map(|steps| (e, e.key_march_steps(steps))))
+                    .fold(Vec::new(), |mut out, pair| {
+                        if !out.contains(&pair) {
+                            out.push(pair);
+                        }
+                        out
+                    });
+                let now = (c.estimator, c.estimator.key_march_steps(c.march_steps));
+                let at = usable.iter().position(|&pair| pair == now).map_or(0, |i| i + 1);
+                let (estimator, steps) = usable[at % usable.len()];
+                c.estimator = estimator;
+                if steps > 0 {
+                    c.march_steps = steps;
+                }
             }
             Action::ToggleBackFaces => c.back_faces = !c.back_faces,
             Action::ToggleTemporal => {
@@ -294,8 +308,12 @@ pub fn summary(config: &Config) -> String {
         None => "off".into(),
     };
     let back = if config.back_faces { " + back faces" } else { "" };
+    let steps = match config.estimator {
+        Estimator::March => format!(" ({} steps)", config.march_steps),
+        _ => String::new(),
+    };
     format!(
-        "{method}, {samples}, {} estimator{back}, scale 1/{}, filter {filter}{upsample}, temporal {temporal}",
+        "{method}, {samples}, {}{steps} estimator{back}, scale 1/{}, filter {filter}{upsample}, temporal {temporal}",
         config.estimator, config.scale
     )
 }
@@ -340,23 +358,27 @@ mod tests {
         assert_eq!(c.buffer, Buffer::BentNormals);
     }
 
-    /// `e` visits every estimator, and skips the bitmask while temporal
-    /// accumulation (which needs a Halton set) is on.
+    /// `e` visits every estimator and each of march's step counts, and
+    /// skips the bitmask while temporal accumulation (which needs a Halton
+    /// set) is on.
     #[test]
     fn the_estimator_key_skips_what_temporal_accumulation_cannot_run() {
         let visited = |temporal| {
             let mut c = Controls::new(Config { temporal, ..Config::default() });
-            (0..Estimator::ALL.len())
+            (0..Estimator::ALL.len() + MARCH_STEPS.len() - 1)
                 .map(|_| {
                     c.config = c.configured(Action::CycleEstimator);
-                    c.config.estimator
+                    (c.config.estimator, c.config.march_steps)
                 })
                 .collect::<Vec<_>>()
         };
         let all = visited(None);
-        assert!(Estimator::ALL.iter().all(|e| all.contains(e)), "{all:?}");
+        assert!(Estimator::ALL.iter().all(|e| all.iter().any(|(v, _)| v == e)), "{all:?}");
+        assert!(MARCH_STEPS.iter().all(|&n| all.contains(&(Estimator::March, n))), "{all:?}");
+        // Back where it started: the cycle has one entry a step count.
+        assert_eq!(all.last(), Some(&(Config::default().estimator, Config::default().march_steps)), "{all:?}");
         let with_temporal = visited(Some(ssgi::Temporal::default()));
-        assert!(!with_temporal.contains(&Estimator::Bitmask), "{with_temporal:?}");
-        assert!(with_temporal.contains(&Estimator::Point), "{with_temporal:?}");
+        assert!(!with_temporal.iter().any(|(e, _)| *e == Estimator::Bitmask), "{with_temporal:?}");
+        assert!(with_temporal.iter().any(|(e, _)| *e == Estimator::Point), "{with_temporal:?}");
     }
 }

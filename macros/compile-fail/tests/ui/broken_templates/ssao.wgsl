@@ -5,6 +5,7 @@
 
 const SAMPLE_COUNT: u32 = 10u; //#param
 const TILE_SIZE: u32 = 8u; //#param
+const MARCH_STEPS: u32 = 2u; //#param
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
 fn main() {
