@@ -203,3 +203,46 @@ fn sixteen_pixel_tiles_are_classified() {
     check_classification("dragon", &[10, 20, 30, 40, 50], 30.0, 2, 16, 256, 192);
     check_classification("boxes", &[10, 50], 30.0, 1, 16, 70, 45);
 }
+
+/// Each pass run again on its own (`Pipeline::encode_pass` twice in a row,
+/// as a per-pass timing of the fastest of several submissions does) leaves
+/// the same histogram, tile lists, dispatch arguments and output: each pass
+/// clears what it accumulates into. The tile lists were cleared by the
+/// importance pass alone, so a repeated classification appended every tile
+/// again, and the occlusion dispatched lists past their end.
+#[test]
+fn every_pass_run_twice_on_its_own_gives_the_frame_it_gave_once() {
+    let gpu = common::gpu();
+    let config = Config {
+        method: Method::Ssdo,
+        samples: adaptive(&[20, 30, 40, 50], 30.0),
+        filter_kernel: 1,
+        ..Config::default()
+    };
+    let frame = render(&gpu, "dragon", config, 128, 96);
+    let p = &frame.pipeline;
+    let buffers = [AdaptiveBuffer::Histogram, AdaptiveBuffer::TileLists, AdaptiveBuffer::DispatchArgs];
+    let state = || -> (Vec<Vec<u32>>, Vec<f32>) {
+        let words = buffers.map(|b| {
+            gpu.read_buffer(p.adaptive_buffer(b).unwrap_or_else(|| panic!("no {b:?}")))
+                .unwrap_or_else(|e| panic!("{e}"))
+        });
+        (words.into(), classified(&gpu, &frame).raw.data)
+    };
+    let once = state();
+    let inputs = frame.inputs();
+    p.prepare(&inputs).unwrap_or_else(|e| panic!("{e}"));
+    for (i, name) in p.pass_names().iter().enumerate() {
+        for _ in 0..2 {
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            p.encode_pass(&mut encoder, &inputs, i).unwrap_or_else(|e| panic!("{name}: {e}"));
+            gpu.queue.submit([encoder.finish()]);
+        }
+    }
+    gpu.finish().unwrap_or_else(|e| panic!("{e}"));
+    let twice = state();
+    for (b, (a, t)) in buffers.iter().zip(once.0.iter().zip(&twice.0)) {
+        assert_eq!(a, t, "{b:?} differs after each pass ran twice");
+    }
+    assert_eq!(once.1, twice.1, "the occlusion output differs after each pass ran twice");
+}

@@ -18,7 +18,11 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2]) -> Res
         ("histogram", Slot::Buffer(B::Histogram)),
     ]);
     let key = Key::Importance { tile: p.config.tile_size };
-    p.pass(Some("importance"), key, wiring, Dispatch::Texels(Extent::Tiles))?.clears = vec![B::Histogram, B::TileLists];
+    // Each pass clears what it accumulates into, so that any pass run again
+    // on its own (`Pipeline::encode_pass`, as a per-pass timing does) gives
+    // the same result: the importance its histogram, the classification its
+    // lists.
+    p.pass(Some("importance"), key, wiring, Dispatch::Texels(Extent::Tiles))?.clears = vec![B::Histogram];
     let classify = vec![
         ("adaptive", Slot::Buffer(B::Uniforms)),
         ("importance_tex", Slot::Target(Target::Importance)),
@@ -28,7 +32,8 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2]) -> Res
         ("level_table", Slot::Buffer(B::LevelTable)),
     ];
     p.pass(Some("classify_levels"), Key::ClassifyLevels, classify.clone(), Dispatch::Once)?;
-    p.pass(Some("classify"), Key::Classify, classify.clone(), Dispatch::Texels(Extent::Tiles))?;
+    p.pass(Some("classify"), Key::Classify, classify.clone(), Dispatch::Texels(Extent::Tiles))?.clears =
+        vec![B::TileLists];
     p.pass(Some("classify_args"), Key::ClassifyArgs, classify, Dispatch::Once)?;
     Ok(())
 }
