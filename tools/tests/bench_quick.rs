@@ -262,3 +262,33 @@ fn estimator_bench_runs_on_any_obj() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `ssgi bench --in-app --quick`: the marginal cost of each case, and a lever
+/// timed on both paths, each ratio a finite median within its quartiles.
+#[test]
+fn in_app_bench_times_each_case_and_lever_on_both_paths() {
+    let dir = std::env::temp_dir().join(format!("ssgi-bench-in-app-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.to_string_lossy().into_owned();
+    let (code, _, stderr) = ssgi(&["bench", "--in-app", "--quick", "--out", &out]);
+    assert_eq!(code, 0, "{stderr}");
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("results.json")).unwrap_or_else(|e| panic!("{e}")))
+            .unwrap_or_else(|e| panic!("in-app results.json: {e}"));
+    let records = json["records"].as_array().unwrap_or_else(|| panic!("no records: {json}"));
+    assert_eq!(records.len(), 2, "{json}");
+    let levers = json["levers"].as_array().unwrap_or_else(|| panic!("no levers: {json}"));
+    assert_eq!(levers.len(), 1, "{json}");
+    let lever = &levers[0];
+    assert_eq!(field(lever, "lever"), "full / half");
+    for path in ["standalone", "in_app"] {
+        let spread = field(lever, path);
+        let [median, q1, q3] = ["median", "q1", "q3"].map(|k| field(spread, k).as_f64().unwrap_or(f64::NAN));
+        assert!(median.is_finite() && median > 0.0 && q1 <= median && median <= q3, "{path}: {spread}");
+        let ms = field(lever, &format!("{path}_ms"));
+        assert!(ms[0].as_f64().is_some_and(|a| a > 0.0) && ms[1].as_f64().is_some_and(|b| b > 0.0), "{path}: {ms}");
+    }
+    let md = std::fs::read_to_string(dir.join("results.md")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(md.contains("## The paper's levers on both paths") && md.contains("| cornell | full / half |"), "{md}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -17,6 +17,7 @@
 //! judged with the chosen setting only. Every setting is also judged
 //! against the targets ([`Targets`]).
 
+use super::charts;
 use super::core::{converged, met, paper, scene_truth, Case, JUDGED, TIMED};
 use super::ratio::{self, Pair, Ratio};
 use super::results::TruthInfo;
@@ -630,7 +631,7 @@ fn pareto_charts(r: &BackFaceResults, out: &Path) -> Result<Vec<PathBuf>, Error>
             continue;
         }
         let file = format!("pareto-back-faces-{scene}");
-        written.extend(super::charts::plot(out, &file, (1100, 860), &Front { results: r, scene })?);
+        written.extend(charts::plot(out, &file, (1100, 860), &Front { results: r, scene })?);
     }
     Ok(written)
 }
@@ -655,7 +656,7 @@ impl Front<'_> {
     }
 }
 
-impl super::charts::Figure for Front<'_> {
+impl charts::Figure for Front<'_> {
     fn draw<DB: plotters::prelude::DrawingBackend>(
         &self,
         root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
@@ -683,22 +684,10 @@ impl super::charts::Figure for Front<'_> {
             let xmax = points.iter().map(|p| p.0).fold(1.0f64, f64::max) * 1.1;
             let ymax = points.iter().map(|p| p.1).fold(0.01f32, f32::max) * 1.15;
             let what = if converged { "converged error" } else { "paper's settings" };
-            let mut chart = ChartBuilder::on(panel)
-                .caption(
-                    format!("{}: {}, {what} (○ without the layer, ● with)", self.scene, method.to_uppercase()),
-                    ("sans-serif", 17),
-                )
-                .margin(10)
-                .x_label_area_size(36)
-                .y_label_area_size(56)
-                .build_cartesian_2d(0.0f64..xmax, 0.0f32..ymax)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc("occlusion pass time at the paper's settings / march's default")
-                .y_desc("RMSE to the ray-traced truth")
-                .draw()
-                .map_err(|e| e.to_string())?;
+            let caption = format!("{}: {}, {what} (○ without the layer, ● with)", self.scene, method.to_uppercase());
+            let axes =
+                ["occlusion pass time at the paper's settings / march's default", "RMSE to the ray-traced truth"];
+            let mut chart = charts::panel(panel, (&caption, 17), 0.0..xmax, 0.0..ymax, axes)?;
             for (i, &setting) in SETTINGS.iter().enumerate() {
                 let color = COLORS[i % COLORS.len()];
                 let pair: Vec<(f64, f32)> = [false, true]
@@ -720,13 +709,7 @@ impl super::charts::Figure for Front<'_> {
                         .legend(move |(x, y)| Circle::new((x + 8, y), 5, color.filled()));
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerRight)
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| e.to_string())?;
+            charts::legend(&mut chart, SeriesLabelPosition::LowerRight)?;
         }
         root.present().map_err(|e| e.to_string())
     }

@@ -95,6 +95,59 @@ impl Figure for Pareto<'_> {
     }
 }
 
+/// The frame every bench chart of an x from 0 against an f32 error draws its
+/// series in: a chart on `area` over `x` and `y`, captioned, its mesh drawn
+/// and its axes described (`[x, y]`).
+pub(super) fn panel<'a, DB: plotters::prelude::DrawingBackend>(
+    area: &'a plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    (caption, font): (&str, u32),
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f32>,
+    [x_desc, y_desc]: [&str; 2],
+) -> Result<Panel<'a, DB>, String>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::prelude::*;
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", font))
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(56)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| e.to_string())?;
+    chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw().map_err(|e| e.to_string())?;
+    Ok(chart)
+}
+
+/// A [`panel`]'s chart.
+pub(super) type Panel<'a, DB> = plotters::prelude::ChartContext<
+    'a,
+    DB,
+    plotters::coord::cartesian::Cartesian2d<
+        plotters::coord::types::RangedCoordf64,
+        plotters::coord::types::RangedCoordf32,
+    >,
+>;
+
+/// The legend of `chart`'s labelled series, boxed, at `position`.
+pub(super) fn legend<'a, DB: plotters::prelude::DrawingBackend + 'a>(
+    chart: &mut Panel<'a, DB>,
+    position: plotters::prelude::SeriesLabelPosition,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::prelude::*;
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// One chart as SVG and PNG.
 fn chart(out: &Path, scene: &str, records: &[&Record], front: &[usize], axis: &Axis) -> Result<Vec<PathBuf>, Error> {
     plot(out, &format!("{}-{scene}", axis.file), (1000, 640), &Pareto { scene, records, front, axis })

@@ -6,14 +6,19 @@
 //! the standalone resolve that it replaces and the whole GI of both paths.
 //! Every round times all of them, interleaved (the order flips each round),
 //! and each figure is the median of its per-round ratios, with their spread.
+//!
+//! Then the paper's levers on both paths ([`Lever`]): half resolution
+//! against full, specialised variants against generic, adaptive sampling
+//! against uniform, each pair's GI timed in the same rounds on the
+//! standalone path and on the in-app one.
 
-use super::core::{met, paper, Case};
+use super::core::{met, paper, paper_adaptive, Case};
 use crate::frame::SceneFrame;
 use crate::lighting::{self, Ambient, AppLighting};
 use crate::scenes::Scene;
 use crate::timing::{median, quantile, time_submission};
 use crate::Error;
-use ssgi::{Gpu, Method, Outputs, Samples, VariantCache};
+use ssgi::{Gpu, Method, Outputs, Samples, Shader, VariantCache};
 use std::sync::Arc;
 
 /// What `ssgi bench --in-app` runs.
@@ -27,6 +32,34 @@ pub struct Options {
     /// Submissions per timing, the fastest kept (an interruption only adds time).
     pub repeats: usize,
     pub(super) cases: Vec<Case>,
+    pub(super) levers: Vec<Lever>,
+}
+
+/// One of the paper's levers: `b` against `a`, where `b` is the costlier
+/// (full resolution, generic variants, uniform 50), so that B / A is what
+/// the lever saves.
+#[derive(Clone, Copy, Debug)]
+pub struct Lever {
+    pub name: &'static str,
+    pub(super) a: Case,
+    pub(super) b: Case,
+}
+
+impl Lever {
+    /// Half resolution against full, a quarter against half, specialised
+    /// against generic at 50 samples (SSAO), adaptive against uniform 50
+    /// (SSDO, the paper's SSDOv): the comparisons of issue 21's targets.
+    fn paper_levers() -> Vec<Lever> {
+        let ssao = paper(Method::Ssao);
+        let ssao50 = Case { samples: Samples::Uniform(50), ..ssao };
+        let adaptive = paper_adaptive();
+        vec![
+            Lever { name: "full / half", a: ssao, b: Case { scale: 1, ..ssao } },
+            Lever { name: "half / quarter", a: Case { scale: 4, ..ssao }, b: ssao },
+            Lever { name: "generic / specialised", a: ssao50, b: Case { shader: Shader::Generic, ..ssao50 } },
+            Lever { name: "uniform 50 / adaptive", a: adaptive, b: Case { samples: Samples::Uniform(50), ..adaptive } },
+        ]
+    }
 }
 
 impl Options {
@@ -51,6 +84,7 @@ impl Options {
                 Case { upsample: 2, ..ssao20 },
                 Case { upsample: 2, ..ssdo },
             ],
+            levers: Lever::paper_levers(),
         }
     }
 
@@ -63,6 +97,7 @@ impl Options {
             rounds: 3,
             repeats: 1,
             cases: vec![paper(Method::Ssao), Case { upsample: 2, ..paper(Method::Ssdo) }],
+            levers: Lever::paper_levers().into_iter().take(1).collect(),
         }
     }
 }
@@ -127,6 +162,26 @@ pub struct InAppResults {
     pub rounds: usize,
     pub repeats: usize,
     pub records: Vec<InAppRecord>,
+    /// The paper's levers on both paths (absent from results before them).
+    #[serde(default)]
+    pub levers: Vec<LeverRecord>,
+}
+
+/// One lever on one scene: its B / A on each path, per round.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct LeverRecord {
+    pub scene: String,
+    pub lever: String,
+    pub a: String,
+    pub b: String,
+    /// Medians over the rounds, ms: the standalone path's GI (`Outputs::LIGHTING`,
+    /// every pass), and the in-app path's (`Outputs::AMBIENT`'s passes and what
+    /// ssgi's function adds to the app's pass), of A and of B.
+    pub standalone_ms: (f64, f64),
+    pub in_app_ms: (f64, f64),
+    /// Per round: B / A on each path.
+    pub standalone: Spread,
+    pub in_app: Spread,
 }
 
 /// The fastest of `repeats` submissions of `encode`, ms.
@@ -169,7 +224,7 @@ struct Round {
 pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
     let cache = Arc::new(VariantCache::new());
     let size = (options.width, options.height);
-    let mut records = Vec::new();
+    let (mut records, mut levers) = (Vec::new(), Vec::new());
     for name in &options.scenes {
         let scene = Scene::load(name)?;
         for case in &options.cases {
@@ -181,18 +236,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
                 .then(|| SceneFrame::sharing(gpu, scene.clone(), today.config(Outputs::LIGHTING), size, &cache))
                 .transpose()?;
             let baseline = other.as_ref().unwrap_or(&standalone);
-            let env = in_app.pipeline.config().environment;
-            let mean = |a: [f32; 3], b: [f32; 3]| std::array::from_fn(|c| 0.5 * (a[c] + b[c]));
-            let irradiance = mean(env.sky, env.ground).map(|v| std::f32::consts::PI * v);
-            let flat = AppLighting::new(&gpu.device, Ambient::Flat { irradiance, sky: env.sky }, lighting::FORMAT);
-            let flat_target = ssgi::gpu::texture_2d(
-                &gpu.device,
-                "flat lighting",
-                size,
-                lighting::FORMAT,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            );
-            let flat_view = flat_target.create_view(&Default::default());
+            let (flat, flat_view) = flat_lighting(gpu, &in_app, size);
             for f in [baseline, &standalone, &in_app] {
                 f.warm_up(gpu)?;
                 f.render(gpu)?;
@@ -260,6 +304,17 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
             });
             eprintln!("in-app resolve: {} {} done", scene.name, case.label());
         }
+        for lever in &options.levers {
+            let record = lever_record(gpu, options, &scene, lever, &cache)?;
+            eprintln!(
+                "in-app resolve: {} {}: standalone {}, in-app {}",
+                scene.name,
+                lever.name,
+                record.standalone.text(),
+                record.in_app.text()
+            );
+            levers.push(record);
+        }
     }
     Ok(InAppResults {
         command: String::new(),
@@ -269,7 +324,81 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
         rounds: options.rounds,
         repeats: options.repeats,
         records,
+        levers,
     })
+}
+
+/// `lever` on `scene`: A and B on the standalone path and on the in-app one,
+/// all four in every round (the order flips each round). The in-app GI is
+/// its passes up to the compute resolution plus the app pass with ssgi's
+/// function less the same pass with a flat ambient, timed in the same round.
+fn lever_record(
+    gpu: &Gpu,
+    options: &Options,
+    scene: &Scene,
+    lever: &Lever,
+    cache: &Arc<VariantCache>,
+) -> Result<LeverRecord, Error> {
+    let size = (options.width, options.height);
+    let frame = |case: &Case, outputs| SceneFrame::sharing(gpu, scene.clone(), case.config(outputs), size, cache);
+    let standalone = [frame(&lever.a, Outputs::LIGHTING)?, frame(&lever.b, Outputs::LIGHTING)?];
+    let in_app = [frame(&lever.a, Outputs::AMBIENT)?, frame(&lever.b, Outputs::AMBIENT)?];
+    for f in standalone.iter().chain(&in_app) {
+        f.warm_up(gpu)?;
+        f.render(gpu)?;
+    }
+    let (flat, flat_view) = flat_lighting(gpu, &in_app[0], size);
+    let inputs = in_app[0].inputs();
+    let time_flat = || best_of(gpu, options.repeats, |e| flat.encode(&gpu.device, e, &inputs, None, &flat_view));
+    time_flat()?;
+    let gi = |f: &SceneFrame| -> Result<f64, Error> { Ok(passes_ms(gpu, f, options.repeats)?.iter().sum()) };
+    let in_app_gi = |f: &SceneFrame, flat_ms: f64| -> Result<f64, Error> {
+        let chain = gi(f)?;
+        let app = best_of(gpu, options.repeats, |e| f.encode_app_lighting(gpu, e))?;
+        Ok(chain + app - flat_ms)
+    };
+    let (mut sa, mut sb, mut ia, mut ib) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for round in 0..options.rounds {
+        let flat_ms = time_flat()?;
+        if round % 2 == 0 {
+            sa.push(gi(&standalone[0])?);
+            sb.push(gi(&standalone[1])?);
+            ia.push(in_app_gi(&in_app[0], flat_ms)?);
+            ib.push(in_app_gi(&in_app[1], flat_ms)?);
+        } else {
+            ib.push(in_app_gi(&in_app[1], flat_ms)?);
+            ia.push(in_app_gi(&in_app[0], flat_ms)?);
+            sb.push(gi(&standalone[1])?);
+            sa.push(gi(&standalone[0])?);
+        }
+    }
+    let per_round = |a: &[f64], b: &[f64]| Spread::of(&a.iter().zip(b).map(|(a, b)| b / a).collect::<Vec<_>>());
+    Ok(LeverRecord {
+        scene: scene.name.clone(),
+        lever: lever.name.to_string(),
+        a: lever.a.label(),
+        b: lever.b.label(),
+        standalone_ms: (median(&sa), median(&sb)),
+        in_app_ms: (median(&ia), median(&ib)),
+        standalone: per_round(&sa, &sb),
+        in_app: per_round(&ia, &ib),
+    })
+}
+
+/// The app's lighting pass with a flat ambient (the app without GI), and its target.
+fn flat_lighting(gpu: &Gpu, frame: &SceneFrame, size: (u32, u32)) -> (AppLighting, wgpu::TextureView) {
+    let env = frame.pipeline.config().environment;
+    let mean = |a: [f32; 3], b: [f32; 3]| std::array::from_fn(|c| 0.5 * (a[c] + b[c]));
+    let irradiance = mean(env.sky, env.ground).map(|v| std::f32::consts::PI * v);
+    let flat = AppLighting::new(&gpu.device, Ambient::Flat { irradiance, sky: env.sky }, lighting::FORMAT);
+    let target = ssgi::gpu::texture_2d(
+        &gpu.device,
+        "flat lighting",
+        size,
+        lighting::FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    );
+    (flat, target.create_view(&Default::default()))
 }
 
 /// The issue's targets: the in-app resolve adds at most a quarter of the
@@ -336,6 +465,31 @@ pub fn markdown(results: &InAppResults) -> String {
          pass with a flat ambient term (flat_ambient.wgsl): the app's pass without GI. The marginal cost is the \
          difference of the two: what GI adds to the app's pass.\n",
     );
+    if !results.levers.is_empty() {
+        md.push_str(
+            "\n## The paper's levers on both paths\n\nEach lever's B / A (the costlier configuration over the \
+             cheaper: what the lever saves), its GI timed on both paths in the same rounds: standalone, every \
+             pass of `Outputs::LIGHTING`; in-app, the passes of `Outputs::AMBIENT` plus what ssgi's function adds \
+             to the app's pass (the app pass less the flat one). ms are medians over the rounds (A → B).\n\n\
+             | scene | lever | A | B | standalone B / A | standalone ms | in-app B / A | in-app ms |\n\
+             |---|---|---|---|---|---|---|---|\n",
+        );
+        for l in &results.levers {
+            md.push_str(&format!(
+                "| {} | {} | {} | {} | {} | {:.1} → {:.1} | {} | {:.1} → {:.1} |\n",
+                l.scene,
+                l.lever,
+                l.a,
+                l.b,
+                l.standalone.text(),
+                l.standalone_ms.0,
+                l.standalone_ms.1,
+                l.in_app.text(),
+                l.in_app_ms.0,
+                l.in_app_ms.1
+            ));
+        }
+    }
     md
 }
 
@@ -348,6 +502,6 @@ impl super::results::BenchResults for InAppResults {
         markdown(self)
     }
     fn summary(&self, _: usize) -> String {
-        format!("{} configurations", self.records.len())
+        format!("{} configurations, {} levers", self.records.len(), self.levers.len())
     }
 }

@@ -3,7 +3,7 @@
 //! and GI time against error with each estimator a series).
 
 use super::*;
-use crate::bench::charts::{plot, Figure};
+use crate::bench::charts::{legend, panel, plot, Figure};
 use crate::bench::core::met;
 
 fn setting_label(c: &Choice) -> String {
@@ -274,24 +274,14 @@ impl Figure for Front<'_> {
         let r = self.results;
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let panels = root.split_evenly((1, 2));
-        for (panel, method) in panels.iter().zip(["ssao", "ssdo"]) {
+        for (area, method) in panels.iter().zip(["ssao", "ssdo"]) {
             let records: Vec<&TimedRecord> =
                 r.timed.iter().filter(|x| x.scene == self.scene && x.method == method).collect();
             let xmax = records.iter().map(|x| x.ms).fold(1.0f64, f64::max) * 1.1;
             let ymax = records.iter().map(|x| x.rmse).fold(0.01f32, f32::max) * 1.1;
-            let mut chart = ChartBuilder::on(panel)
-                .caption(format!("{}: {} GI time against RMSE", self.scene, method.to_uppercase()), ("sans-serif", 18))
-                .margin(10)
-                .x_label_area_size(36)
-                .y_label_area_size(56)
-                .build_cartesian_2d(0.0f64..xmax, 0.0f32..ymax)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc("GI ms")
-                .y_desc("RMSE to the ray-traced truth")
-                .draw()
-                .map_err(|e| e.to_string())?;
+            let caption = format!("{}: {} GI time against RMSE", self.scene, method.to_uppercase());
+            let axes = ["GI ms", "RMSE to the ray-traced truth"];
+            let mut chart = panel(area, (&caption, 18), 0.0..xmax, 0.0..ymax, axes)?;
             for (i, e) in Estimator::ALL.iter().enumerate() {
                 let color = COLORS[(i + 1) % COLORS.len()];
                 let label = r.best.iter().find(|b| b.estimator == *e).map_or(e.name().to_string(), setting_label);
@@ -311,13 +301,7 @@ impl Figure for Front<'_> {
                     .draw_series(std::iter::once(Text::new(label, (x.ms, x.rmse), ("sans-serif", 10))))
                     .map_err(|e| e.to_string())?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| e.to_string())?;
+            legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
         }
         root.present().map_err(|e| e.to_string())
     }

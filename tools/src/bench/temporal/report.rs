@@ -2,6 +2,7 @@
 //! its figures) and the charts of error and flicker against frame.
 
 use super::{warm_up, TemporalRecord, TemporalResults};
+use crate::bench::charts::{legend, panel, plot, Figure};
 use crate::bench::core::met;
 use crate::Error;
 use std::collections::BTreeSet;
@@ -286,7 +287,7 @@ pub fn charts(r: &TemporalResults, out: &Path) -> Result<Vec<PathBuf>, Error> {
             let moving = r.records.iter().any(|x| x.scene == scene && x.moving);
             let rows = if path.0 == "static" && !moving { 1 } else { 2 };
             let figure = FrameChart { results: r, scene, path, flicker: rows == 2 };
-            written.extend(crate::bench::charts::plot(out, &file, (1200, 420 * rows), &figure)?);
+            written.extend(plot(out, &file, (1200, 420 * rows), &figure)?);
         }
     }
     Ok(written)
@@ -303,7 +304,7 @@ struct FrameChart<'a> {
     flicker: bool,
 }
 
-impl crate::bench::charts::Figure for FrameChart<'_> {
+impl Figure for FrameChart<'_> {
     fn draw<DB: plotters::prelude::DrawingBackend>(
         &self,
         root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
@@ -323,7 +324,7 @@ impl crate::bench::charts::Figure for FrameChart<'_> {
             (UNIFORM_20, RGBColor(255, 127, 14)),
             (UNIFORM_50, RGBColor(31, 119, 180)),
         ]);
-        for (k, panel) in panels.iter().enumerate() {
+        for (k, area) in panels.iter().enumerate() {
             let method = ["ssao", "ssdo"][k % 2];
             let flicker = k >= 2;
             let series: Vec<Line> = lines
@@ -345,14 +346,8 @@ impl crate::bench::charts::Figure for FrameChart<'_> {
                 (false, false) => "still camera".into(),
             };
             let what = if flicker { "flicker" } else { "RMSE vs converged" };
-            let mut chart = ChartBuilder::on(panel)
-                .caption(format!("{scene}, {camera}: {} {what}", method.to_uppercase()), ("sans-serif", 18))
-                .margin(10)
-                .x_label_area_size(36)
-                .y_label_area_size(56)
-                .build_cartesian_2d(0.0f64..frames, 0.0f32..ymax.max(1e-3))
-                .map_err(|e| e.to_string())?;
-            chart.configure_mesh().x_desc("frame").y_desc(what).draw().map_err(|e| e.to_string())?;
+            let caption = format!("{scene}, {camera}: {} {what}", method.to_uppercase());
+            let mut chart = panel(area, (&caption, 18), 0.0..frames, 0.0..ymax.max(1e-3), ["frame", what])?;
             for (label, colour, points) in series {
                 chart
                     .draw_series(LineSeries::new(points, colour.stroke_width(2)))
@@ -360,13 +355,7 @@ impl crate::bench::charts::Figure for FrameChart<'_> {
                     .label(label)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2)));
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| e.to_string())?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
         root.present().map_err(|e| e.to_string())
     }
