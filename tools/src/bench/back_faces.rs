@@ -15,7 +15,7 @@
 //! mean converged RMSE relative to march's default, over the scenes of the
 //! choice ([`crate::scenes::NAMES`]); any other scene is held out, and
 //! judged with the chosen setting only. Every setting is also judged
-//! against the targets ([`Targets`]).
+//! against the targets, a row each in the report.
 
 use super::charts;
 use super::core::{converged, met, paper, scene_truth, Case, JUDGED, TIMED};
