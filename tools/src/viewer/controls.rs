@@ -227,13 +227,12 @@ impl Controls {
                 let usable: Vec<(Estimator, u32)> = Estimator::ALL
                     .into_iter()
                     .filter(|e| c.temporal.is_none() || e.uses_halton_set())
-                    .flat_map(|e| MARCH_STEPS.map(|steps| (e, e.key_march_steps(steps))))
-                    .fold(Vec::new(), |mut out, pair| {
-                        if !out.contains(&pair) {
-                            out.push(pair);
-                        }
-                        out
-                    });
+                    // March once per step count, the others (no steps, 0) once.
+                    .flat_map(|e| {
+                        let steps: &[u32] = if e == Estimator::March { &MARCH_STEPS } else { &[0] };
+                        steps.iter().map(move |&s| (e, s))
+                    })
+                    .collect();
                 let now = (c.estimator, c.estimator.key_march_steps(c.march_steps));
                 let at = usable.iter().position(|&pair| pair == now).map_or(0, |i| i + 1);
                 let (estimator, steps) = usable[at % usable.len()];
