@@ -66,6 +66,14 @@ fn ssgi_ambient(pixel: vec2<u32>, depth: f32, normal: vec3<f32>, albedo: vec3<f3
     return lit_ambient(albedo, ssgi_irradiance(pixel, depth, normal));
 }
 
+// The lit ambient without GI: the same environment through every direction
+// (no occlusion, no bounce), with none of ssgi's textures read. What the app
+// would add without GI: a toggle that keeps its sky and lighting, and the
+// baseline that the marginal cost of `ssgi_ambient` is measured against.
+fn ssgi_unoccluded_ambient(normal: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
+    return lit_ambient(albedo, environment_irradiance(frame, decode_normal(normal)));
+}
+
 // Whether a hardware depth is the background (the far plane, or unusable),
 // where the app shows the sky (`ssgi_sky`) rather than a lit surface.
 fn ssgi_is_sky(depth: f32) -> bool {
@@ -84,6 +92,6 @@ fn ssgi_validate(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f3
     let pixel = vec2<u32>(position.xy);
     let n = vec3<f32>(0.0, 0.0, 1.0);
     let s = ssgi_signal(pixel, position.z, n);
-    let lit = ssgi_ambient(pixel, position.z, n, vec3<f32>(0.5)) + ssgi_sky(pixel);
+    let lit = ssgi_ambient(pixel, position.z, n, vec3<f32>(0.5)) + ssgi_unoccluded_ambient(n, vec3<f32>(0.5)) + ssgi_sky(pixel);
     return vec4<f32>(lit, select(0.0, 1.0, ssgi_is_sky(position.z))) + s.occlusion + s.bounce;
 }

@@ -73,7 +73,14 @@ fn every_module_exports_its_functions_with_its_bindings_in_the_apps_group() {
     assert_eq!(modules.len(), 3 * 7);
     for v in modules {
         assert_eq!((v.stage, v.entry_point), (Stage::Module, ""), "{}", v.name);
-        for f in ["ssgi_signal(", "ssgi_irradiance(", "ssgi_ambient(", "ssgi_is_sky(", "ssgi_sky("] {
+        for f in [
+            "ssgi_signal(",
+            "ssgi_irradiance(",
+            "ssgi_ambient(",
+            "ssgi_unoccluded_ambient(",
+            "ssgi_is_sky(",
+            "ssgi_sky(",
+        ] {
             assert!(v.wgsl.contains(&format!("fn {f}")), "{}: no fn {f}", v.name);
         }
         let (module, _) = ssgi_tools::emit::module(v).unwrap_or_else(|e| panic!("{e}"));
@@ -119,4 +126,47 @@ fn the_in_app_resolve_plans_no_full_resolution_pass_and_the_layout_its_outputs_n
     );
     let message = none.map(|_| ()).err().map(|e| e.to_string()).unwrap_or_default();
     assert!(message.contains("outputs.ambient") && message.contains("method"), "{message}");
+}
+
+#[test]
+fn the_apps_pass_without_gi_gives_ssgis_image_without_gi() {
+    // The bench's baseline (the module's unoccluded ambient, the same sky)
+    // is the app's pass without GI: the image of method none's composite.
+    use ssgi_tools::lighting::{self, Ambient, AppLighting};
+    let gpu = common::gpu();
+    let (w, h) = (128, 96);
+    let scene = Scene::load("dragon").unwrap_or_else(|e| panic!("{e}"));
+    let frame = |method, outputs| {
+        let config = Config { method, outputs, ..Config::default() };
+        let frame = SceneFrame::sharing(&gpu, scene.clone(), config, (w, h), &gpu.compiled)
+            .unwrap_or_else(|e| panic!("{method:?}: {e}"));
+        frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+        frame
+    };
+    let none = frame(Method::None, Outputs::LIGHTING);
+    let none_lit = none.pipeline.lighting().unwrap_or_else(|| panic!("method none: no lighting"));
+    let without = gpu.read_texture(none_lit).unwrap_or_else(|e| panic!("{e}"));
+    for method in [Method::Ssao, Method::Ssdo] {
+        let gi = frame(method, Outputs::AMBIENT);
+        let module = gi.pipeline.ambient().unwrap_or_else(|| panic!("{method:?}: no module"));
+        let pass = AppLighting::new(&gpu.device, Ambient::Unoccluded(module), lighting::FORMAT);
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        let target = ssgi::gpu::texture_2d(&gpu.device, "unoccluded", (w, h), lighting::FORMAT, usage);
+        let group = gi.pipeline.ambient_bind_group().unwrap_or_else(|e| panic!("{e}"));
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        pass.encode(&gpu.device, &mut encoder, &gi.inputs(), Some(&group), &target.create_view(&Default::default()))
+            .unwrap_or_else(|e| panic!("{e}"));
+        gpu.queue.submit([encoder.finish()]);
+        let unoccluded = gpu.read_texture(&target).unwrap_or_else(|e| panic!("{e}"));
+        let (mean, p99) = difference(&display(&without), &display(&unoccluded));
+        assert!(mean <= 255.0 / 1000.0 && p99 <= 4.0, "{method:?}: mean {mean} p99 {p99}");
+        // And GI darkens it: SSAO's ambient is the unoccluded one times the visibility.
+        if method == Method::Ssao {
+            let lit = gpu.read_texture(gi.app_lighting().unwrap_or_else(|| panic!("no app lighting")));
+            let lit = lit.unwrap_or_else(|e| panic!("{e}"));
+            let brighter = lit.iter().zip(&unoccluded).filter(|(g, u)| **g > **u * 1.001 + 1.0e-4).count();
+            assert_eq!(brighter, 0, "SSAO lit some pixel above the unoccluded environment");
+            assert!(lit.iter().zip(&unoccluded).any(|(g, u)| *g < *u * 0.99), "SSAO occluded nothing");
+        }
+    }
 }

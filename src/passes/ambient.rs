@@ -60,6 +60,9 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], signal
 ///   the signals themselves, `occlusion` and `bounce` as
 ///   [`Pipeline::occlusion`](super::Pipeline::occlusion) and
 ///   [`Pipeline::bounce`](super::Pipeline::bounce) hold them;
+/// - `fn ssgi_unoccluded_ambient(normal: vec3<f32>, albedo: vec3<f32>) -> vec3<f32>`:
+///   the lit ambient without GI, the same environment unoccluded, reading
+///   none of ssgi's textures (a GI toggle that keeps the app's lighting);
 /// - `fn ssgi_is_sky(depth: f32) -> bool` and `fn ssgi_sky(pixel: vec2<u32>) -> vec3<f32>`:
 ///   whether a depth is the background, and the environment seen there.
 ///

@@ -277,6 +277,13 @@ fn in_app_bench_times_each_case_and_lever_on_both_paths() {
             .unwrap_or_else(|e| panic!("in-app results.json: {e}"));
     let records = json["records"].as_array().unwrap_or_else(|| panic!("no records: {json}"));
     assert_eq!(records.len(), 2, "{json}");
+    // The app's pass is timed with GI, without it (unoccluded) and flat.
+    for r in records {
+        for pass in ["app_pass_ms", "unoccluded_pass_ms", "flat_pass_ms"] {
+            assert!(field(r, pass).as_f64().is_some_and(|ms| ms > 0.0), "{pass}: {r}");
+        }
+        assert!(field(field(r, "marginal_over_flat_ms"), "median").as_f64().is_some_and(f64::is_finite), "{r}");
+    }
     let levers = json["levers"].as_array().unwrap_or_else(|| panic!("no levers: {json}"));
     assert_eq!(levers.len(), 1, "{json}");
     let lever = &levers[0];

@@ -2,8 +2,11 @@
 //! ssgi already has a full-resolution lighting pass; with the in-app resolve
 //! ssgi's GI stops at the compute resolution and that pass calls the module's
 //! function. Its marginal cost is the app's pass with the function against
-//! the same pass with a flat ambient term (tools/src/lighting), set beside
-//! the standalone resolve that it replaces and the whole GI of both paths.
+//! the same pass without GI: the module's unoccluded environment, so that
+//! the app still reads its normal and draws its sky (tools/src/lighting).
+//! What it adds over the cheapest pass, a flat ambient and sky with no
+//! normal read, is reported beside it. Both are set beside the standalone
+//! resolve that it replaces and the whole GI of both paths.
 //! Every round times all of them, interleaved (the order flips each round),
 //! and each figure is the median of its per-round ratios, with their spread.
 //!
@@ -140,17 +143,25 @@ pub struct InAppRecord {
     pub standalone_resolve_ms: f64,
     /// The in-app path's GI up to the compute resolution (`Outputs::AMBIENT`).
     pub chain_ms: f64,
-    /// The app's lighting pass with ssgi's function, and with a flat ambient.
+    /// The app's lighting pass with ssgi's function, without GI (the
+    /// unoccluded environment; 0 in results from before it was timed), and
+    /// with a flat ambient.
     pub app_pass_ms: f64,
+    #[serde(default)]
+    pub unoccluded_pass_ms: f64,
     pub flat_pass_ms: f64,
-    /// Per round: (app pass − flat pass) / today's resolve.
+    /// Per round: (app pass − unoccluded pass) / today's resolve.
     pub marginal_over_resolve: Spread,
-    /// Per round: (chain + app pass − flat pass) / today's GI.
+    /// Per round: (chain + app pass − unoccluded pass) / today's GI.
     pub gi_over_standalone: Spread,
     /// Per round: this kernel's standalone resolve / today's.
     pub standalone_over_baseline: Spread,
-    /// Per round: app pass − flat pass, ms.
+    /// Per round: app pass − unoccluded pass, ms (in results from before
+    /// the unoccluded pass was timed: app pass − flat pass).
     pub marginal_ms: Spread,
+    /// Per round: app pass − flat pass, ms.
+    #[serde(default)]
+    pub marginal_over_flat_ms: Option<Spread>,
 }
 
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -218,7 +229,37 @@ struct Round {
     standalone: Vec<f64>,
     chain: Vec<f64>,
     app: f64,
+    unoccluded: f64,
     flat: f64,
+}
+
+/// The app's pass without GI, timed in every round beside the pass with it.
+struct WithoutGi {
+    unoccluded: (AppLighting, wgpu::TextureView),
+    flat: (AppLighting, wgpu::TextureView),
+}
+
+impl WithoutGi {
+    fn new(gpu: &Gpu, frame: &SceneFrame, size: (u32, u32)) -> Result<Self, Error> {
+        let module = frame.pipeline.ambient().ok_or_else(|| {
+            Error::invalid("outputs", "no in-app resolve", "Outputs::AMBIENT, whose module the app's pass includes")
+        })?;
+        let unoccluded = AppLighting::new(&gpu.device, Ambient::Unoccluded(module), lighting::FORMAT);
+        Ok(WithoutGi { unoccluded: (unoccluded, lighting_target(gpu, size)), flat: flat_lighting(gpu, frame, size) })
+    }
+
+    /// The unoccluded pass (it takes `frame`'s bind group, as the pass with GI does), ms.
+    fn time_unoccluded(&self, gpu: &Gpu, frame: &SceneFrame, repeats: usize) -> Result<f64, Error> {
+        let (pass, view) = &self.unoccluded;
+        let inputs = frame.inputs();
+        let group = frame.pipeline.ambient_bind_group()?;
+        best_of(gpu, repeats, |e| pass.encode(&gpu.device, e, &inputs, Some(&group), view))
+    }
+
+    fn time_flat(&self, gpu: &Gpu, frame: &SceneFrame, repeats: usize) -> Result<f64, Error> {
+        let (pass, view) = &self.flat;
+        best_of(gpu, repeats, |e| pass.encode(&gpu.device, e, &frame.inputs(), None, view))
+    }
 }
 
 pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
@@ -236,42 +277,44 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
                 .then(|| SceneFrame::sharing(gpu, scene.clone(), today.config(Outputs::LIGHTING), size, &cache))
                 .transpose()?;
             let baseline = other.as_ref().unwrap_or(&standalone);
-            let (flat, flat_view) = flat_lighting(gpu, &in_app, size);
+            let without = WithoutGi::new(gpu, &in_app, size)?;
             for f in [baseline, &standalone, &in_app] {
                 f.warm_up(gpu)?;
                 f.render(gpu)?;
             }
-            let inputs = in_app.inputs();
-            let time_flat =
-                || best_of(gpu, options.repeats, |e| flat.encode(&gpu.device, e, &inputs, None, &flat_view));
             let time_app = || best_of(gpu, options.repeats, |e| in_app.encode_app_lighting(gpu, e));
+            let time_unoccluded = || without.time_unoccluded(gpu, &in_app, options.repeats);
+            let time_flat = || without.time_flat(gpu, &in_app, options.repeats);
+            time_unoccluded()?;
             time_flat()?;
             let mut rounds = Vec::with_capacity(options.rounds);
             for round in 0..options.rounds {
-                // A (standalone) then B (in-app: chain, app pass, flat pass), or B then A.
-                let in_app_round = || -> Result<(Vec<f64>, f64, f64), Error> {
+                // A (standalone) then B (in-app: chain, then the app pass with
+                // and without GI, in alternating order), or B then A.
+                let in_app_round = || -> Result<(Vec<f64>, [f64; 3]), Error> {
                     let chain = passes_ms(gpu, &in_app, options.repeats)?;
-                    let (app, flat) = if round % 4 < 2 {
-                        (time_app()?, time_flat()?)
+                    let passes = if round % 4 < 2 {
+                        let app = time_app()?;
+                        [app, time_unoccluded()?, time_flat()?]
                     } else {
-                        let flat = time_flat()?;
-                        (time_app()?, flat)
+                        let (flat, unoccluded) = (time_flat()?, time_unoccluded()?);
+                        [time_app()?, unoccluded, flat]
                     };
-                    Ok((chain, app, flat))
+                    Ok((chain, passes))
                 };
                 let standalone_round = || -> Result<(Vec<f64>, Vec<f64>), Error> {
                     let s = passes_ms(gpu, &standalone, options.repeats)?;
                     let b = if other.is_some() { passes_ms(gpu, baseline, options.repeats)? } else { s.clone() };
                     Ok((b, s))
                 };
-                let ((baseline_ms, standalone_ms), (chain, app, flat)) = if round % 2 == 0 {
+                let ((baseline_ms, standalone_ms), (chain, [app, unoccluded, flat])) = if round % 2 == 0 {
                     let s = standalone_round()?;
                     (s, in_app_round()?)
                 } else {
                     let b = in_app_round()?;
                     (standalone_round()?, b)
                 };
-                rounds.push(Round { baseline: baseline_ms, standalone: standalone_ms, chain, app, flat });
+                rounds.push(Round { baseline: baseline_ms, standalone: standalone_ms, chain, app, unoccluded, flat });
             }
             let names = standalone.pipeline.pass_names();
             let resolve = names.iter().position(|&n| n == "resolve").ok_or_else(|| {
@@ -294,13 +337,15 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
                 standalone_resolve_ms: med(&|r| r.standalone[resolve]),
                 chain_ms: med(&|r| total(&r.chain)),
                 app_pass_ms: med(&|r| r.app),
+                unoccluded_pass_ms: med(&|r| r.unoccluded),
                 flat_pass_ms: med(&|r| r.flat),
-                marginal_over_resolve: Spread::of(&per_round(&|r| (r.app - r.flat) / r.baseline[resolve])),
+                marginal_over_resolve: Spread::of(&per_round(&|r| (r.app - r.unoccluded) / r.baseline[resolve])),
                 gi_over_standalone: Spread::of(&per_round(&|r| {
-                    (total(&r.chain) + r.app - r.flat) / total(&r.baseline)
+                    (total(&r.chain) + r.app - r.unoccluded) / total(&r.baseline)
                 })),
                 standalone_over_baseline: Spread::of(&per_round(&|r| r.standalone[resolve] / r.baseline[resolve])),
-                marginal_ms: Spread::of(&per_round(&|r| r.app - r.flat)),
+                marginal_ms: Spread::of(&per_round(&|r| r.app - r.unoccluded)),
+                marginal_over_flat_ms: Some(Spread::of(&per_round(&|r| r.app - r.flat))),
             });
             eprintln!("in-app resolve: {} {} done", scene.name, case.label());
         }
@@ -331,7 +376,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
 /// `lever` on `scene`: A and B on the standalone path and on the in-app one,
 /// all four in every round (the order flips each round). The in-app GI is
 /// its passes up to the compute resolution plus the app pass with ssgi's
-/// function less the same pass with a flat ambient, timed in the same round.
+/// function less the same pass without GI (unoccluded), timed in the same round.
 fn lever_record(
     gpu: &Gpu,
     options: &Options,
@@ -347,27 +392,26 @@ fn lever_record(
         f.warm_up(gpu)?;
         f.render(gpu)?;
     }
-    let (flat, flat_view) = flat_lighting(gpu, &in_app[0], size);
-    let inputs = in_app[0].inputs();
-    let time_flat = || best_of(gpu, options.repeats, |e| flat.encode(&gpu.device, e, &inputs, None, &flat_view));
-    time_flat()?;
+    let without = WithoutGi::new(gpu, &in_app[0], size)?;
+    let time_without = || without.time_unoccluded(gpu, &in_app[0], options.repeats);
+    time_without()?;
     let gi = |f: &SceneFrame| -> Result<f64, Error> { Ok(passes_ms(gpu, f, options.repeats)?.iter().sum()) };
-    let in_app_gi = |f: &SceneFrame, flat_ms: f64| -> Result<f64, Error> {
+    let in_app_gi = |f: &SceneFrame, without_ms: f64| -> Result<f64, Error> {
         let chain = gi(f)?;
         let app = best_of(gpu, options.repeats, |e| f.encode_app_lighting(gpu, e))?;
-        Ok(chain + app - flat_ms)
+        Ok(chain + app - without_ms)
     };
     let (mut sa, mut sb, mut ia, mut ib) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for round in 0..options.rounds {
-        let flat_ms = time_flat()?;
+        let without_ms = time_without()?;
         if round % 2 == 0 {
             sa.push(gi(&standalone[0])?);
             sb.push(gi(&standalone[1])?);
-            ia.push(in_app_gi(&in_app[0], flat_ms)?);
-            ib.push(in_app_gi(&in_app[1], flat_ms)?);
+            ia.push(in_app_gi(&in_app[0], without_ms)?);
+            ib.push(in_app_gi(&in_app[1], without_ms)?);
         } else {
-            ib.push(in_app_gi(&in_app[1], flat_ms)?);
-            ia.push(in_app_gi(&in_app[0], flat_ms)?);
+            ib.push(in_app_gi(&in_app[1], without_ms)?);
+            ia.push(in_app_gi(&in_app[0], without_ms)?);
             sb.push(gi(&standalone[1])?);
             sa.push(gi(&standalone[0])?);
         }
@@ -391,14 +435,19 @@ fn flat_lighting(gpu: &Gpu, frame: &SceneFrame, size: (u32, u32)) -> (AppLightin
     let mean = |a: [f32; 3], b: [f32; 3]| std::array::from_fn(|c| 0.5 * (a[c] + b[c]));
     let irradiance = mean(env.sky, env.ground).map(|v| std::f32::consts::PI * v);
     let flat = AppLighting::new(&gpu.device, Ambient::Flat { irradiance, sky: env.sky }, lighting::FORMAT);
+    (flat, lighting_target(gpu, size))
+}
+
+/// A target for a lighting pass timed without GI.
+fn lighting_target(gpu: &Gpu, size: (u32, u32)) -> wgpu::TextureView {
     let target = ssgi::gpu::texture_2d(
         &gpu.device,
-        "flat lighting",
+        "lighting without gi",
         size,
         lighting::FORMAT,
         wgpu::TextureUsages::RENDER_ATTACHMENT,
     );
-    (flat, target.create_view(&Default::default()))
+    target.create_view(&Default::default())
 }
 
 /// The issue's targets: the in-app resolve adds at most a quarter of the
@@ -422,8 +471,8 @@ pub fn markdown(results: &InAppResults) -> String {
         results.command, results.device, results.width, results.height, results.rounds, results.repeats
     );
     md.push_str(
-        "| scene | configuration | today's GI | today's resolve | in-app chain | app pass with GI | app pass flat | marginal ms | marginal / today's resolve (target ≤ 0.25) | GI in-app / today's (target ≤ 0.5 for SSAO 20, SSDO 10) | standalone resolve / today's (target ≤ 0.55) |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| scene | configuration | today's GI | today's resolve | in-app chain | app pass with GI | app pass without GI | app pass flat | marginal ms | over the flat pass, ms | marginal / today's resolve (target ≤ 0.25) | GI in-app / today's (target ≤ 0.5 for SSAO 20, SSDO 10) | standalone resolve / today's (target ≤ 0.55) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in &results.records {
         let gi_target = if gi_target_applies(r) {
@@ -441,16 +490,19 @@ pub fn markdown(results: &InAppResults) -> String {
                 met(r.standalone_over_baseline.median <= STANDALONE_TARGET)
             )
         };
+        let over_flat = r.marginal_over_flat_ms.as_ref().map_or_else(|| "–".to_string(), Spread::text);
         md.push_str(&format!(
-            "| {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {}, {} | {}{} | {} |\n",
+            "| {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} | {}, {} | {}{} | {} |\n",
             r.scene,
             r.config,
             r.baseline_gi_ms,
             r.baseline_resolve_ms,
             r.chain_ms,
             r.app_pass_ms,
+            r.unoccluded_pass_ms,
             r.flat_pass_ms,
             r.marginal_ms.text(),
+            over_flat,
             r.marginal_over_resolve.text(),
             met(r.marginal_over_resolve.median <= MARGINAL_TARGET),
             r.gi_over_standalone.text(),
@@ -461,16 +513,18 @@ pub fn markdown(results: &InAppResults) -> String {
     md.push_str(
         "\nThe standalone path is `Outputs::LIGHTING` (its last pass the fused resolve); the in-app path is \
          `Outputs::AMBIENT` (GI up to the compute resolution) plus the app's own lighting pass \
-         (tools/src/lighting/lighting.wgsl) with ssgi's module appended. The flat pass is the same lighting \
-         pass with a flat ambient term (flat_ambient.wgsl): the app's pass without GI. The marginal cost is the \
-         difference of the two: what GI adds to the app's pass.\n",
+         (tools/src/lighting/lighting.wgsl) with ssgi's module appended. Without GI it is the same pass \
+         lighting with the module's unoccluded environment (`ssgi_unoccluded_ambient`: the same normal read, \
+         the same sky, none of ssgi's textures); the marginal cost is the difference of the two, what GI adds \
+         to the app's pass. The flat pass (flat_ambient.wgsl: a constant ambient and sky, no normal read) is \
+         the cheapest pass without GI, and what GI adds over it is given beside.\n",
     );
     if !results.levers.is_empty() {
         md.push_str(
             "\n## The paper's levers on both paths\n\nEach lever's B / A (the costlier configuration over the \
              cheaper: what the lever saves), its GI timed on both paths in the same rounds: standalone, every \
              pass of `Outputs::LIGHTING`; in-app, the passes of `Outputs::AMBIENT` plus what ssgi's function adds \
-             to the app's pass (the app pass less the flat one). ms are medians over the rounds (A → B).\n\n\
+             to the app's pass (the app pass less the same pass without GI). ms are medians over the rounds (A → B).\n\n\
              | scene | lever | A | B | standalone B / A | standalone ms | in-app B / A | in-app ms |\n\
              |---|---|---|---|---|---|---|---|\n",
         );

@@ -1,6 +1,8 @@
-// The lighting pass without GI, for timing what ssgi's function adds to it:
-// the in-app resolve's functions, with a flat ambient term and a flat sky
-// from one uniform, which is what an app without GI would light with.
+// The cheapest lighting pass without GI: the in-app resolve's functions
+// with a flat ambient term and a flat sky from one uniform (no normal read,
+// no sky gradient). The bench reports what ssgi's function adds over it
+// beside what it adds over the unoccluded environment (lighting.wgsl's
+// `UNOCCLUDED`), which is the app's own pass without GI.
 
 struct FlatAmbient {
     // Irradiance of the flat ambient (rgb).
@@ -20,5 +22,9 @@ fn ssgi_sky(pixel: vec2<u32>) -> vec3<f32> {
 }
 
 fn ssgi_ambient(pixel: vec2<u32>, depth: f32, normal: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
+    return albedo * (0.31830989 * flat_ambient.irradiance.rgb);
+}
+
+fn ssgi_unoccluded_ambient(normal: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
     return albedo * (0.31830989 * flat_ambient.irradiance.rgb);
 }

@@ -3,8 +3,9 @@
 //! G-buffer at each pixel and lights it with direct light plus the ambient
 //! term of ssgi's in-app resolve ([`ssgi::AmbientModule`]), appended to its
 //! source. `ssgi render --outputs ambient`, the viewer's final image and the
-//! bench run it; without GI (flat_ambient.wgsl) it is what the bench
-//! measures ssgi's function against.
+//! bench run it; without GI (the module's unoccluded ambient, or the flat
+//! one of flat_ambient.wgsl) it is what the bench measures ssgi's function
+//! against.
 
 use crate::Error;
 use ssgi::passes::layout_entry;
@@ -57,7 +58,11 @@ pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 pub enum Ambient<'a> {
     /// ssgi's in-app resolve.
     Gi(&'a AmbientModule),
-    /// A flat ambient irradiance and sky (rgb), as an app without GI lights.
+    /// The same module's environment, unoccluded (`ssgi_unoccluded_ambient`):
+    /// the app's pass without GI, with its sky and its normal's lighting.
+    /// It takes the same bind group as `Gi`, and reads none of its textures.
+    Unoccluded(&'a AmbientModule),
+    /// A flat ambient irradiance and sky (rgb): the cheapest pass without GI.
     Flat { irradiance: [f32; 3], sky: [f32; 3] },
 }
 
@@ -74,9 +79,12 @@ impl AppLighting {
         let own = format!("{SOURCE}\n{}", include_str!("lighting_pass.wgsl"));
         let visibility = wgpu::ShaderStages::FRAGMENT;
         let gbuffer_layout = gbuffer_layout(device);
+        let unoccluded = matches!(ambient, Ambient::Unoccluded(_));
         let (source, ambient_layout, flat) = match ambient {
             // The include step: the module first, its bindings in group 1.
-            Ambient::Gi(module) => (format!("{}\n{own}", module.source(1)), module.bind_group_layout().clone(), None),
+            Ambient::Gi(module) | Ambient::Unoccluded(module) => {
+                (format!("{}\n{own}", module.source(1)), module.bind_group_layout().clone(), None)
+            }
             Ambient::Flat { irradiance, sky } => {
                 let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                     label: Some("app lighting flat ambient"),
@@ -105,7 +113,8 @@ impl AppLighting {
             bind_group_layouts: &[Some(&gbuffer_layout), Some(&ambient_layout)],
             immediate_size: 0,
         });
-        let pipeline = full_screen_pipeline(device, "app lighting", &layout, &module, format);
+        let constants = [("UNOCCLUDED", if unoccluded { 1.0 } else { 0.0 })];
+        let pipeline = full_screen_pipeline_with(device, "app lighting", &layout, &module, format, &constants);
         AppLighting { pipeline, gbuffer_layout, flat }
     }
 
@@ -142,6 +151,18 @@ pub fn full_screen_pipeline(
     module: &wgpu::ShaderModule,
     format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
+    full_screen_pipeline_with(device, label, layout, module, format, &[])
+}
+
+/// The same, with `fs_main`'s pipeline-overridable constants.
+fn full_screen_pipeline_with(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    format: wgpu::TextureFormat,
+    constants: &[(&str, f64)],
+) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
@@ -157,7 +178,7 @@ pub fn full_screen_pipeline(
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             targets: &[Some(format.into())],
         }),
         multiview_mask: None,
