@@ -98,9 +98,10 @@ struct BenchArgs {
     #[arg(long)]
     errors_only: bool,
     /// Only the in-app resolve: the app's lighting pass with ssgi's function
-    /// against the same pass with a flat ambient, beside the standalone
-    /// resolve and both paths' GI, interleaved (default: the dragon at
-    /// 1024x768; --quick: cornell at 160x120; pass --out).
+    /// against the same pass without GI (the unoccluded environment; a flat
+    /// ambient beside), beside the standalone resolve and both paths' GI,
+    /// interleaved (default: the dragon at 1024x768; --quick: cornell at
+    /// 160x120; pass --out).
     #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal", "estimators"])]
     in_app: bool,
     /// Only the occlusion estimators: point, thickness, reach, march and bitmask, their
