@@ -16,6 +16,7 @@
 //! standalone path and on the in-app one.
 
 use super::core::{met, paper, paper_adaptive, Case};
+use super::ratio::frame_ms;
 use crate::frame::SceneFrame;
 use crate::lighting::{self, Ambient, AppLighting};
 use crate::scenes::Scene;
@@ -214,15 +215,6 @@ fn best_of(
     Ok(best)
 }
 
-/// Ms of each GI pass of `frame`, one submission each.
-fn passes_ms(gpu: &Gpu, frame: &SceneFrame, repeats: usize) -> Result<Vec<f64>, Error> {
-    let inputs = frame.inputs();
-    frame.pipeline.prepare(&inputs)?;
-    (0..frame.pipeline.pass_names().len())
-        .map(|i| best_of(gpu, repeats, |e| Ok(frame.pipeline.encode_pass(e, &inputs, i)?)))
-        .collect()
-}
-
 /// One round's timings, ms.
 struct Round {
     baseline: Vec<f64>,
@@ -292,7 +284,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
                 // A (standalone) then B (in-app: chain, then the app pass with
                 // and without GI, in alternating order), or B then A.
                 let in_app_round = || -> Result<(Vec<f64>, [f64; 3]), Error> {
-                    let chain = passes_ms(gpu, &in_app, options.repeats)?;
+                    let chain = frame_ms(gpu, &in_app, options.repeats)?;
                     let passes = if round % 4 < 2 {
                         let app = time_app()?;
                         [app, time_unoccluded()?, time_flat()?]
@@ -303,8 +295,8 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<InAppResults, Error> {
                     Ok((chain, passes))
                 };
                 let standalone_round = || -> Result<(Vec<f64>, Vec<f64>), Error> {
-                    let s = passes_ms(gpu, &standalone, options.repeats)?;
-                    let b = if other.is_some() { passes_ms(gpu, baseline, options.repeats)? } else { s.clone() };
+                    let s = frame_ms(gpu, &standalone, options.repeats)?;
+                    let b = if other.is_some() { frame_ms(gpu, baseline, options.repeats)? } else { s.clone() };
                     Ok((b, s))
                 };
                 let ((baseline_ms, standalone_ms), (chain, [app, unoccluded, flat])) = if round % 2 == 0 {
@@ -395,7 +387,7 @@ fn lever_record(
     let without = WithoutGi::new(gpu, &in_app[0], size)?;
     let time_without = || without.time_unoccluded(gpu, &in_app[0], options.repeats);
     time_without()?;
-    let gi = |f: &SceneFrame| -> Result<f64, Error> { Ok(passes_ms(gpu, f, options.repeats)?.iter().sum()) };
+    let gi = |f: &SceneFrame| -> Result<f64, Error> { Ok(frame_ms(gpu, f, options.repeats)?.iter().sum()) };
     let in_app_gi = |f: &SceneFrame, without_ms: f64| -> Result<f64, Error> {
         let chain = gi(f)?;
         let app = best_of(gpu, options.repeats, |e| f.encode_app_lighting(gpu, e))?;

@@ -36,7 +36,7 @@ pub struct Ratio {
 /// Ms per pass of one frame of `frame`'s GI, each pass one submission
 /// (wall clock, as `timing::time_passes` times a CPU adapter), the fastest
 /// of `repeats` submissions: an interruption only ever adds time.
-fn frame_ms(gpu: &Gpu, frame: &SceneFrame, repeats: usize) -> Result<Vec<f64>, Error> {
+pub(super) fn frame_ms(gpu: &Gpu, frame: &SceneFrame, repeats: usize) -> Result<Vec<f64>, Error> {
     let inputs = frame.inputs();
     frame.pipeline.prepare(&inputs)?;
     (0..frame.pipeline.pass_names().len())
