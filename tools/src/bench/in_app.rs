@@ -250,7 +250,8 @@ impl WithoutGi {
 
     fn time_flat(&self, gpu: &Gpu, frame: &SceneFrame, repeats: usize) -> Result<f64, Error> {
         let (pass, view) = &self.flat;
-        best_of(gpu, repeats, |e| pass.encode(&gpu.device, e, &frame.inputs(), None, view))
+        let inputs = frame.inputs();
+        best_of(gpu, repeats, |e| pass.encode(&gpu.device, e, &inputs, None, view))
     }
 }
 

@@ -21,8 +21,9 @@ fn ssgi_sky(pixel: vec2<u32>) -> vec3<f32> {
     return flat_ambient.sky.rgb;
 }
 
+// Without GI there is nothing to occlude: both are the flat ambient.
 fn ssgi_ambient(pixel: vec2<u32>, depth: f32, normal: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
-    return albedo * (0.31830989 * flat_ambient.irradiance.rgb);
+    return ssgi_unoccluded_ambient(normal, albedo);
 }
 
 fn ssgi_unoccluded_ambient(normal: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
