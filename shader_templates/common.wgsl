@@ -7,6 +7,11 @@ fn view_distance(frame: FrameUniforms, depth: f32) -> f32 {
     return 1.0 / (frame.depth_linearization.x * depth + frame.depth_linearization.y);
 }
 
+// The hardware depth at linear view distance `d` (view_distance's inverse).
+fn depth_at_distance(frame: FrameUniforms, d: f32) -> f32 {
+    return (1.0 / d - frame.depth_linearization.y) / frame.depth_linearization.x;
+}
+
 // A pixel belongs to the background when its depth is the far-plane value,
 // or is not a number the passes can use.
 fn is_background(frame: FrameUniforms, depth: f32) -> bool {

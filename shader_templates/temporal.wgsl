@@ -5,6 +5,11 @@
 // frame's signal into it. A static view reaches the whole set's estimate
 // after 5 frames, at the cost of one subset a frame.
 //
+// The geometry: at a reduced scale (flag `guides`) the downsampling's packed
+// guides, view distance and decoded normal in one texel, so the pass reads
+// one geometry texel where it would read two and decode one; at full
+// resolution the depth and normals.
+//
 // The reprojection: this pixel's world position through the previous camera
 // (static geometry), or the app's motion vectors (flag `motion`). The history
 // is read with bilinear weights over its 2 × 2 texels, each kept only where
@@ -23,8 +28,12 @@
 const TILE_SIZE: u32 = 8u; //#param
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
+//#if guides
+@group(0) @binding(15) var guides_tex: texture_2d<f32>;
+//#else
 @group(0) @binding(1) var depth_tex: texture_2d<f32>;
 @group(0) @binding(2) var normal_tex: texture_2d<f32>;
+//#endif
 @group(0) @binding(3) var point_sampler: sampler;
 @group(0) @binding(4) var signal_in: texture_2d<f32>;
 @group(0) @binding(5) var<uniform> temporal: TemporalUniforms;
@@ -78,8 +87,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if ssdo
     let current_bounce = textureSampleLevel(bounce_in, point_sampler, uv, 0.0);
     //#endif
+    //#if guides
+    let guide = textureSampleLevel(guides_tex, point_sampler, uv, 0.0);
+    let background = !(guide.x > 0.0);
+    //#else
     let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
-    if (is_background(frame, depth)) {
+    let background = is_background(frame, depth);
+    //#endif
+    if (background) {
         // No surface, no history: the signal passes through.
         textureStore(signal_out, pixel, current);
         //#if ssdo
@@ -88,9 +103,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         textureStore(geometry_out, pixel, vec4<f32>(0.0));
         return;
     }
+    //#if guides
+    let distance = guide.x;
+    let n = guide.yzw;
+    let p = world_position(frame, uv, depth_at_distance(frame, distance));
+    //#else
     let distance = view_distance(frame, depth);
     let n = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
     let p = world_position(frame, uv, depth);
+    //#endif
 
     // Where the surface was in the previous frame, and its view distance then.
     let clip = temporal.previous_view_proj * vec4<f32>(p, 1.0);

@@ -172,6 +172,11 @@ impl Frame {
         1.0 / (self.lin.x * depth + self.lin.y)
     }
 
+    /// The hardware depth at view distance `d` (view_distance's inverse).
+    fn depth_at_distance(&self, d: f32) -> f32 {
+        (1.0 / d - self.lin.y) / self.lin.x
+    }
+
     fn is_background(&self, depth: f32) -> bool {
         let d = self.view_distance(depth);
         depth == self.far_depth || !(d > 0.0) || !(d < 3.0e38)
@@ -824,6 +829,48 @@ pub struct History<'a> {
     pub geometry: &'a Image,
 }
 
+/// The geometry the temporal accumulation reads at the compute resolution.
+pub enum Geometry<'a> {
+    /// Full resolution: the depth and the normals.
+    Depth {
+        /// Hardware depth.
+        depth: &'a Image,
+        /// Normals, [-1, 1] world space.
+        normals: &'a Image,
+    },
+    /// A reduced scale: the downsampling's packed guides (view distance, 0
+    /// on the background, and the decoded normal); the world position comes
+    /// from the view distance.
+    Guides(&'a Image),
+}
+
+impl Geometry<'_> {
+    fn size(&self) -> (u32, u32) {
+        let image = match self {
+            Geometry::Depth { depth, .. } => depth,
+            Geometry::Guides(guides) => guides,
+        };
+        (image.width, image.height)
+    }
+
+    /// The surface at `uv`: view distance, normal and world position, or
+    /// `None` on the background.
+    fn surface(&self, f: &Frame, uv: Vec2) -> Option<(f32, Vec3, Vec3)> {
+        match self {
+            Geometry::Depth { depth, normals } => {
+                let d = depth.sample(uv).x;
+                let n = decode_normal(normals.sample(uv).truncate());
+                (!f.is_background(d)).then(|| (f.view_distance(d), n, f.world_position(uv, d)))
+            }
+            Geometry::Guides(guides) => {
+                let g = guides.sample(uv);
+                let p = f.world_position(uv, f.depth_at_distance(g.x));
+                (g.x > 0.0).then(|| (g.x, Vec3::new(g.y, g.z, g.w), p))
+            }
+        }
+    }
+}
+
 fn encode_octahedral(n: Vec3) -> Vec2 {
     let p = Vec2::new(n.x, n.y) / (n.x.abs() + n.y.abs() + n.z.abs());
     if n.z >= 0.0 {
@@ -844,7 +891,8 @@ fn finite(v: Vec4) -> bool {
     v.abs().cmplt(Vec4::splat(3.0e38)).all()
 }
 
-/// The temporal accumulation (temporal.wgsl) at the compute resolution:
+/// The temporal accumulation (temporal.wgsl) at the compute resolution, on
+/// `geometry_in`:
 /// `current` (this frame's signal, and SSDO's bounce) averaged into
 /// `history` reprojected by the cameras, or by `motion` (full resolution,
 /// uv this frame minus uv last frame). Returns the accumulated signals and
@@ -852,14 +900,13 @@ fn finite(v: Vec4) -> bool {
 pub fn temporal(
     f: &Frame,
     t: &TemporalUniforms,
-    depth: &Image,
-    normals: &Image,
+    geometry_in: &Geometry,
     current: &[&Image],
     history: &History,
     motion: Option<&Image>,
 ) -> (Vec<Image>, Image) {
     let previous_view_proj = Mat4::from_cols_array_2d(&t.previous_view_proj);
-    let (w, h) = (depth.width, depth.height);
+    let (w, h) = geometry_in.size();
     let size = f.compute;
     let mut out: Vec<Image> = current.iter().map(|c| Image::new(w, h, c.channels)).collect();
     let mut geometry = Image::new(w, h, 4);
@@ -867,17 +914,13 @@ pub fn temporal(
         for x in 0..w {
             let uv = uv_of(x, y, size);
             let now: Vec<Vec4> = current.iter().map(|c| c.sample(uv)).collect();
-            let d = depth.sample(uv).x;
-            if f.is_background(d) {
+            let Some((distance, n, p)) = geometry_in.surface(f, uv) else {
                 for (o, v) in out.iter_mut().zip(&now) {
                     o.store(x, y, *v);
                 }
                 geometry.store(x, y, Vec4::ZERO);
                 continue;
-            }
-            let distance = f.view_distance(d);
-            let n = decode_normal(normals.sample(uv).truncate());
-            let p = f.world_position(uv, d);
+            };
             let clip = previous_view_proj * p.extend(1.0);
             let previous_uv = match motion {
                 Some(m) => uv - m.sample(uv).truncate().truncate(),

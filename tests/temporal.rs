@@ -9,7 +9,7 @@ use common::synthetic::{self, SyntheticGBuffer, Uploaded};
 use common::{diff, gpu, read};
 use glam::Vec3;
 use ssgi::passes::temporal_uniforms;
-use ssgi::reference::{self, Frame, History, Image};
+use ssgi::reference::{self, Frame, Geometry, History, Image};
 use ssgi::{Camera, Config, Gpu, Inputs, Method, Outputs, Pipeline, Samples, Target, Temporal};
 
 static GRID: ssgi::Registry = ssgi::variants! {
@@ -144,6 +144,39 @@ fn five_static_frames_of_10_samples_are_the_50_sample_estimate() {
 }
 
 #[test]
+fn a_static_view_at_half_resolution_reprojects_each_texel_onto_itself_through_the_guides() {
+    let gpu = gpu();
+    let camera = synthetic::standard_camera(W, H);
+    // The world position comes from the guides' view distance (through the
+    // depth it inverts to): it must still land on its own texel, weight 1.
+    for method in [Method::Ssao, Method::Ssdo] {
+        let config = config(method, 10, 2, 1);
+        let temporal =
+            common::plan(&GRID, &config).passes().iter().find(|p| p.name == "temporal").map(|p| p.variant.name);
+        assert!(temporal.is_some_and(|k| k.ends_with("_guides")), "{method:?}: temporal pass {temporal:?}");
+        let seq = Sequence::new(&gpu, config, &[camera]);
+        let mut raws: Vec<Image> = Vec::new();
+        for frame in 0..5u32 {
+            seq.render(&gpu, 0, frame);
+            raws.push(seq.current(&gpu, Target::Raw));
+            let mut mean = raws[0].clone();
+            for (i, v) in mean.data.iter_mut().enumerate() {
+                *v = raws.iter().map(|r| r.data[i]).sum::<f32>() / raws.len() as f32;
+            }
+            let d = diff(&mean, &seq.current(&gpu, Target::Accumulated), 1e-6);
+            assert!(d.max < 4e-6, "{method:?} frame {frame}: accumulation differs from the mean by {}", d.max);
+            let guides = seq.current(&gpu, Target::LowGuides);
+            let surfaces = guides.data.chunks_exact(4).filter(|g| g[0] > 0.0).count();
+            assert!(surfaces * 2 > guides.data.len() / 4, "{method:?}: a scene of mostly background");
+            for (i, &l) in seq.lengths(&gpu).iter().enumerate() {
+                let expected = if guides.data[i * 4] > 0.0 { (frame + 1) as f32 } else { 0.0 };
+                assert_eq!(l, expected, "{method:?} frame {frame}, texel {i}: history length");
+            }
+        }
+    }
+}
+
+#[test]
 fn the_generic_shader_takes_the_same_subsets() {
     let gpu = gpu();
     let camera = synthetic::standard_camera(W, H);
@@ -259,15 +292,16 @@ fn reference_of(
     let camera = &seq.frames[(frame as usize).min(seq.frames.len() - 1)].0.camera;
     let f = Frame::new(&p.frame_uniforms(camera));
     let t = temporal_uniforms(&p.config().temporal.unwrap_or_default(), Some(previous_camera), camera);
-    let reduced = p.config().scale > 1;
-    let (depth, normals) = if reduced {
-        (seq.current(gpu, Target::LowDepth), seq.current(gpu, Target::LowNormals))
+    // At a reduced scale the pass reads the downsampling's packed guides.
+    let (guides, depth, normals);
+    let geometry_in = if p.config().scale > 1 {
+        guides = seq.current(gpu, Target::LowGuides);
+        Geometry::Guides(&guides)
     } else {
         let g = &seq.frames[frame as usize].0;
-        let depth = Image { width: W, height: H, channels: 1, data: g.texels.iter().map(|t| t.depth).collect() };
-        let normals =
-            Image { width: W, height: H, channels: 4, data: g.texels.iter().flat_map(|t| t.normal).collect() };
-        (depth, normals)
+        depth = Image { width: W, height: H, channels: 1, data: g.texels.iter().map(|t| t.depth).collect() };
+        normals = Image { width: W, height: H, channels: 4, data: g.texels.iter().flat_map(|t| t.normal).collect() };
+        Geometry::Depth { depth: &depth, normals: &normals }
     };
     let separate = p.config().method == Method::Ssdo;
     let mut current = vec![seq.current(gpu, Target::Raw)];
@@ -278,7 +312,7 @@ fn reference_of(
     }
     let geometry = seq.previous(gpu, Target::HistoryGeometry);
     let history = History { signals: history.iter().collect(), geometry: &geometry };
-    reference::temporal(&f, &t, &depth, &normals, &current.iter().collect::<Vec<_>>(), &history, motion)
+    reference::temporal(&f, &t, &geometry_in, &current.iter().collect::<Vec<_>>(), &history, motion)
 }
 
 #[test]
@@ -491,7 +525,8 @@ fn extreme_frame_indices_and_non_finite_cameras_start_afresh_and_stay_finite() {
     let mut t = temporal_uniforms(&Temporal::default(), Some(&camera), &camera);
     t.previous_view_proj = [[f32::NAN; 4]; 4];
     let history = History { signals: vec![&signal], geometry: &geometry };
-    let (out, geometry_out) = reference::temporal(&f, &t, &depth, &normals, &[&signal], &history, None);
+    let geometry_in = Geometry::Depth { depth: &depth, normals: &normals };
+    let (out, geometry_out) = reference::temporal(&f, &t, &geometry_in, &[&signal], &history, None);
     assert_finite(&out[0], "reference");
     assert!(geometry_out.data.chunks_exact(4).all(|v| v[0] <= 1.0), "NaN reprojection kept a history");
 }

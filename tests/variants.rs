@@ -40,8 +40,9 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // Halton estimators, five that assume a thickness.
     assert_eq!(count(PassKind::Ssao), 6 * (5 * 10 + 2) + (5 * 2 + 2) + 6 * (5 * 2 + 2) + 5 * (5 * 2 + 2));
     assert_eq!(count(PassKind::Ssdo), 2 * (6 * (5 * 10 + 2) + (5 * 2 + 2)) + 6 * (5 * 2 + 2) + 2 * 5 * (5 * 2 + 2));
-    // The temporal pass: three signal layouts, by cameras or motion vectors.
-    assert_eq!(count(PassKind::Temporal), 3 * 2);
+    // The temporal pass: three signal layouts, by cameras or motion vectors;
+    // twice, as the filter (from the depth and normals, from the guides).
+    assert_eq!(count(PassKind::Temporal), 2 * 3 * 2);
     // Five signal layouts (three, and the two with the bent normal) × the
     // separable x and y passes, and the 2D kernel (`filter_2d: true`);
     // generic: one of each. Twice: at full resolution from the depth and
@@ -62,7 +63,7 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     assert_eq!(count(PassKind::FetchRate), 4);
     // 3 raster + 2 downsample + 2 importance + 3 classify + 30 occlusion + 72 filter + 12 upsample
     // + 12 resolve + 4 composite + 21 in-app modules = 161 for the GI, 29 generic, 4 fetch rate
-    // kernels, 120 occlusion variants of phases 1 to 4 and 6 temporal passes;
+    // kernels, 120 occlusion variants of phases 1 to 4 and 12 temporal passes;
     // then the other three Halton estimators' copies of the 156 occlusion
     // variants, and the bitmask's 36 (30 specialised, 6 generic; phase 0);
     // then the bent normal's 96 occlusion, 60 filter and 14 upsampling variants;
@@ -70,7 +71,7 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // then march's at 4 and 8 steps: twice its 156, 24 bent and 36 back-face ones.
     assert_eq!(
         DEFAULT_VARIANTS.variants.len(),
-        161 + 29 + 4 + 120 + 6 + 3 * 156 + 36 + 96 + 60 + 14 + 108 + 4 + 2 * (156 + 24 + 36)
+        161 + 29 + 4 + 120 + 12 + 3 * 156 + 36 + 96 + 60 + 14 + 108 + 4 + 2 * (156 + 24 + 36)
     );
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();

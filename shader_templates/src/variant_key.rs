@@ -431,6 +431,10 @@ pub enum Key {
         signal: Signal,
         /// Reprojection by the app's motion vectors (else by the cameras).
         motion: bool,
+        /// Reads the geometry from the downsampling's packed guides (at a
+        /// reduced scale), else from the depth and normals (full resolution),
+        /// as [`Key::Filter`]'s `guides`.
+        guides: bool,
     },
     /// One pass of the geometry-aware bilateral filter.
     Filter {
@@ -574,8 +578,9 @@ impl fmt::Display for Key {
                 let (t, b) = (tile_suffix(tile), back_suffix(back_faces));
                 write!(f, "{}_generic{e}{m}{b}{t}", signal.name())
             }
-            Key::Temporal { signal, motion } => {
-                write!(f, "temporal_{}{}", signal.name(), if motion { "_motion" } else { "" })
+            Key::Temporal { signal, motion, guides } => {
+                let (m, g) = (if motion { "_motion" } else { "" }, if guides { "_guides" } else { "" });
+                write!(f, "temporal_{}{m}{g}", signal.name())
             }
             Key::Filter { signal, kernel, axis, guides } => {
                 let kernel = kernel.map_or("_generic".to_string(), |k| format!("_k{k}"));

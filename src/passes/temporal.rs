@@ -4,7 +4,7 @@
 //! ([`TargetSpec::alternating`](super::plan::TargetSpec)): this frame's side
 //! is what the next passes read, last frame's side is the history.
 
-use super::planner::{Planner, StageTargets, COMMON};
+use super::planner::{Planner, StageTargets, COMMON, GUIDES};
 use super::uniforms::{temporal_uniforms, Camera, TemporalUniforms};
 use super::{Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
@@ -48,7 +48,12 @@ pub(super) fn plan(
     if motion_vectors {
         wiring.push(("motion_tex", Slot::Motion));
     }
-    let key = Key::Temporal { signal: p.signal(), motion: motion_vectors };
+    // At a reduced scale the geometry comes from the downsampling's packed guides.
+    let guides = p.config.scale > 1;
+    if guides {
+        wiring.push(GUIDES);
+    }
+    let key = Key::Temporal { signal: p.signal(), motion: motion_vectors, guides };
     p.pass(Some("temporal"), key, wiring, Dispatch::Texels(Extent::Compute))?;
     Ok(to)
 }

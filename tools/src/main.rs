@@ -343,9 +343,10 @@ fn main() {
 }
 
 fn list_variants() {
-    println!("{:<24} {:<11} {:>10}", "key", "pass", "wgsl bytes");
+    let width = DEFAULT_VARIANTS.variants.iter().map(|v| v.name.len()).max().unwrap_or(0).max(3);
+    println!("{:<width$} {:<11} {:>10}", "key", "pass", "wgsl bytes");
     for v in DEFAULT_VARIANTS.variants {
-        println!("{:<24} {:<11} {:>10}", v.name, v.key.pass().name(), v.wgsl.len());
+        println!("{:<width$} {:<11} {:>10}", v.name, v.key.pass().name(), v.wgsl.len());
     }
     println!("{} variants", DEFAULT_VARIANTS.variants.len());
 }

@@ -1,5 +1,7 @@
 //! Temporal accumulation (temporal.wgsl): one variant per signal layout,
-//! reprojecting by the cameras or by the app's motion vectors.
+//! reprojecting by the cameras or by the app's motion vectors; at a reduced
+//! scale reading the downsampling's packed guides, at full resolution the
+//! depth and normals (as the filter does).
 
 use super::{Pass, Spec};
 use crate::constants::TILE_SIZE;
@@ -11,16 +13,26 @@ pub(super) const PASS: Pass = Pass {
         if !grid.temporal {
             return Vec::new();
         }
-        let spec = |signal: Signal, motion| {
-            let s = Spec::compute(Key::Temporal { signal, motion }, "temporal.wgsl")
+        let mut geometry = Vec::new();
+        if grid.scales.contains(&1) {
+            geometry.push(false);
+        }
+        if !grid.reduced_scales().is_empty() {
+            geometry.push(true);
+        }
+        let spec = |signal: Signal, motion: bool, guides: bool| {
+            Spec::compute(Key::Temporal { signal, motion, guides }, "temporal.wgsl")
                 .param("TILE_SIZE", format!("{TILE_SIZE}u"))
-                .flags(signal.stage_flags());
-            if motion {
-                s.flags(&["motion"])
-            } else {
-                s
-            }
+                .flags(signal.stage_flags())
+                .flags(if motion { &["motion"] } else { &[] })
+                .flags(if guides { &["guides"] } else { &[] })
         };
-        grid.signals().into_iter().flat_map(|signal| [spec(signal, false), spec(signal, true)]).collect()
+        let mut out = Vec::new();
+        for signal in grid.signals() {
+            for &guides in &geometry {
+                out.extend([spec(signal, false, guides), spec(signal, true, guides)]);
+            }
+        }
+        out
     },
 };
