@@ -79,6 +79,27 @@ pub fn tonemap(v: f32, exposure: f32) -> f32 {
     srgb((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14))
 }
 
+/// The screen motion, as a fraction of the frame, that saturates
+/// motion.png's colours: 1/128 (8 pixels at 1024 wide; a moving scene's
+/// part moves about 5 a frame there), the same at every frame size.
+pub const MOTION_SCALE: f32 = 128.0;
+
+/// The colour of one motion vector (`delta`: uv now minus uv last frame, y
+/// down): grey where nothing moved, red for rightward motion and green for
+/// downward, each saturating at 1 / [`MOTION_SCALE`] of the frame
+/// (display.wgsl's mode 6 is the same).
+pub fn motion_colour(delta: [f32; 2]) -> [f32; 3] {
+    let channel = |d: f32| {
+        let v = 0.5 + 0.5 * d * MOTION_SCALE;
+        if v.is_finite() {
+            v.clamp(0.0, 1.0)
+        } else {
+            0.5
+        }
+    };
+    [channel(delta[0]), channel(delta[1]), 0.5]
+}
+
 /// An RGB PNG of `width` × `height` from `rgb(texel) -> [0, 1]³` (already encoded).
 pub fn write_png_rgb(path: &Path, width: u32, height: u32, rgb: impl Fn(usize) -> [f32; 3]) -> Result<(), Error> {
     let mut img = image::RgbImage::new(width, height);

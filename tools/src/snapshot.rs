@@ -80,6 +80,15 @@ pub fn write(gpu: &Gpu, frame: &SceneFrame, out: &Path, run: Run) -> Result<Summ
         std::array::from_fn(|c| output::tonemap(direct[4 * i + c], EXPOSURE))
     })?;
 
+    if let Some((vectors, _, _)) = &g.motion {
+        // rg: uv now minus uv last frame (b: the view distance then).
+        let data = gpu.read_texture(vectors)?;
+        let uv: Vec<f32> = data.chunks_exact(4).flat_map(|v| [v[0], v[1]]).collect();
+        buffers.push(("motion", Stats::of(&uv)));
+        output::write_png_rgb(&out.join("motion.png"), width, height, |i| {
+            output::motion_colour([uv[2 * i], uv[2 * i + 1]])
+        })?;
+    }
     if let Some(occlusion) = pipeline.occlusion() {
         let data = gpu.read_texture(occlusion)?;
         buffers.push(("occlusion", Stats::of(&data)));

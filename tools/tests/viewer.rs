@@ -10,10 +10,11 @@ use std::process::Command;
 
 const SSGI: &str = env!("CARGO_BIN_EXE_ssgi");
 
-const BUFFERS: [&str; 8] = ["final", "occlusion", "bounce", "normals", "depth", "importance", "tiles", "bent_normals"];
+const BUFFERS: [&str; 9] =
+    ["final", "occlusion", "bounce", "normals", "depth", "importance", "tiles", "bent_normals", "motion"];
 
 /// The script: samples 20, back to 10 and to 20 again (a screenshot to
-/// compare with `ssgi render`), then each buffer with the text off (F1–F8;
+/// compare with `ssgi render`), then each buffer with the text off (F1–F9;
 /// adaptive sampling on for the importance map and the tiles), a resize, and
 /// a screenshot with the text for the README.
 fn script() -> String {
@@ -163,6 +164,50 @@ fn the_scripted_viewer_shows_every_buffer_resizes_and_matches_render() {
     let max = d.iter().copied().max().unwrap_or(0);
     let mean = d.iter().map(|&x| f64::from(x)).sum::<f64>() / d.len() as f64;
     assert!(max <= 1 && mean < 0.05, "viewer vs `{reproduce}`: max {max}/255, mean {mean:.3}/255");
+}
+
+#[test]
+fn the_viewer_shows_a_moving_scenes_motion_vectors_as_render_writes_them() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("viewer-motion");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.join("out");
+    if let Err(e) = std::fs::create_dir_all(&out) {
+        panic!("{}: {e}", out.display());
+    }
+    let script_path = dir.join("script.txt");
+    if let Err(e) = std::fs::write(&script_path, "key o\nkey F9\nwait 1\nscreenshot motion\n") {
+        panic!("{e}");
+    }
+    run(
+        Command::new("xvfb-run")
+            .args([
+                "-a",
+                "-s",
+                "-screen 0 1280x1024x24",
+                SSGI,
+                "view",
+                "--scene",
+                "cornell-moving",
+                "--size",
+                "320x240",
+            ])
+            .arg("--script")
+            .arg(&script_path)
+            .arg("--out")
+            .arg(&out),
+        "xvfb-run ssgi view --scene cornell-moving",
+    );
+    let shown = png(&out.join("motion").join("screen.png"));
+    let written = png(&out.join("motion").join("motion.png"));
+    let max = differences(&shown, &written).into_iter().max().unwrap_or(0);
+    assert!(max <= 1, "the window differs from motion.png by up to {max}/255");
+    // The block slides sideways, the camera is still: grey everywhere but
+    // on the block, which moves one way (red off its grey, green on it).
+    let moving: Vec<&image::Rgb<u8>> = written.pixels().filter(|p| p.0 != [128, 128, 128]).collect();
+    let pixels = (320 * 240) as usize;
+    assert!(moving.len() * 100 > pixels && moving.len() * 4 < pixels, "{} of {pixels} pixels moved", moving.len());
+    let sideways = moving.iter().filter(|p| p.0[1].abs_diff(128) <= 2 && p.0[0].abs_diff(128) > 20).count();
+    assert!(sideways * 10 > moving.len() * 9, "{sideways} of {} moving pixels move sideways", moving.len());
 }
 
 #[test]

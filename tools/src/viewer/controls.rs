@@ -24,11 +24,14 @@ pub enum Buffer {
     Tiles,
     /// The bent normal's direction (Halton estimators, temporal off).
     BentNormals,
+    /// A moving scene's motion vectors: each pixel's motion on screen since
+    /// the last frame, as colour (`motion.png`).
+    Motion,
 }
 
 impl Buffer {
-    /// In key order (F1 to F8, and Tab's cycle).
-    pub const ALL: [Buffer; 8] = [
+    /// In key order (F1 to F9, and Tab's cycle).
+    pub const ALL: [Buffer; 9] = [
         Buffer::Final,
         Buffer::Occlusion,
         Buffer::Bounce,
@@ -37,6 +40,7 @@ impl Buffer {
         Buffer::Importance,
         Buffer::Tiles,
         Buffer::BentNormals,
+        Buffer::Motion,
     ];
 
     pub fn name(self) -> &'static str {
@@ -49,6 +53,7 @@ impl Buffer {
             Buffer::Importance => "importance",
             Buffer::Tiles => "tiles",
             Buffer::BentNormals => "bent_normals",
+            Buffer::Motion => "motion",
         }
     }
 
@@ -111,7 +116,7 @@ pub const KEYS: [(&str, &str); 21] = [
     ("e", "estimator: point, thickness, reach, march (2, 4, 8 steps), bitmask"),
     ("b", "back-face layer on/off (thickness, march, bitmask; no temporal)"),
     ("Tab", "next buffer (Shift+Tab: previous)"),
-    ("F1 .. F8", "final, occlusion, bounce, normals, depth, importance, tiles, bent normals"),
+    ("F1 .. F9", "final, occlusion, bounce, normals, depth, importance, tiles, bent normals, motion vectors"),
     ("p", "screenshot: the files of ssgi render, and screen.png"),
     ("c", "print the configuration: ssgi render arguments, variants! grid"),
     ("h", "this key table on/off"),
@@ -125,7 +130,7 @@ pub const KEYS: [(&str, &str); 21] = [
 
 impl Action {
     /// The action of the key named `name` (a character, lower case, or
-    /// `Tab`, `F1` … `F8`, `Escape`); `shift` for Shift+Tab.
+    /// `Tab`, `F1` … `F9`, `Escape`); `shift` for Shift+Tab.
     pub fn for_key(name: &str, shift: bool) -> Option<Action> {
         Some(match name {
             "m" => Action::CycleMethod,
@@ -324,11 +329,11 @@ mod tests {
     #[test]
     fn every_listed_key_has_an_action() {
         for name in
-            ["m", "1", "5", "a", "[", "]", "s", "f", "u", "t", "e", "Tab", "F1", "F8", "p", "c", "h", "o", "r", "q"]
+            ["m", "1", "5", "a", "[", "]", "s", "f", "u", "t", "e", "Tab", "F1", "F9", "p", "c", "h", "o", "r", "q"]
         {
             assert!(Action::for_key(name, false).is_some(), "{name}");
         }
-        assert_eq!(Action::for_key("F9", false), None);
+        assert_eq!(Action::for_key("F10", false), None);
         assert_eq!(Action::for_key("F0", false), None);
         assert_eq!(Action::for_key("6", false), None);
     }
@@ -354,7 +359,7 @@ mod tests {
         }
         assert_eq!(c.config.filter_kernel, start.filter_kernel);
         c.configured(Action::NextBuffer(-1));
-        assert_eq!(c.buffer, Buffer::BentNormals);
+        assert_eq!(c.buffer, Buffer::Motion);
     }
 
     /// `e` visits every estimator and each of march's step counts, and

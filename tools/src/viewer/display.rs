@@ -7,7 +7,7 @@
 
 use super::controls::Buffer;
 use crate::frame::SceneFrame;
-use crate::output::PREVIEW_EXPOSURE as EXPOSURE;
+use crate::output::{self, PREVIEW_EXPOSURE as EXPOSURE};
 use crate::Error;
 use ssgi::{Gpu, Method, Target};
 use wgpu_text::glyph_brush::ab_glyph::FontRef;
@@ -34,7 +34,8 @@ struct ViewUniforms {
     distance_range: [f32; 2],
     far_depth: f32,
     texel_size: f32,
-    _pad: [f32; 2],
+    motion_scale: f32,
+    _pad: f32,
 }
 
 const TONEMAP: u32 = 0;
@@ -43,6 +44,7 @@ const NORMALS: u32 = 2;
 const DISTANCE: u32 = 3;
 const NOTHING: u32 = 4;
 const DIRECTIONS: u32 = 5;
+const MOTION: u32 = 6;
 
 pub struct Display {
     pipeline: wgpu::RenderPipeline,
@@ -307,6 +309,12 @@ impl Display {
                     ViewUniforms { mode: DISTANCE, linearization: [x, y], distance_range: range, far_depth, ..base },
                 )
             }
+            Buffer::Motion => match &g.motion {
+                Some((vectors, _, _)) => {
+                    shown(vectors, ViewUniforms { mode: MOTION, motion_scale: output::MOTION_SCALE, ..base })
+                }
+                None => none("no motion vectors: a still scene (the moving one: --scene cornell-moving)"),
+            },
             Buffer::Importance => match p.target(Target::Importance) {
                 Some(t) => shown(t, ViewUniforms { mode: GRAY, texel_size: tile_pixels, ..base }),
                 None => none("no importance map: adaptive sampling only (press a)"),

@@ -25,6 +25,12 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
             let b = select(vec3<f32>(0.0), normalize(v.gba), dot(v.gba, v.gba) > 1e-12);
             c = clamp(b * 0.5 + 0.5, vec3<f32>(0.0), vec3<f32>(1.0));
         }
+        case 6u: {
+            // uv now minus uv last frame: grey still, red rightward, green
+            // downward, as motion.png (output::motion_colour).
+            let m = 0.5 + 0.5 * v.xy * view.motion_scale;
+            c = vec3<f32>(select(vec2<f32>(0.5), clamp(m, vec2<f32>(0.0), vec2<f32>(1.0)), abs(m) < vec2<f32>(3.0e38)), 0.5);
+        }
         case 3u: {
             if v.r == view.far_depth {
                 c = vec3<f32>(1.0);

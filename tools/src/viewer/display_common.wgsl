@@ -4,7 +4,7 @@
 
 struct View {
     // 0 tonemapped rgb, 1 gray from one channel, 2 normals, 3 view distance, 4 nothing to show,
-    // 5 unit directions of the mean vectors in gba (bent normals).
+    // 5 unit directions of the mean vectors in gba (bent normals), 6 motion vectors.
     mode: u32,
     // Mode 1: the channel read (0 r, 3 a).
     channel: u32,
@@ -17,7 +17,9 @@ struct View {
     far_depth: f32,
     // Window pixels per source texel (1, or a tile's pixels for the tile maps).
     texel_size: f32,
-    _pad: vec2<f32>,
+    // Mode 6: the colours saturate at 1 / motion_scale of the frame (output::MOTION_SCALE).
+    motion_scale: f32,
+    _pad: f32,
 }
 
 

@@ -522,7 +522,7 @@ impl Viewer {
         let mut lines = vec![
             format!("{}  {w}x{h}  {} ({:?})", self.frame.scene.name, info.name, info.backend),
             controls::summary(self.frame.pipeline.config()),
-            format!("showing {} (Tab, F1-F8)   h: keys", self.controls.buffer.name()),
+            format!("showing {} (Tab, F1-F9)   h: keys", self.controls.buffer.name()),
         ];
         let frame_ms: Vec<f64> = self.recent.iter().map(|(ms, _)| *ms).collect();
         let medians: Vec<f64> = (0..times.len())
