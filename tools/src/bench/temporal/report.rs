@@ -66,9 +66,14 @@ fn find<'a>(
         .collect()
 }
 
+/// The mean of the values that are numbers; NaN where there are none (no
+/// truth traced, no pixel disoccluded), so that a table says so.
 fn mean(values: impl Iterator<Item = f32>) -> f32 {
     let v: Vec<f32> = values.filter(|x| !x.is_nan()).collect();
-    v.iter().sum::<f32>() / v.len().max(1) as f32
+    if v.is_empty() {
+        return f32::NAN;
+    }
+    v.iter().sum::<f32>() / v.len() as f32
 }
 
 fn scenes(r: &TemporalResults) -> BTreeSet<&str> {
@@ -199,7 +204,7 @@ fn path_section(r: &TemporalResults, title: &str, path: (&str, f32), scenes: &BT
                 t.disoccluded,
                 u10.disoccluded,
                 t.share * 100.0,
-                met(t.disoccluded <= u10.disoccluded),
+                if t.disoccluded.is_nan() { "none disoccluded" } else { met(t.disoccluded <= u10.disoccluded) },
             ));
             others.push_str(&format!("| {scene} | {method} |"));
             for s in &all {
@@ -358,5 +363,19 @@ impl Figure for FrameChart<'_> {
             legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
         root.present().map_err(|e| e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mean;
+
+    /// A run without a truth (`--gt-samples 0`) records NaN for it: its mean
+    /// is NaN, so the table says "not traced" rather than judging a zero.
+    #[test]
+    fn the_mean_of_no_numbers_is_not_a_number() {
+        assert!(mean([f32::NAN, f32::NAN].into_iter()).is_nan());
+        assert!(mean(std::iter::empty()).is_nan());
+        assert_eq!(mean([1.0, f32::NAN, 3.0].into_iter()), 2.0);
     }
 }
