@@ -28,6 +28,9 @@ for s in dragon buddha cornell boxes; do
     convert "$tmp/$s-bent/normals.png" "$tmp/$s-bent/bent_normals.png" -resize 400x300 +append "$tmp/bent-$s.png"
 done
 mkdir -p docs/images
+# The moving scene's motion vectors (docs/temporal.md).
+./target/release/ssgi render --scene cornell-moving --frames 3 --size 400x300 --out "$tmp/moving" > /dev/null
+cp "$tmp/moving/motion.png" docs/images/motion.png
 convert "$tmp"/row-{dragon,buddha,cornell,boxes}.png -append docs/images/figure2.png
 convert "$tmp"/buf-{dragon,buddha,cornell,boxes}.png -append docs/images/buffers.png
 convert "$tmp"/adaptive-{dragon,buddha,cornell,boxes}.png -append docs/images/adaptive.png
@@ -49,4 +52,4 @@ convert "$tmp"/bent-{dragon,buddha,cornell,boxes}.png -append docs/images/bent_n
     done
 } > docs/timings.md
 rm -rf "$tmp"
-echo "wrote docs/images/figure2.png, buffers.png, adaptive.png, bent_normals.png and docs/timings.md"
+echo "wrote docs/images/figure2.png, buffers.png, adaptive.png, bent_normals.png, motion.png and docs/timings.md"
