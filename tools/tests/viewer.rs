@@ -69,27 +69,35 @@ fn json(path: &Path) -> serde_json::Value {
     }
 }
 
-#[test]
-fn the_scripted_viewer_shows_every_buffer_resizes_and_matches_render() {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("viewer");
+/// Runs `ssgi view --scene SCENE --size 320x240 --script` under Xvfb in a
+/// fresh folder `name` of the test's temporary directory; returns that
+/// folder, the viewer's `--out` in it, and what it printed.
+fn view(name: &str, scene: &str, script: &str) -> (PathBuf, PathBuf, String) {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&dir);
     let out = dir.join("out");
     if let Err(e) = std::fs::create_dir_all(&out) {
         panic!("{}: {e}", out.display());
     }
     let script_path = dir.join("script.txt");
-    if let Err(e) = std::fs::write(&script_path, script()) {
+    if let Err(e) = std::fs::write(&script_path, script) {
         panic!("{e}");
     }
     let stdout = run(
         Command::new("xvfb-run")
-            .args(["-a", "-s", "-screen 0 1280x1024x24", SSGI, "view", "--scene", "cornell", "--size", "320x240"])
+            .args(["-a", "-s", "-screen 0 1280x1024x24", SSGI, "view", "--scene", scene, "--size", "320x240"])
             .arg("--script")
             .arg(&script_path)
             .arg("--out")
             .arg(&out),
-        "xvfb-run ssgi view",
+        &format!("xvfb-run ssgi view --scene {scene}"),
     );
+    (dir, out, stdout)
+}
+
+#[test]
+fn the_scripted_viewer_shows_every_buffer_resizes_and_matches_render() {
+    let (dir, out, stdout) = view("viewer", "cornell", &script());
 
     // The window opened and presented: what it showed was copied back.
     let shown: Vec<image::RgbImage> = BUFFERS.iter().map(|b| png(&out.join(b).join("screen.png"))).collect();
@@ -168,35 +176,7 @@ fn the_scripted_viewer_shows_every_buffer_resizes_and_matches_render() {
 
 #[test]
 fn the_viewer_shows_a_moving_scenes_motion_vectors_as_render_writes_them() {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("viewer-motion");
-    let _ = std::fs::remove_dir_all(&dir);
-    let out = dir.join("out");
-    if let Err(e) = std::fs::create_dir_all(&out) {
-        panic!("{}: {e}", out.display());
-    }
-    let script_path = dir.join("script.txt");
-    if let Err(e) = std::fs::write(&script_path, "key o\nkey F9\nwait 1\nscreenshot motion\n") {
-        panic!("{e}");
-    }
-    run(
-        Command::new("xvfb-run")
-            .args([
-                "-a",
-                "-s",
-                "-screen 0 1280x1024x24",
-                SSGI,
-                "view",
-                "--scene",
-                "cornell-moving",
-                "--size",
-                "320x240",
-            ])
-            .arg("--script")
-            .arg(&script_path)
-            .arg("--out")
-            .arg(&out),
-        "xvfb-run ssgi view --scene cornell-moving",
-    );
+    let (_, out, _) = view("viewer-motion", "cornell-moving", "key o\nkey F9\nwait 1\nscreenshot motion\n");
     let shown = png(&out.join("motion").join("screen.png"));
     let written = png(&out.join("motion").join("motion.png"));
     let max = differences(&shown, &written).into_iter().max().unwrap_or(0);
