@@ -107,6 +107,21 @@ impl Grid {
         self.scales.iter().copied().filter(|&s| s > 1).collect()
     }
 
+    /// Where the passes after the occlusion read their geometry, as the
+    /// `guides` flag of their keys: from the depth and normals at full
+    /// resolution (false), from the downsampling's packed guides at a
+    /// reduced scale (true); each that the grid's scales need.
+    pub fn geometry_sources(&self) -> Vec<bool> {
+        let mut sources = Vec::new();
+        if self.scales.contains(&1) {
+            sources.push(false);
+        }
+        if !self.reduced_scales().is_empty() {
+            sources.push(true);
+        }
+        sources
+    }
+
     /// `values` as specialisations, and `None` (the generic variant, which
     /// reads the value at run time) after them when the grid asks for it.
     pub fn with_generic<T: Copy>(&self, values: &[T]) -> Vec<Option<T>> {

@@ -14,13 +14,7 @@ pub(super) const PASS: Pass = Pass {
         if grid.filter_2d {
             axes.push(Axis::Both);
         }
-        let mut geometry = Vec::new();
-        if grid.scales.contains(&1) {
-            geometry.push(false);
-        }
-        if !grid.reduced_scales().is_empty() {
-            geometry.push(true);
-        }
+        let geometry = grid.geometry_sources();
         let mut out = Vec::new();
         for signal in grid.signals().into_iter().chain(grid.bent_signals()) {
             for &guides in &geometry {

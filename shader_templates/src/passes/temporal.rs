@@ -13,13 +13,7 @@ pub(super) const PASS: Pass = Pass {
         if !grid.temporal {
             return Vec::new();
         }
-        let mut geometry = Vec::new();
-        if grid.scales.contains(&1) {
-            geometry.push(false);
-        }
-        if !grid.reduced_scales().is_empty() {
-            geometry.push(true);
-        }
+        let geometry = grid.geometry_sources();
         let spec = |signal: Signal, motion: bool, guides: bool| {
             Spec::compute(Key::Temporal { signal, motion, guides }, "temporal.wgsl")
                 .param("TILE_SIZE", format!("{TILE_SIZE}u"))
