@@ -16,7 +16,8 @@
 // its stored view distance and normal agree with this pixel's; a texel that
 // disagrees shows another surface (disocclusion). Where less than a quarter
 // of the footprint survives, or the point was off screen or behind the
-// previous camera, the average starts afresh. Every test is written so that
+// previous camera, the average starts afresh; where part of it survives,
+// the history counts for that part of its length. Every test is written so that
 // NaN rejects. How long a history may grow depends on how far the view of
 // the point turned (`view_angle`, below).
 //
@@ -186,8 +187,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     var blended_bounce = current_bounce;
     //#endif
     if (accepted) {
+        // The history counts by the part of its footprint that survived
+        // (`length` is the surviving texels' lengths times their bilinear
+        // weights, not divided by their sum): one resampled across a depth
+        // or normal edge, part of it rejected, counts for less, and this
+        // frame's signal for more. An unchanged camera keeps weight 1.
         let inv = 1.0 / weight;
-        out_length = min(length * inv, cap - 1.0) + 1.0;
+        out_length = min(length, cap - 1.0) + 1.0;
         let a = 1.0 / out_length;
         blended = mix(history * inv, current, a);
         //#if ssdo

@@ -966,7 +966,8 @@ pub fn temporal(
             let mut blended = now.clone();
             if accepted {
                 let inv = 1.0 / weight;
-                out_length = (length * inv).min(cap - 1.0) + 1.0;
+                // The surviving footprint's share of the history (temporal.wgsl).
+                out_length = length.min(cap - 1.0) + 1.0;
                 let a = 1.0 / out_length;
                 for (b, (sum, v)) in blended.iter_mut().zip(sums.iter().zip(&now)) {
                     *b = (*sum * inv).lerp(*v, a);

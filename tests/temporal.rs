@@ -380,15 +380,25 @@ fn a_turning_view_caps_the_history_and_a_still_one_does_not() {
     let last = &cameras[5];
     let (eye, previous_eye) = (last.view.inverse().w_axis.truncate(), cameras[4].view.inverse().w_axis.truncate());
     let inverse = (last.proj * last.view).inverse();
-    for view_angle in [2.0f32, 4.0, f32::INFINITY] {
+    let lengths_at = |view_angle: f32| {
         let temporal = Temporal { view_angle, ..Temporal::default() };
         let seq = Sequence::new(&gpu, Config { temporal: Some(temporal), ..config(Method::Ssao, 10, 1, 5) }, &cameras);
         for frame in 0..6u32 {
             seq.render(&gpu, frame as usize, frame);
         }
-        let g = &seq.frames[5].0;
-        let (mut near, mut covered, mut capped) = (0usize, 0usize, 0usize);
-        for (i, &l) in seq.lengths(&gpu).iter().enumerate() {
+        seq.lengths(&gpu)
+    };
+    // Without a cap, a history whose footprint survived whole at every frame
+    // holds all 6 frames; one resampled across an edge (part of its
+    // footprint rejected) counts for the part that survived, and less.
+    let uncapped = lengths_at(f32::INFINITY);
+    let whole: Vec<bool> = uncapped.iter().map(|&l| (l - 6.0).abs() < 0.05).collect();
+    let g = &SyntheticGBuffer::new(W, H, cameras[5]);
+    for view_angle in [2.0f32, 4.0, f32::INFINITY] {
+        let lengths = if view_angle.is_finite() { lengths_at(view_angle) } else { uncapped.clone() };
+        let (mut near, mut whole_covered, mut above, mut covered, mut capped) =
+            (0usize, 0usize, 0usize, 0usize, 0usize);
+        for (i, &l) in lengths.iter().enumerate() {
             if g.is_background(i) {
                 continue;
             }
@@ -399,13 +409,20 @@ fn a_turning_view_caps_the_history_and_a_still_one_does_not() {
             let turn = (p - previous_eye).normalize().angle_between((p - eye).normalize()).to_degrees();
             let expected = (view_angle / turn).clamp(2.0, 6.0);
             covered += 1;
-            near += usize::from((l - expected).abs() < 0.05);
+            above += usize::from(l > expected + 0.05);
             capped += usize::from(expected < 6.0);
+            if whole[i] {
+                whole_covered += 1;
+                near += usize::from((l - expected).abs() < 0.05);
+            }
         }
-        // Disocclusions and the box's edges start afresh; the rest follow the turn.
+        // No history outgrows its cap; the whole ones (all but disocclusions
+        // and the box's edges) follow the turn.
+        assert!(above * 1000 < covered, "view angle {view_angle}: {above} of {covered} pixels above view angle / θ");
+        assert!(whole_covered * 10 > covered * 8, "only {whole_covered} of {covered} footprints survived whole");
         assert!(
-            near * 10 > covered * 9,
-            "view angle {view_angle}: {near} of {covered} pixels keep view angle / θ frames"
+            near * 10 > whole_covered * 9,
+            "view angle {view_angle}: {near} of {whole_covered} whole histories keep view angle / θ frames"
         );
         assert_eq!(capped == 0, view_angle == f32::INFINITY, "view angle {view_angle}: {capped} of {covered} capped");
     }
