@@ -864,8 +864,7 @@ impl Geometry<'_> {
             }
             Geometry::Guides(guides) => {
                 let g = guides.sample(uv);
-                let p = f.world_position(uv, f.depth_at_distance(g.x));
-                (g.x > 0.0).then(|| (g.x, Vec3::new(g.y, g.z, g.w), p))
+                (g.x > 0.0).then(|| (g.x, Vec3::new(g.y, g.z, g.w), f.world_position(uv, f.depth_at_distance(g.x))))
             }
         }
     }
