@@ -111,7 +111,7 @@ fn sample_occluder(p: vec3<f32>, s: vec3<f32>, reach: f32, pixel: vec2<u32>, rad
 // The visibility bitmask (Therrien, Levesque and Gilet 2023, "Screen Space
 // Indirect Lighting with Visibility Bitmask"). In place of the Halton
 // segments: `bitmask_slices()` planes through the pixel's eye ray, each
-// marched BITMASK_STEPS times on either side of the pixel. Every depth
+// marched BITMASK_STEPS (the variant's) times on either side of the pixel. Every depth
 // sample occupies, in a mask of 32 equal angular sectors of the slice's half
 // circle above the surface, the sectors between the direction of its front
 // (the visible surface) and of its back (that surface moved `thickness` ×
@@ -123,7 +123,8 @@ fn sample_occluder(p: vec3<f32>, s: vec3<f32>, reach: f32, pixel: vec2<u32>, rad
 const BITMASK_STEPS: u32 = 6u; //#param
 
 // Slices a pixel marches: the sample count's depth fetches, rounded, at
-// 2 × BITMASK_STEPS a slice (10 → 1, 20 → 2, 30 → 3, 40 → 3, 50 → 4).
+// 2 × BITMASK_STEPS a slice (at 6 steps: 10 → 1, 20 → 2, 30 → 3, 40 → 3,
+// 50 → 4; at 3: 20 → 3).
 fn bitmask_slices() -> u32 {
     return max(1u, (SAMPLE_COUNT + BITMASK_STEPS) / (2u * BITMASK_STEPS));
 }

@@ -1,8 +1,8 @@
 //! The one settings struct of an ssgi [`Pipeline`](crate::Pipeline).
 
 use crate::constants::{
-    one_of, DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, MAX_HISTORY, SAMPLE_COUNTS, SCALES, TILE_SIZES,
-    UPSAMPLE_KERNELS,
+    one_of, BITMASK_STEPS, DEFAULT_BITMASK_STEPS, DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, MAX_HISTORY,
+    SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS,
 };
 use crate::registry::Registry;
 pub use crate::variant_key::{Estimator, Method};
@@ -350,10 +350,20 @@ pub struct Config {
     /// assumed-thick solids that are not there; with [`Config::back_faces`]
     /// they pay: measured against the ray-traced truth (docs/estimators.md
     /// in the repository), 4 steps with the layer had a lower error than 2
-    /// on every scene at 1.07–1.13× the GI's time on lavapipe, 8 lower again
-    /// on most at up to 1.34×. Ignored by the other estimators. Default 2.
+    /// on every scene at 1.10–1.16× the GI's time on lavapipe, 8 lower again
+    /// on most at up to 1.35×. Ignored by the other estimators. Default 2.
     #[cfg_attr(feature = "serde", serde(default = "default_march_steps"))]
     pub march_steps: u32,
+    /// The `bitmask` estimator's steps on either side of the pixel along
+    /// each slice: 2, 3 or 6, each a variant of its own (the grid's
+    /// `bitmask_steps:` must hold it). The sample count sets its depth
+    /// fetches, so fewer steps march more slices: at 20 samples, 6 steps
+    /// make 2 slices and 3 steps make 3 (Bevy's High preset). 6 beat 3 at
+    /// equal fetches against the ray-traced truth (docs/estimators.md in
+    /// the repository); 2 and 3 are Bevy's. Ignored by the other
+    /// estimators. Default 6.
+    #[cfg_attr(feature = "serde", serde(default = "default_bitmask_steps"))]
+    pub bitmask_steps: u32,
     /// Take each occluder's own thickness from the back-face layer
     /// ([`Inputs::back_depth`](crate::Inputs::back_depth)) wherever it shows
     /// the occluder's back, and the assumed `thickness` elsewhere. For the
@@ -418,6 +428,7 @@ impl Default for Config {
             estimator: Estimator::default(),
             thickness: default_thickness(),
             march_steps: DEFAULT_MARCH_STEPS,
+            bitmask_steps: DEFAULT_BITMASK_STEPS,
             back_faces: false,
             scale: 2,
             tile_size: 8,
@@ -443,6 +454,11 @@ fn default_thickness() -> f32 {
 #[cfg(feature = "serde")]
 fn default_march_steps() -> u32 {
     DEFAULT_MARCH_STEPS
+}
+
+#[cfg(feature = "serde")]
+fn default_bitmask_steps() -> u32 {
+    DEFAULT_BITMASK_STEPS
 }
 
 fn invalid(field: &'static str, value: impl std::fmt::Display, expected: &str) -> Error {
@@ -513,6 +529,9 @@ impl Config {
         }
         if !MARCH_STEPS.contains(&self.march_steps) {
             return Err(invalid("march_steps", self.march_steps, &one_of(&MARCH_STEPS)));
+        }
+        if !BITMASK_STEPS.contains(&self.bitmask_steps) {
+            return Err(invalid("bitmask_steps", self.bitmask_steps, &one_of(&BITMASK_STEPS)));
         }
         if !SCALES.contains(&self.scale) {
             return Err(invalid("scale", self.scale, &one_of(&SCALES)));
@@ -654,6 +673,10 @@ impl Config {
         let marches = self.method != Method::None && self.estimator == Estimator::March;
         if marches && !grid.march_steps.contains(&self.march_steps) {
             return Err(not_in_grid("march_steps", self.march_steps, list(&grid.march_steps)));
+        }
+        let bitmask = self.method != Method::None && self.estimator == Estimator::Bitmask;
+        if bitmask && !grid.bitmask_steps.contains(&self.bitmask_steps) {
+            return Err(not_in_grid("bitmask_steps", self.bitmask_steps, list(&grid.bitmask_steps)));
         }
         for n in self.samples.counts() {
             if specialised && !grid.samples.contains(&n) {

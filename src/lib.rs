@@ -100,6 +100,7 @@ pub use registry::Registry;
 /// | `samples` | sample counts from 10, 20, 30, 40, 50 | **required** |
 /// | `estimator` | occlusion estimators from `point`, `thickness`, `reach`, `march`, `bitmask` (see [`Estimator`]); variant names carry a suffix (`_point`, `_thick`, `_reach`, `_bitmask`) except the default's; the bitmask has no temporal phases | the default alone: `[march]` |
 /// | `march_steps` | the `march` estimator's steps per radius from 2, 4, 8 ([`Config::march_steps`]); names carry `_m4`, `_m8` except the default's; needs `march` in `estimator` | `[2]` |
+/// | `bitmask_steps` | the `bitmask` estimator's steps per slice side from 2, 3, 6 ([`Config::bitmask_steps`]); names carry `_b2`, `_b3` except the default's; needs `bitmask` in `estimator` | `[6]` |
 /// | `filter_kernel` | odd kernel edges from 3, 5, 7, 9 | no filter variants: the grid runs `filter_kernel: 1` (no filter) only; `1` itself is not listed |
 /// | `upsample_kernel` | 2 (the bilinear footprint), 3, 5 | none; **required** when `scale` lists 2 or 4 |
 /// | `scale` | 1, 2, 4 (full, 1/2, 1/4 resolution) | `[1]` |

@@ -85,6 +85,8 @@ pub struct Frame {
     estimator: Estimator,
     /// March's steps per radius (a variant's).
     march_steps: u32,
+    /// The bitmask's steps per slice side (a variant's).
+    bitmask_steps: u32,
     /// Whether the occlusion pass reads the back-face layer (a variant's):
     /// then depth images carry it in their second channel (x the depth, y
     /// the back-face layer's).
@@ -112,6 +114,7 @@ impl Frame {
             thickness: u.thickness,
             estimator: Estimator::default(),
             march_steps: crate::constants::DEFAULT_MARCH_STEPS,
+            bitmask_steps: crate::constants::DEFAULT_BITMASK_STEPS,
             back_faces: false,
         }
     }
@@ -124,6 +127,11 @@ impl Frame {
     /// This frame with march's `march_steps` steps per radius.
     pub fn with_march_steps(self, march_steps: u32) -> Frame {
         Frame { march_steps, ..self }
+    }
+
+    /// This frame with the bitmask's `bitmask_steps` steps per slice side.
+    pub fn with_bitmask_steps(self, bitmask_steps: u32) -> Frame {
+        Frame { bitmask_steps, ..self }
     }
 
     /// This frame with the back-face layer read (`back_faces`): a

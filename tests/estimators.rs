@@ -15,19 +15,27 @@ use ssgi_tools::DEFAULT_VARIANTS;
 const W: u32 = 64;
 const H: u32 = 48;
 
-/// The occlusion settings of a test: the estimator, its assumed thickness and bias, march's steps.
+/// The occlusion settings of a test: the estimator, its assumed thickness
+/// and bias, march's and the bitmask's steps.
 #[derive(Clone, Copy, Debug)]
 struct Setting {
     estimator: Estimator,
     thickness: f32,
     bias: f32,
     march_steps: u32,
+    bitmask_steps: u32,
 }
 
 impl Setting {
     fn of(estimator: Estimator) -> Setting {
         let d = Config::default();
-        Setting { estimator, thickness: d.thickness, bias: d.bias, march_steps: d.march_steps }
+        Setting {
+            estimator,
+            thickness: d.thickness,
+            bias: d.bias,
+            march_steps: d.march_steps,
+            bitmask_steps: d.bitmask_steps,
+        }
     }
 }
 
@@ -36,13 +44,14 @@ impl Setting {
 fn raw_outputs(name: &str, method: Method, s: Setting) -> Vec<(String, f32, f32)> {
     let gpu = common::gpu();
     let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
-    let Setting { estimator, thickness, bias, march_steps } = s;
+    let Setting { estimator, thickness, bias, march_steps, bitmask_steps } = s;
     let config = Config {
         method,
         estimator,
         thickness,
         bias,
         march_steps,
+        bitmask_steps,
         samples: Samples::Uniform(20),
         scale: 2,
         ..Config::default()
@@ -50,7 +59,10 @@ fn raw_outputs(name: &str, method: Method, s: Setting) -> Vec<(String, f32, f32)
     let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
     frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
     let p = &frame.pipeline;
-    let f = Frame::new(&p.frame_uniforms(&frame.camera)).with_estimator(estimator).with_march_steps(march_steps);
+    let f = Frame::new(&p.frame_uniforms(&frame.camera))
+        .with_estimator(estimator)
+        .with_march_steps(march_steps)
+        .with_bitmask_steps(bitmask_steps);
     let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
     let (low_depth, low_normals) = (t(Target::LowDepth), t(Target::LowNormals));
     let pairs = match method {
@@ -151,6 +163,21 @@ fn bitmask_ssdo_matches_reference() {
     check("dragon", Method::Ssdo, Estimator::Bitmask);
 }
 
+/// The bitmask at Bevy's 2 and 3 steps a slice side (`bitmask_steps`), each
+/// its own variant with the count baked in, against the reference marching
+/// as many slices of as many steps: at 20 samples, 5 slices of 2 and 3 of 3.
+#[test]
+fn bitmask_at_each_step_count_matches_reference() {
+    for bitmask_steps in [2, 3] {
+        let s = Setting { bitmask_steps, ..Setting::of(Estimator::Bitmask) };
+        check_setting("cornell", Method::Ssao, s);
+        check_setting("dragon", Method::Ssdo, s);
+    }
+    assert_eq!([2, 3, 6].map(|steps| Estimator::bitmask_slices(20, steps)), [5, 3, 2]);
+    let v = DEFAULT_VARIANTS.find("ssao_s20_bitmask_b3").unwrap_or_else(|e| panic!("{e}"));
+    assert!(v.wgsl.contains("const BITMASK_STEPS: u32 = 3u;"), "ssao_s20_bitmask_b3 does not bake 3 steps");
+}
+
 /// The bitmask has no Halton set for temporal accumulation to take subsets
 /// of: asking for both is refused by name, not left to a missing variant.
 #[test]
@@ -166,9 +193,11 @@ fn temporal_accumulation_with_the_bitmask_is_refused_by_name() {
 /// 0 and the largest bias: finite outputs that still match the reference.
 #[test]
 fn extreme_settings_stay_finite_and_match() {
-    // Every estimator, and march at its most steps too.
+    // Every estimator, march at its most steps and the bitmask at its
+    // fewest (the most slices) too.
     let most_steps = Setting { march_steps: 8, ..Setting::of(Estimator::March) };
-    let settings = Estimator::ALL.map(Setting::of).into_iter().chain([most_steps]);
+    let most_slices = Setting { bitmask_steps: 2, ..Setting::of(Estimator::Bitmask) };
+    let settings = Estimator::ALL.map(Setting::of).into_iter().chain([most_steps, most_slices]);
     for setting in settings {
         for (thickness, bias) in [(1e-6, 0.0), (64.0, 0.0), (1e-6, 0.999), (64.0, 0.999)] {
             let s = Setting { thickness, bias, ..setting };
@@ -204,6 +233,41 @@ fn bad_and_missing_march_steps_are_named() {
         ssgi::variants! { method: [ssao], samples: [10], scale: [1], march_steps: [2, 4] };
     assert_eq!(config.validate(&FOUR_STEPS).map_err(|e| e.to_string()), Ok(()));
     assert!(FOUR_STEPS.find("ssao_s10_m4").is_ok() && FOUR_STEPS.find("ssao_s10").is_ok());
+}
+
+/// A bitmask step count outside 2, 3, 6, or one the grid did not generate,
+/// is refused by name; the other estimators ignore it.
+#[test]
+fn bad_and_missing_bitmask_steps_are_named() {
+    for bitmask_steps in [0, 1, 4, 12] {
+        let config = Config { estimator: Estimator::Bitmask, bitmask_steps, ..Config::default() };
+        let Err(err) = config.validate(&DEFAULT_VARIANTS) else {
+            panic!("bitmask_steps {bitmask_steps} was accepted");
+        };
+        assert!(matches!(err, Error::InvalidConfig { field: "bitmask_steps", .. }), "{bitmask_steps}: {err}");
+        assert!(err.to_string().contains("2, 3 or 6"), "{err}");
+    }
+    static SIX_STEPS: ssgi::Registry =
+        ssgi::variants! { method: [ssao], estimator: [march, bitmask], samples: [10], scale: [1] };
+    let config = Config {
+        method: Method::Ssao,
+        scale: 1,
+        filter_kernel: 1,
+        estimator: Estimator::Bitmask,
+        bitmask_steps: 3,
+        ..Config::default()
+    };
+    let Err(err) = config.validate(&SIX_STEPS) else { panic!("3 steps in a grid of 6 was accepted") };
+    assert!(matches!(err, Error::NotInGrid { field: "bitmask_steps", .. }), "{err}");
+    assert!(err.to_string().contains("[6]") && err.to_string().contains("add it to the grid"), "{err}");
+    let march = Config { estimator: Estimator::March, ..config };
+    if let Err(e) = march.validate(&SIX_STEPS) {
+        panic!("march, which takes no bitmask steps, was refused for bitmask_steps: {e}");
+    }
+    static BEVY_STEPS: ssgi::Registry =
+        ssgi::variants! { method: [ssao], estimator: [bitmask], samples: [10], scale: [1], bitmask_steps: [3, 6] };
+    assert_eq!(config.validate(&BEVY_STEPS).map_err(|e| e.to_string()), Ok(()));
+    assert!(BEVY_STEPS.find("ssao_s10_bitmask_b3").is_ok() && BEVY_STEPS.find("ssao_s10_bitmask").is_ok());
 }
 
 #[test]

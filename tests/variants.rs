@@ -36,10 +36,11 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // estimator, phase 0 alone (SSDO's layout with it keeps the bounce apart).
     // With the back-face layer (`back_faces: true`): once more per estimator
     // that assumes a thickness (thickness, march, bitmask), phase 0 alone.
-    // March counts once per step count (`march_steps: [2, 4, 8]`): six
-    // Halton estimators, five that assume a thickness.
-    assert_eq!(count(PassKind::Ssao), 6 * (5 * 10 + 2) + (5 * 2 + 2) + 6 * (5 * 2 + 2) + 5 * (5 * 2 + 2));
-    assert_eq!(count(PassKind::Ssdo), 2 * (6 * (5 * 10 + 2) + (5 * 2 + 2)) + 6 * (5 * 2 + 2) + 2 * 5 * (5 * 2 + 2));
+    // March counts once per step count (`march_steps: [2, 4, 8]`), and so
+    // does the bitmask (`bitmask_steps: [2, 3, 6]`): six Halton estimators,
+    // three bitmasks, seven that assume a thickness.
+    assert_eq!(count(PassKind::Ssao), 6 * (5 * 10 + 2) + 3 * (5 * 2 + 2) + 6 * (5 * 2 + 2) + 7 * (5 * 2 + 2));
+    assert_eq!(count(PassKind::Ssdo), 2 * (6 * (5 * 10 + 2) + 3 * (5 * 2 + 2)) + 6 * (5 * 2 + 2) + 2 * 7 * (5 * 2 + 2));
     // The temporal pass: three signal layouts, by cameras or motion vectors;
     // twice, as the filter (from the depth and normals, from the guides).
     assert_eq!(count(PassKind::Temporal), 2 * 3 * 2);
@@ -68,10 +69,11 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // variants, and the bitmask's 36 (30 specialised, 6 generic; phase 0);
     // then the bent normal's 96 occlusion, 60 filter and 14 upsampling variants;
     // then the back-face layer's 108 occlusion and 4 downsampling variants;
-    // then march's at 4 and 8 steps: twice its 156, 24 bent and 36 back-face ones.
+    // then march's at 4 and 8 steps: twice its 156, 24 bent and 36 back-face ones;
+    // then the bitmask's at 2 and 3 steps: twice its 36 and 36 back-face ones.
     assert_eq!(
         DEFAULT_VARIANTS.variants.len(),
-        161 + 29 + 4 + 120 + 12 + 3 * 156 + 36 + 96 + 60 + 14 + 108 + 4 + 2 * (156 + 24 + 36)
+        161 + 29 + 4 + 120 + 12 + 3 * 156 + 36 + 96 + 60 + 14 + 108 + 4 + 2 * (156 + 24 + 36) + 2 * (36 + 36)
     );
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();
@@ -181,6 +183,11 @@ fn default_grid_configs() -> Vec<Config> {
     let c = expand(c, &|c| {
         let steps = if c.estimator == Estimator::March { &g.march_steps[..] } else { &g.march_steps[..1] };
         steps.iter().map(|&march_steps| Config { march_steps, ..c }).collect()
+    });
+    let c = expand(c, &|c| {
+        let default = [c.bitmask_steps];
+        let steps = if c.estimator == Estimator::Bitmask { &g.bitmask_steps[..] } else { &default[..] };
+        steps.iter().map(|&bitmask_steps| Config { bitmask_steps, ..c }).collect()
     });
     let c = expand(c, &|c| samples.iter().map(|&samples| Config { samples, ..c }).collect());
     let c = expand(c, &|c| filters.iter().map(|&filter_kernel| Config { filter_kernel, ..c }).collect());

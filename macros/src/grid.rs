@@ -4,7 +4,8 @@
 
 use proc_macro2::Span;
 use ssgi_templates::constants::{
-    DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS,
+    BITMASK_STEPS, DEFAULT_BITMASK_STEPS, DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, SAMPLE_COUNTS, SCALES,
+    TILE_SIZES, UPSAMPLE_KERNELS,
 };
 use ssgi_templates::grid::Grid;
 use ssgi_templates::variant_key::{Estimator, Method};
@@ -96,6 +97,7 @@ impl Parse for Invocation {
         let mut methods = Vec::new();
         let mut estimators = vec![Estimator::default()];
         let mut march_steps = vec![DEFAULT_MARCH_STEPS];
+        let mut bitmask_steps = vec![DEFAULT_BITMASK_STEPS];
         let (mut samples, mut filter_kernels, mut upsample_kernels) = (Vec::new(), Vec::new(), Vec::new());
         let (mut scales, mut tile_sizes) = (vec![1], vec![8]);
         let [mut adaptive, mut gbuffer, mut filter_2d, mut generic, mut fetch_rate, mut temporal, mut bent_normals, mut back_faces] =
@@ -152,6 +154,10 @@ impl Parse for Invocation {
                 "march_steps" => {
                     march_steps = ints(&key, value, &MARCH_STEPS, "the march estimator takes 2, 4 or 8 steps per radius")?
                 }
+                "bitmask_steps" => {
+                    bitmask_steps =
+                        ints(&key, value, &BITMASK_STEPS, "the bitmask estimator takes 2, 3 or 6 steps per slice side")?
+                }
                 "samples" => {
                     samples = ints(
                         &key,
@@ -185,7 +191,7 @@ impl Parse for Invocation {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown grid key `{name}`: expected method, estimator, march_steps, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate, temporal, bent_normals, back_faces or template_dir"
+                            "unknown grid key `{name}`: expected method, estimator, march_steps, bitmask_steps, samples, filter_kernel, upsample_kernel, scale, tile_size, adaptive, gbuffer, filter_2d, generic, fetch_rate, temporal, bent_normals, back_faces or template_dir"
                         ),
                     ))
                 }
@@ -212,10 +218,14 @@ impl Parse for Invocation {
         if march_steps != [DEFAULT_MARCH_STEPS] && !estimators.contains(&Estimator::March) {
             return Err(syn::Error::new(Span::call_site(), "`march_steps` needs `march` in `estimator`"));
         }
+        if bitmask_steps != [DEFAULT_BITMASK_STEPS] && !estimators.contains(&Estimator::Bitmask) {
+            return Err(syn::Error::new(Span::call_site(), "`bitmask_steps` needs `bitmask` in `estimator`"));
+        }
         let grid = Grid {
             methods: methods.into(),
             estimators: estimators.into(),
             march_steps: march_steps.into(),
+            bitmask_steps: bitmask_steps.into(),
             samples: samples.into(),
             filter_kernels: filter_kernels.into(),
             upsample_kernels: upsample_kernels.into(),

@@ -148,8 +148,9 @@ fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
     let methods = grid.methods.iter().map(debug_tokens).collect::<syn::Result<Vec<_>>>()?;
     let methods = list(quote! { [#(::ssgi::Method::#methods),*] });
     let estimators = debug_tokens(&grid.estimators)?;
-    let [march_steps, samples, filter_kernels, upsample_kernels, scales, tile_sizes] = [
+    let [march_steps, bitmask_steps, samples, filter_kernels, upsample_kernels, scales, tile_sizes] = [
         &grid.march_steps,
+        &grid.bitmask_steps,
         &grid.samples,
         &grid.filter_kernels,
         &grid.upsample_kernels,
@@ -168,6 +169,7 @@ fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
             methods: #methods,
             estimators: #estimators,
             march_steps: #march_steps,
+            bitmask_steps: #bitmask_steps,
             samples: #samples,
             filter_kernels: #filter_kernels,
             upsample_kernels: #upsample_kernels,

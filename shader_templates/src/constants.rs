@@ -41,11 +41,16 @@ pub const MARCH_STEPS: [u32; 3] = [2, 4, 8];
 /// The default step count of the `march` estimator (variant names carry
 /// `_m4`, `_m8` for the others).
 pub const DEFAULT_MARCH_STEPS: u32 = 2;
-/// The `bitmask` estimator marches each slice this many steps on either
-/// side of the pixel, evenly spaced out to the slice's reach. Chosen by the
-/// truth (docs/estimators.md): 6 steps over fewer slices beat 3, 4 and 12
-/// at equal fetches (Bevy's High and Ultra presets march 3).
-pub const BITMASK_STEPS: u32 = 6;
+/// The step counts a `bitmask` variant may bake in: it marches each slice
+/// this many steps on either side of the pixel, evenly spaced out to the
+/// slice's reach, over as many slices as the sample count's depth fetches
+/// make ([`Estimator::bitmask_slices`](crate::variant_key::Estimator::bitmask_slices)).
+/// 2 and 3 are Bevy's (its Low and Medium presets march 2, High and Ultra 3).
+pub const BITMASK_STEPS: [u32; 3] = [2, 3, 6];
+/// The default step count of the `bitmask` estimator (variant names carry
+/// `_b2`, `_b3` for the others). Chosen by the truth (docs/estimators.md):
+/// 6 steps over fewer slices beat 3, 4 and 12 at equal fetches.
+pub const DEFAULT_BITMASK_STEPS: u32 = 6;
 /// Fetches per invocation of the fetch rate microbenchmark.
 pub const FETCH_RATE_FETCHES: u32 = 32;
 
@@ -64,7 +69,8 @@ pub fn one_of(values: &[u32]) -> String {
 pub const WGSL: [(&str, u32); 6] = [
     // March's variants set their own; the others never read it.
     ("MARCH_STEPS", DEFAULT_MARCH_STEPS),
-    ("BITMASK_STEPS", BITMASK_STEPS),
+    // The bitmask's variants set their own; the others never read it.
+    ("BITMASK_STEPS", DEFAULT_BITMASK_STEPS),
     ("HISTOGRAM_BINS", HISTOGRAM_BINS),
     ("MAX_LEVELS", MAX_LEVELS),
     ("MAX_SAMPLES", MAX_SAMPLES),
@@ -74,3 +80,4 @@ pub const WGSL: [(&str, u32); 6] = [
 const _: () = assert!(MAX_SAMPLES == SAMPLE_COUNTS[SAMPLE_COUNTS.len() - 1]);
 const _: () = assert!(SAMPLE_COUNTS.len() as u32 <= MAX_LEVELS);
 const _: () = assert!(MARCH_STEPS[0] == DEFAULT_MARCH_STEPS);
+const _: () = assert!(BITMASK_STEPS[BITMASK_STEPS.len() - 1] == DEFAULT_BITMASK_STEPS);

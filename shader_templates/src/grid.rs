@@ -18,6 +18,8 @@ pub struct Grid {
     pub estimators: Cow<'static, [Estimator]>,
     /// `march_steps:` the march estimator's steps per radius (2, 4, 8).
     pub march_steps: Cow<'static, [u32]>,
+    /// `bitmask_steps:` the bitmask estimator's steps per slice side (2, 3, 6).
+    pub bitmask_steps: Cow<'static, [u32]>,
     /// `samples:` uniform sample counts (10 to 50, multiples of 10).
     pub samples: Cow<'static, [u32]>,
     /// `filter_kernel:` bilateral filter kernels (3 to 9, odd); empty: no filter.
@@ -92,13 +94,13 @@ impl Grid {
         self.estimators.iter().copied().filter(|e| e.uses_thickness()).collect()
     }
 
-    /// The step counts of `estimator`'s variants: the grid's for march,
-    /// 0 (no steps) for the others ([`Estimator::key_march_steps`]).
-    pub fn march_steps_of(&self, estimator: Estimator) -> Vec<u32> {
-        if estimator == Estimator::March {
-            self.march_steps.to_vec()
-        } else {
-            vec![0]
+    /// The step counts of `estimator`'s variants: the grid's for march and
+    /// the bitmask, 0 (no steps) for the others ([`Estimator::key_steps`]).
+    pub fn steps_of(&self, estimator: Estimator) -> Vec<u32> {
+        match estimator {
+            Estimator::March => self.march_steps.to_vec(),
+            Estimator::Bitmask => self.bitmask_steps.to_vec(),
+            _ => vec![0],
         }
     }
 

@@ -5,7 +5,7 @@
 //! variant's name (`ssao_s10`, `filter_ssdo_k7_x`, `resolve_ssdo_ambient_k3_x2`),
 //! which `ssgi variants list` prints and file names use.
 
-use crate::constants::{BITMASK_STEPS, DEFAULT_MARCH_STEPS, TILE_SIZE};
+use crate::constants::{DEFAULT_BITMASK_STEPS, DEFAULT_MARCH_STEPS, TILE_SIZE};
 use std::fmt;
 
 /// Which pass a variant implements.
@@ -219,8 +219,9 @@ pub enum Estimator {
     March,
     /// The visibility bitmask (Therrien, Levesque and Gilet 2023): in place
     /// of the Halton segments, [`Estimator::bitmask_slices`] planes through
-    /// the pixel's eye ray, each marched [`BITMASK_STEPS`] times on either
-    /// side; each depth sample occupies the sectors, of 32 across the
+    /// the pixel's eye ray, each marched 2, 3 or 6 steps on either side
+    /// ([`BITMASK_STEPS`](crate::constants::BITMASK_STEPS), a variant each);
+    /// each depth sample occupies the sectors, of 32 across the
     /// slice's half circle above the surface, between its front and its
     /// back (`thickness` × radius behind), and the mask is read with the
     /// sectors' cosine weights. SSDO's bounce comes from the sectors each
@@ -264,34 +265,34 @@ impl Estimator {
     }
 
     /// Depth fetches of one pixel at `samples` samples, at most (an
-    /// off-screen step fetches nothing): the Halton set's segments, or the
-    /// bitmask's slices × 2 × [`BITMASK_STEPS`].
-    pub fn pixel_depth_fetches(self, samples: u32, march_steps: u32) -> u32 {
+    /// off-screen step fetches nothing), `steps` its key's
+    /// ([`Estimator::key_steps`]): the Halton set's segments, or the
+    /// bitmask's slices × 2 × steps.
+    pub fn pixel_depth_fetches(self, samples: u32, steps: u32) -> u32 {
         match self {
-            Estimator::Bitmask => Estimator::bitmask_slices(samples) * 2 * BITMASK_STEPS,
-            _ => crate::halton::hemisphere_samples(samples)
-                .iter()
-                .map(|s| self.depth_fetches(s.radius, march_steps))
-                .sum(),
+            Estimator::Bitmask => Estimator::bitmask_slices(samples, steps) * 2 * steps,
+            _ => crate::halton::hemisphere_samples(samples).iter().map(|s| self.depth_fetches(s.radius, steps)).sum(),
         }
     }
 
     /// The step count a variant of this estimator bakes in: `march_steps`
-    /// for march, 0 for the others (they take no steps), so that a key
-    /// never differs by a setting its shader ignores.
-    pub fn key_march_steps(self, march_steps: u32) -> u32 {
-        if self == Estimator::March {
-            march_steps
-        } else {
-            0
+    /// (per radius) for march, `bitmask_steps` (per slice side) for the
+    /// bitmask, 0 for the others (they take no steps), so that a key never
+    /// differs by a setting its shader ignores.
+    pub fn key_steps(self, march_steps: u32, bitmask_steps: u32) -> u32 {
+        match self {
+            Estimator::March => march_steps,
+            Estimator::Bitmask => bitmask_steps,
+            _ => 0,
         }
     }
 
-    /// The bitmask's slices at `samples` samples: as many depth fetches,
-    /// rounded, at 2 × [`BITMASK_STEPS`] a slice (10 → 1, 20 → 2, 30 → 3,
-    /// 40 → 3, 50 → 4). estimator.wgsl computes the same count.
-    pub fn bitmask_slices(samples: u32) -> u32 {
-        ((samples + BITMASK_STEPS) / (2 * BITMASK_STEPS)).max(1)
+    /// The bitmask's slices at `samples` samples and `steps` steps a side:
+    /// as many depth fetches, rounded, at 2 × steps a slice (at the default
+    /// 6: 10 → 1, 20 → 2, 30 → 3, 40 → 3, 50 → 4; at Bevy's 3: 20 → 3, its
+    /// High preset). estimator.wgsl computes the same count.
+    pub fn bitmask_slices(samples: u32, steps: u32) -> u32 {
+        ((samples + steps) / (2 * steps)).max(1)
     }
 
     /// Whether its variants bake the Halton set (and so the temporal
@@ -406,9 +407,10 @@ pub enum Key {
         signal: Signal,
         /// How a sample counts as blocked.
         estimator: Estimator,
-        /// March's steps per radius (2, 4, 8), baked in; 0 for the other
-        /// estimators ([`Estimator::key_march_steps`]).
-        march_steps: u32,
+        /// The estimator's steps, baked in: march's per radius (2, 4, 8), the
+        /// bitmask's per slice side (2, 3, 6); 0 for the others
+        /// ([`Estimator::key_steps`]).
+        steps: u32,
         /// Samples per pixel, baked in; `None`: generic.
         samples: Option<u32>,
         /// Tile edge in pixels (the workgroup edge).
@@ -531,12 +533,13 @@ fn tile_suffix(tile: u32) -> String {
     }
 }
 
-/// Suffix of march's keys at other than the default step count.
-fn steps_suffix(march_steps: u32) -> String {
-    if march_steps == 0 || march_steps == DEFAULT_MARCH_STEPS {
-        String::new()
-    } else {
-        format!("_m{march_steps}")
+/// Suffix of march's and the bitmask's keys at other than their default
+/// step count: `_m4`, `_b3`.
+fn steps_suffix(estimator: Estimator, steps: u32) -> String {
+    match estimator {
+        Estimator::March if steps != DEFAULT_MARCH_STEPS => format!("_m{steps}"),
+        Estimator::Bitmask if steps != DEFAULT_BITMASK_STEPS => format!("_b{steps}"),
+        _ => String::new(),
     }
 }
 
@@ -567,14 +570,14 @@ impl fmt::Display for Key {
             Key::ClassifyLevels => f.write_str("classify_levels"),
             Key::Classify => f.write_str("classify"),
             Key::ClassifyArgs => f.write_str("classify_args"),
-            Key::Occlusion { signal, estimator, march_steps, samples: Some(n), tile, phase, back_faces } => {
+            Key::Occlusion { signal, estimator, steps, samples: Some(n), tile, phase, back_faces } => {
                 let phase = if phase > 0 { format!("_p{phase}") } else { String::new() };
-                let (e, m) = (estimator.suffix(), steps_suffix(march_steps));
+                let (e, m) = (estimator.suffix(), steps_suffix(estimator, steps));
                 let (t, b) = (tile_suffix(tile), back_suffix(back_faces));
                 write!(f, "{}_s{n}{e}{m}{b}{t}{phase}", signal.name())
             }
-            Key::Occlusion { signal, estimator, march_steps, samples: None, tile, back_faces, .. } => {
-                let (e, m) = (estimator.suffix(), steps_suffix(march_steps));
+            Key::Occlusion { signal, estimator, steps, samples: None, tile, back_faces, .. } => {
+                let (e, m) = (estimator.suffix(), steps_suffix(estimator, steps));
                 let (t, b) = (tile_suffix(tile), back_suffix(back_faces));
                 write!(f, "{}_generic{e}{m}{b}{t}", signal.name())
             }

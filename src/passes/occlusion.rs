@@ -40,7 +40,7 @@ pub(super) fn plan(
             .map(|phase| Key::Occlusion {
                 signal: p.signal(),
                 estimator: p.config.estimator,
-                march_steps: p.config.estimator.key_march_steps(p.config.march_steps),
+                steps: p.config.estimator.key_steps(p.config.march_steps, p.config.bitmask_steps),
                 samples: p.specialised(samples),
                 tile: p.config.tile_size,
                 phase,

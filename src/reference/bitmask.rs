@@ -2,7 +2,6 @@
 //! estimator.wgsl, ssao.wgsl and ssdo.wgsl, operation for operation.
 
 use super::{decode_normal, hash_u32, occluder_radiance, pixel_rotation, uv_of, Frame, Image};
-use crate::constants::BITMASK_STEPS;
 use crate::Estimator;
 use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_PI_2, PI};
@@ -74,8 +73,8 @@ fn slice(at: &At, angle: f32, reach: f32) -> Slice {
     let mut mask = 0u32;
     let mut out = Slice::default();
     for side_sign in [-1.0f32, 1.0] {
-        for k in 0..BITMASK_STEPS {
-            let t = (k + 1) as f32 / BITMASK_STEPS as f32;
+        for k in 0..f.bitmask_steps {
+            let t = (k + 1) as f32 / f.bitmask_steps as f32;
             let step_uv = at.uv + texel * (side_sign * radius_texels * t);
             let texel_of = (step_uv * f.compute).as_uvec2();
             let on_screen = step_uv.cmpge(Vec2::ZERO).all() && step_uv.cmple(Vec2::ONE).all();
@@ -153,7 +152,7 @@ pub(super) fn pixel(
     let at = At { f, depth, normals, direct, pixel: (x, y), uv, hardware_depth, p, n, v };
     let angle = pixel_rotation(x, y);
     let jitter = jitter(x, y);
-    let slices = Estimator::bitmask_slices(samples);
+    let slices = Estimator::bitmask_slices(samples, f.bitmask_steps);
     let (mut open, mut total, mut environment, mut bounce) = (0.0, 0.0, Vec3::ZERO, Vec3::ZERO);
     for j in 0..slices {
         let phi = (j as f32 + angle * 0.159_154_94) * (PI / slices as f32);

@@ -41,6 +41,9 @@ pub fn render_args(scene: &str, config: &Config, (width, height): (u32, u32), sc
     if config.estimator == ssgi::Estimator::March && config.march_steps != default.march_steps {
         args.push(format!("--march-steps {}", config.march_steps));
     }
+    if config.estimator == ssgi::Estimator::Bitmask && config.bitmask_steps != default.bitmask_steps {
+        args.push(format!("--bitmask-steps {}", config.bitmask_steps));
+    }
     if config.back_faces {
         args.push("--back-faces".into());
     }
@@ -78,6 +81,9 @@ pub fn grid(config: &Config) -> String {
     }
     if config.estimator == ssgi::Estimator::March && config.march_steps != Config::default().march_steps {
         lines.push(format!("march_steps: [{}]", config.march_steps));
+    }
+    if config.estimator == ssgi::Estimator::Bitmask && config.bitmask_steps != Config::default().bitmask_steps {
+        lines.push(format!("bitmask_steps: [{}]", config.bitmask_steps));
     }
     lines.push(format!("samples: [{}]", samples.join(", ")));
     if config.filter_kernel > 1 {

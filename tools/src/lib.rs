@@ -24,8 +24,8 @@ pub mod viewer;
 
 pub use error::{Error, Result};
 
-/// The default grid: both methods, every estimator (march at each step
-/// count), every sample count, every kernel,
+/// The default grid: both methods, every estimator (march and the bitmask
+/// at each step count), every sample count, every kernel,
 /// scale and tile size, the adaptive passes, the 2D filter (for measuring against the
 /// separable one, which is the default), the generic variants and the fetch
 /// rate microbenchmark (for the bench), the scene renderer's raster passes,
@@ -34,6 +34,7 @@ pub static DEFAULT_VARIANTS: ssgi::Registry = ssgi::variants! {
     method: [ssao, ssdo],
     estimator: [point, thickness, reach, march, bitmask],
     march_steps: [2, 4, 8],
+    bitmask_steps: [2, 3, 6],
     samples: [10, 20, 30, 40, 50],
     filter_kernel: [3, 5, 7, 9],
     upsample_kernel: [2, 3, 5],

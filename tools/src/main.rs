@@ -261,6 +261,11 @@ struct ConfigArgs {
     /// 2, 4 or 8 (more find thinner occluders, at more depth fetches).
     #[arg(long, default_value_t = Config::default().march_steps)]
     march_steps: u32,
+    /// The bitmask estimator's steps on either side of the pixel along each
+    /// slice: 2, 3 or 6 (fewer march more slices at the same sample count;
+    /// 2 and 3 are Bevy's).
+    #[arg(long, default_value_t = Config::default().bitmask_steps)]
+    bitmask_steps: u32,
     /// Draw the back-face layer (the scene again, front faces culled) and
     /// take each occluder's own thickness from it where it shows the
     /// occluder's back (thickness, march and bitmask estimators).
@@ -568,6 +573,7 @@ impl ConfigArgs {
             estimator: self.estimator,
             thickness: self.thickness,
             march_steps: self.march_steps,
+            bitmask_steps: self.bitmask_steps,
             back_faces: self.back_faces,
             bias: self.bias,
             scale: self.scale,

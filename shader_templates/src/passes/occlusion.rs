@@ -1,5 +1,5 @@
 //! The occlusion pass (ssao.wgsl, ssdo.wgsl): one variant per signal layout,
-//! tile size, estimator (march: per step count) and sample count, its Halton set baked in as
+//! tile size, estimator (march and bitmask: per step count) and sample count, its Halton set baked in as
 //! unrolled literals; with temporal accumulation, one per phase of the
 //! temporal set. The bent-normal layouts take the Halton estimators alone
 //! and no temporal phases (the temporal pass does not carry them); so do
@@ -50,29 +50,32 @@ pub(super) const PASS: Pass = Pass {
     },
 };
 
-/// Each estimator with each step count the grid gives it (march's steps, 0
-/// for the others).
+/// Each estimator with each step count the grid gives it (march's and the
+/// bitmask's steps, 0 for the others).
 fn estimators(grid: &Grid, estimators: impl Iterator<Item = Estimator>) -> Vec<(Estimator, u32)> {
-    estimators.flat_map(|e| grid.march_steps_of(e).into_iter().map(move |steps| (e, steps))).collect()
+    estimators.flat_map(|e| grid.steps_of(e).into_iter().map(move |steps| (e, steps))).collect()
 }
 
 fn spec(
     signal: Signal,
-    (estimator, march_steps): (Estimator, u32),
+    (estimator, steps): (Estimator, u32),
     samples: Option<u32>,
     tile: u32,
     phase: u32,
     back_faces: bool,
 ) -> Spec {
-    let key = Key::Occlusion { signal, estimator, march_steps, samples, tile, phase, back_faces };
+    let key = Key::Occlusion { signal, estimator, steps, samples, tile, phase, back_faces };
     let template = if signal.method() == Method::Ssao { "ssao.wgsl" } else { "ssdo.wgsl" };
     let mut s = Spec::compute(key, template)
         .param("TILE_SIZE", format!("{tile}u"))
         .flags(&[estimator.flag()])
         .flags(signal.occlusion_flags());
-    // The other estimators never read MARCH_STEPS (the shared default stands).
-    if march_steps > 0 {
-        s = s.param("MARCH_STEPS", format!("{march_steps}u"));
+    // Each estimator that steps bakes its own count; the others never read
+    // MARCH_STEPS or BITMASK_STEPS (the shared defaults stand).
+    match estimator {
+        Estimator::March => s = s.param("MARCH_STEPS", format!("{steps}u")),
+        Estimator::Bitmask => s = s.param("BITMASK_STEPS", format!("{steps}u")),
+        _ => {}
     }
     if back_faces {
         s = s.flags(&["back"]);

@@ -224,8 +224,8 @@ pub fn bounds(
                 let s = f64::from(config.scale);
                 (depth * (s * s) + normal, compute)
             }
-            Key::Occlusion { estimator, march_steps, .. } if samples.is_finite() => {
-                let depths = estimator.pixel_depth_fetches(samples as u32, march_steps);
+            Key::Occlusion { estimator, steps, .. } if samples.is_finite() => {
+                let depths = estimator.pixel_depth_fetches(samples as u32, steps);
                 (pass(normal + Fetches { scattered32: f64::from(depths), ..Default::default() }), compute)
             }
             Key::Filter { axis, guides, .. } => {

@@ -2,7 +2,7 @@
 //! key pressed in the window and a `key` line of a script go through the
 //! same [`Action::for_key`], so a script replays exactly what a user does.
 
-use ssgi::constants::MARCH_STEPS;
+use ssgi::constants::{BITMASK_STEPS, MARCH_STEPS};
 use ssgi::{Adaptive, Config, Estimator, Method, Outputs, Samples, Temporal};
 
 /// The buffer the window shows.
@@ -81,8 +81,8 @@ pub enum Action {
     CycleUpsample,
     /// Temporal accumulation on or off.
     ToggleTemporal,
-    /// point → thickness → reach → march at 2, 4, 8 steps → bitmask
-    /// (without temporal accumulation) → point.
+    /// point → thickness → reach → march at 2, 4, 8 steps → bitmask at 2,
+    /// 3, 6 steps (without temporal accumulation) → point.
     CycleEstimator,
     /// The back-face layer ([`Config::back_faces`]) on or off.
     ToggleBackFaces,
@@ -113,7 +113,7 @@ pub const KEYS: [(&str, &str); 21] = [
     ("f", "filter kernel: off, 3, 5, 7, 9"),
     ("u", "upsampling kernel: 2 (bilinear footprint), 3, 5"),
     ("t", "temporal accumulation on/off"),
-    ("e", "estimator: point, thickness, reach, march (2, 4, 8 steps), bitmask"),
+    ("e", "estimator: point, thickness, reach, march (2, 4, 8 steps), bitmask (2, 3, 6 steps)"),
     ("b", "back-face layer on/off (thickness, march, bitmask; no temporal)"),
     ("Tab", "next buffer (Shift+Tab: previous)"),
     ("F1 .. F9", "final, occlusion, bounce, normals, depth, importance, tiles, bent normals, motion vectors"),
@@ -232,18 +232,24 @@ impl Controls {
                 let usable: Vec<(Estimator, u32)> = Estimator::ALL
                     .into_iter()
                     .filter(|e| c.temporal.is_none() || e.uses_halton_set())
-                    // March once per step count, the others (no steps, 0) once.
+                    // March and the bitmask once per step count, the others (no steps, 0) once.
                     .flat_map(|e| {
-                        let steps: &[u32] = if e == Estimator::March { &MARCH_STEPS } else { &[0] };
+                        let steps: &[u32] = match e {
+                            Estimator::March => &MARCH_STEPS,
+                            Estimator::Bitmask => &BITMASK_STEPS,
+                            _ => &[0],
+                        };
                         steps.iter().map(move |&s| (e, s))
                     })
                     .collect();
-                let now = (c.estimator, c.estimator.key_march_steps(c.march_steps));
+                let now = (c.estimator, c.estimator.key_steps(c.march_steps, c.bitmask_steps));
                 let at = usable.iter().position(|&pair| pair == now).map_or(0, |i| i + 1);
                 let (estimator, steps) = usable[at % usable.len()];
                 c.estimator = estimator;
-                if steps > 0 {
-                    c.march_steps = steps;
+                match estimator {
+                    Estimator::March => c.march_steps = steps,
+                    Estimator::Bitmask => c.bitmask_steps = steps,
+                    _ => {}
                 }
             }
             Action::ToggleBackFaces => c.back_faces = !c.back_faces,
@@ -314,6 +320,7 @@ pub fn summary(config: &Config) -> String {
     let back = if config.back_faces { " + back faces" } else { "" };
     let steps = match config.estimator {
         Estimator::March => format!(" ({} steps)", config.march_steps),
+        Estimator::Bitmask => format!(" ({} steps)", config.bitmask_steps),
         _ => String::new(),
     };
     format!(
@@ -362,23 +369,25 @@ mod tests {
         assert_eq!(c.buffer, Buffer::Motion);
     }
 
-    /// `e` visits every estimator and each of march's step counts, and
-    /// skips the bitmask while temporal accumulation (which needs a Halton
-    /// set) is on.
+    /// `e` visits every estimator and each of march's and the bitmask's step
+    /// counts, and skips the bitmask while temporal accumulation (which
+    /// needs a Halton set) is on.
     #[test]
     fn the_estimator_key_skips_what_temporal_accumulation_cannot_run() {
         let visited = |temporal| {
             let mut c = Controls::new(Config { temporal, ..Config::default() });
-            (0..Estimator::ALL.len() + MARCH_STEPS.len() - 1)
+            (0..Estimator::ALL.len() + MARCH_STEPS.len() + BITMASK_STEPS.len() - 2)
                 .map(|_| {
                     c.config = c.configured(Action::CycleEstimator);
-                    (c.config.estimator, c.config.march_steps)
+                    let steps = c.config.estimator.key_steps(c.config.march_steps, c.config.bitmask_steps);
+                    (c.config.estimator, steps)
                 })
                 .collect::<Vec<_>>()
         };
         let all = visited(None);
         assert!(Estimator::ALL.iter().all(|e| all.iter().any(|(v, _)| v == e)), "{all:?}");
         assert!(MARCH_STEPS.iter().all(|&n| all.contains(&(Estimator::March, n))), "{all:?}");
+        assert!(BITMASK_STEPS.iter().all(|&n| all.contains(&(Estimator::Bitmask, n))), "{all:?}");
         // Back where it started: the cycle has one entry a step count.
         assert_eq!(all.last(), Some(&(Config::default().estimator, Config::default().march_steps)), "{all:?}");
         let with_temporal = visited(Some(ssgi::Temporal::default()));

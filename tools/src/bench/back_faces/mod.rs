@@ -3,7 +3,8 @@
 //!
 //! Each estimator that assumes a thickness (thickness, march at 2, 4 and 8
 //! steps per radius, bitmask, each at its best assumed thickness from
-//! `ssgi bench --estimators`) runs with and without the layer, judged
+//! `ssgi bench --estimators`; and the bitmask at Bevy's own settings, see
+//! [`BEVY_THICKNESS`]) runs with and without the layer, judged
 //! converged (50 samples, full resolution, unfiltered: the method's own
 //! error) and at the paper's settings. Cost, interleaved on every scene at
 //! the paper's settings: each setting's occlusion pass and GI, with and
@@ -24,61 +25,123 @@ use crate::frame::SceneFrame;
 use crate::scenes::Scene;
 use crate::timing::time_submission;
 use crate::Error;
-use ssgi::constants::DEFAULT_MARCH_STEPS;
+use ssgi::constants::{DEFAULT_BITMASK_STEPS, DEFAULT_MARCH_STEPS};
 use ssgi::{Config, Estimator, Gpu, Method, VariantCache};
 use std::path::PathBuf;
 use std::sync::Arc;
 
 /// An estimator that takes the layer, at its assumed thickness (kept where
-/// the layer shows no back) and, for march, its steps per radius.
+/// the layer shows no back) and, for march and the bitmask, its steps.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Setting {
     pub estimator: Estimator,
     pub thickness: f32,
-    /// March's steps per radius ([`Config::march_steps`]); the default for the others.
-    pub march_steps: u32,
+    /// The estimator's steps ([`Estimator::key_steps`]): march's per radius
+    /// ([`Config::march_steps`]), the bitmask's per slice side
+    /// ([`Config::bitmask_steps`]); 0 for the others.
+    pub steps: u32,
 }
 
 impl Setting {
-    const fn new(estimator: Estimator, thickness: f32, march_steps: u32) -> Setting {
-        Setting { estimator, thickness, march_steps }
+    const fn new(estimator: Estimator, thickness: f32, steps: u32) -> Setting {
+        Setting { estimator, thickness, steps }
+    }
+
+    /// An estimator at its default steps.
+    const fn of_estimator(estimator: Estimator, thickness: f32) -> Setting {
+        let steps = match estimator {
+            Estimator::March => DEFAULT_MARCH_STEPS,
+            Estimator::Bitmask => DEFAULT_BITMASK_STEPS,
+            _ => 0,
+        };
+        Setting::new(estimator, thickness, steps)
     }
 
     fn config(self, config: Config, back_faces: bool) -> Config {
-        Config {
-            estimator: self.estimator,
-            thickness: self.thickness,
-            march_steps: self.march_steps,
-            back_faces,
-            ..config
+        let mut c = Config { estimator: self.estimator, thickness: self.thickness, back_faces, ..config };
+        match self.estimator {
+            Estimator::March => c.march_steps = self.steps,
+            Estimator::Bitmask => c.bitmask_steps = self.steps,
+            _ => {}
         }
+        c
     }
 
     fn label(self, back_faces: bool) -> String {
         let steps = match self.estimator {
-            Estimator::March if self.march_steps != DEFAULT_MARCH_STEPS => format!(", {} steps", self.march_steps),
+            Estimator::March if self.steps != DEFAULT_MARCH_STEPS => format!(", {} steps", self.steps),
+            Estimator::Bitmask if self.steps != DEFAULT_BITMASK_STEPS => format!(", {} steps", self.steps),
             _ => String::new(),
         };
+        let bevy = if self.is_bevy() { " (Bevy)" } else { "" };
         let back = if back_faces { " + back faces" } else { "" };
-        format!("{} {}{steps}{back}", self.estimator.name(), self.thickness)
+        // Three decimals at most (Bevy's thickness is 0.3432 …), no trailing zeros.
+        let thickness = format!("{:.3}", self.thickness);
+        let thickness = thickness.trim_end_matches('0').trim_end_matches('.');
+        format!("{} {thickness}{steps}{bevy}{back}", self.estimator.name())
+    }
+
+    /// Whether it is one of Bevy's own settings of the bitmask ([`BEVY`]).
+    fn is_bevy(self) -> bool {
+        BEVY.contains(&self)
     }
 
     fn of(e: &ErrorRecord) -> Setting {
-        Setting::new(e.estimator, e.thickness, e.march_steps)
+        let steps = match e.estimator {
+            Estimator::March => e.march_steps,
+            Estimator::Bitmask => e.bitmask_steps,
+            _ => 0,
+        };
+        Setting::new(e.estimator, e.thickness, steps)
+    }
+
+    /// March's steps per radius, for the records (the default for the other estimators).
+    fn march_steps(self) -> u32 {
+        if self.estimator == Estimator::March {
+            self.steps
+        } else {
+            DEFAULT_MARCH_STEPS
+        }
+    }
+
+    /// The bitmask's steps per slice side, for the records (the default for the other estimators).
+    fn bitmask_steps(self) -> u32 {
+        if self.estimator == Estimator::Bitmask {
+            self.steps
+        } else {
+            DEFAULT_BITMASK_STEPS
+        }
     }
 }
 
 /// What every setting is judged against: march at its default steps, without the layer.
-pub const MARCH: Setting = Setting::new(Estimator::March, 0.5, DEFAULT_MARCH_STEPS);
+pub const MARCH: Setting = Setting::of_estimator(Estimator::March, 0.5);
+
+/// Bevy's assumed thickness as a fraction of the radius: Bevy's SSAO (0.15
+/// on, the visibility bitmask) assumes a constant object thickness of 0.25
+/// view-space units with an effect radius of 0.5 × 1.457 = 0.7285 units.
+/// Here both scale with the scene's radius, so that Bevy's settings are
+/// judged against the same truth as every other.
+pub const BEVY_THICKNESS: f32 = 0.25 / 0.7285;
+
+/// Bevy's settings of the bitmask: its thickness, and its presets' steps
+/// per slice side, 2 (Low: 1 slice, Medium: 2) and 3 (High: 3 slices,
+/// Ultra: 9). The slices follow from the sample count here, at 2 × steps
+/// depth fetches a slice ([`Estimator::bitmask_slices`]): at the paper's
+/// 10 samples 3 slices of 2 and 2 of 3, converged (50) 13 of 2 and 8 of 3.
+pub const BEVY: [Setting; 2] =
+    [Setting::new(Estimator::Bitmask, BEVY_THICKNESS, 2), Setting::new(Estimator::Bitmask, BEVY_THICKNESS, 3)];
 
 /// Each estimator at its best assumed thickness (bench/lavapipe-estimators),
-/// march at each step count.
-pub const SETTINGS: [Setting; 5] = [
-    Setting::new(Estimator::Thickness, 0.75, DEFAULT_MARCH_STEPS),
+/// march at each step count, and the bitmask at Bevy's settings.
+pub const SETTINGS: [Setting; 7] = [
+    Setting::of_estimator(Estimator::Thickness, 0.75),
     MARCH,
     Setting::new(Estimator::March, 0.5, 4),
     Setting::new(Estimator::March, 0.5, 8),
-    Setting::new(Estimator::Bitmask, 0.75, DEFAULT_MARCH_STEPS),
+    Setting::of_estimator(Estimator::Bitmask, 0.75),
+    BEVY[0],
+    BEVY[1],
 ];
 /// The targets: the chosen setting's converged RMSE at least this
 /// fraction below march's on [`SCENES_TARGET`] scenes for both methods; its
@@ -139,6 +202,9 @@ pub struct ErrorRecord {
     /// March's steps per radius (2 in results from before the step count was a setting).
     #[serde(default = "default_march_steps")]
     pub march_steps: u32,
+    /// The bitmask's steps per slice side (6 in results from before the step count was a setting).
+    #[serde(default = "default_bitmask_steps")]
+    pub bitmask_steps: u32,
     pub back_faces: bool,
     pub converged_rmse: f32,
     pub converged_mean_error: f32,
@@ -153,6 +219,8 @@ pub struct Choice {
     pub thickness: f32,
     #[serde(default = "default_march_steps")]
     pub march_steps: u32,
+    #[serde(default = "default_bitmask_steps")]
+    pub bitmask_steps: u32,
     /// Mean over the choice's scenes and both methods of its converged RMSE
     /// over march's without the layer.
     pub relative_rmse: f32,
@@ -188,6 +256,10 @@ pub struct ChangeMap {
 
 fn default_march_steps() -> u32 {
     DEFAULT_MARCH_STEPS
+}
+
+fn default_bitmask_steps() -> u32 {
+    DEFAULT_BITMASK_STEPS
 }
 
 /// Whether `scene` takes part in the choice (else it is held out).
@@ -259,7 +331,8 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<BackFaceResults, Error> {
                         method: method.name().into(),
                         estimator: setting.estimator,
                         thickness: setting.thickness,
-                        march_steps: setting.march_steps,
+                        march_steps: setting.march_steps(),
+                        bitmask_steps: setting.bitmask_steps(),
                         back_faces: back,
                         converged_rmse: c.rmse,
                         converged_mean_error: c.bias,
@@ -376,7 +449,8 @@ pub fn choose(errors: &[ErrorRecord]) -> Option<Choice> {
             (!relative.is_empty()).then(|| Choice {
                 estimator: setting.estimator,
                 thickness: setting.thickness,
-                march_steps: setting.march_steps,
+                march_steps: setting.march_steps(),
+                bitmask_steps: setting.bitmask_steps(),
                 relative_rmse: relative.iter().sum::<f32>() / relative.len() as f32,
             })
         })
@@ -397,7 +471,8 @@ mod tests {
             method: method.into(),
             estimator: setting.estimator,
             thickness: setting.thickness,
-            march_steps: setting.march_steps,
+            march_steps: setting.march_steps(),
+            bitmask_steps: setting.bitmask_steps(),
             back_faces,
             converged_rmse: rmse,
             converged_mean_error: bias,
@@ -416,7 +491,7 @@ mod tests {
     #[test]
     fn the_choice_and_the_standings_follow_the_records() {
         let (four, eight) = (SETTINGS[2], SETTINGS[3]);
-        assert_eq!((four.march_steps, eight.march_steps), (4, 8));
+        assert_eq!((four.steps, eight.steps), (4, 8));
         let mut errors = Vec::new();
         let mut ratios = Vec::new();
         for (i, scene) in crate::scenes::NAMES.iter().enumerate() {
@@ -431,6 +506,8 @@ mod tests {
         }
         let choice = choose(&errors).unwrap_or_else(|| panic!("no choice"));
         assert_eq!((choice.estimator, choice.march_steps), (Estimator::March, 8));
+        assert_eq!(Setting::of(&record("dragon", "ssao", (BEVY[1], false), 0.1, 0.0)), BEVY[1]);
+        assert_eq!(BEVY[1].label(true), "bitmask 0.343, 3 steps (Bevy) + back faces");
         assert!((choice.relative_rmse - 0.6).abs() < 1e-5, "{}", choice.relative_rmse);
         let r = BackFaceResults {
             command: String::new(),

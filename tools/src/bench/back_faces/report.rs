@@ -162,7 +162,12 @@ pub fn markdown(r: &BackFaceResults) -> String {
 
 /// The choice and the issue's targets, each met or missed.
 fn targets(r: &BackFaceResults, c: Choice) -> String {
-    let setting = Setting::new(c.estimator, c.thickness, c.march_steps);
+    let steps = match c.estimator {
+        Estimator::March => c.march_steps,
+        Estimator::Bitmask => c.bitmask_steps,
+        _ => 0,
+    };
+    let setting = Setting::new(c.estimator, c.thickness, steps);
     let mut md = format!(
         "\n## The choice and the targets\n\nRule: of the settings with the layer, the lowest mean converged RMSE \
          relative to march's default (2 steps, no layer), over {} and both methods. Chosen: **{}** ({:.3}).\n\n",
@@ -289,12 +294,14 @@ impl charts::Figure for Front<'_> {
         DB::ErrorType: 'static,
     {
         use plotters::prelude::*;
-        const COLORS: [RGBColor; 5] = [
+        const COLORS: [RGBColor; 7] = [
             RGBColor(31, 119, 180),
             RGBColor(44, 160, 44),
             RGBColor(214, 39, 40),
             RGBColor(148, 103, 189),
             RGBColor(255, 127, 14),
+            RGBColor(140, 86, 75),
+            RGBColor(227, 119, 194),
         ];
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let panels = root.split_evenly((2, 2));
