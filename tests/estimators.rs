@@ -208,66 +208,87 @@ fn extreme_settings_stay_finite_and_match() {
     }
 }
 
-/// A step count outside 2, 4, 8, or one the grid did not generate, is
-/// refused by name; the other estimators ignore it.
-#[test]
-fn bad_and_missing_march_steps_are_named() {
-    for march_steps in [0, 1, 3, 16] {
-        let Err(err) = Config { march_steps, ..Config::default() }.validate(&DEFAULT_VARIANTS) else {
-            panic!("march_steps {march_steps} was accepted");
-        };
-        assert!(matches!(err, Error::InvalidConfig { field: "march_steps", .. }), "{march_steps}: {err}");
-        assert!(err.to_string().contains("2, 4 or 8"), "{err}");
-    }
-    static TWO_STEPS: ssgi::Registry =
-        ssgi::variants! { method: [ssao], estimator: [point, march], samples: [10], scale: [1] };
-    let config = Config { method: Method::Ssao, scale: 1, filter_kernel: 1, march_steps: 4, ..Config::default() };
-    let Err(err) = config.validate(&TWO_STEPS) else { panic!("4 steps in a grid of 2 was accepted") };
-    assert!(matches!(err, Error::NotInGrid { field: "march_steps", .. }), "{err}");
-    assert!(err.to_string().contains("[2]") && err.to_string().contains("add it to the grid"), "{err}");
-    let point = Config { estimator: Estimator::Point, ..config };
-    if let Err(e) = point.validate(&TWO_STEPS) {
-        panic!("the point estimator, which takes no steps, was refused for march_steps: {e}");
-    }
-    static FOUR_STEPS: ssgi::Registry =
-        ssgi::variants! { method: [ssao], samples: [10], scale: [1], march_steps: [2, 4] };
-    assert_eq!(config.validate(&FOUR_STEPS).map_err(|e| e.to_string()), Ok(()));
-    assert!(FOUR_STEPS.find("ssao_s10_m4").is_ok() && FOUR_STEPS.find("ssao_s10").is_ok());
+/// A step-count setting at its extremes: each bad count refused by name,
+/// with the counts it takes; a count the grid did not generate refused as
+/// not in the grid, naming the grid's; the estimator that takes no such
+/// steps accepting it; and a grid that lists the count generating its
+/// variant beside the default's.
+struct StepsCase {
+    field: &'static str,
+    /// Configurations with a count outside the range, and the range in words.
+    bad: Vec<Config>,
+    takes: &'static str,
+    /// A count the first grid lacks, and that grid's list as the error gives it.
+    missing: Config,
+    grid: &'static ssgi::Registry,
+    grid_list: &'static str,
+    /// The same configuration with an estimator that ignores the setting.
+    ignored_by: Estimator,
+    /// A grid with the count, and the variant names it must hold.
+    with_count: &'static ssgi::Registry,
+    names: [&'static str; 2],
 }
 
-/// A bitmask step count outside 2, 3, 6, or one the grid did not generate,
+fn check_steps(c: StepsCase) {
+    for config in &c.bad {
+        let Err(err) = config.validate(&DEFAULT_VARIANTS) else { panic!("{} {config:?} was accepted", c.field) };
+        assert!(matches!(err, Error::InvalidConfig { field, .. } if field == c.field), "{err}");
+        assert!(err.to_string().contains(c.takes), "{err}");
+    }
+    let Err(err) = c.missing.validate(c.grid) else { panic!("{} not in the grid was accepted", c.field) };
+    assert!(matches!(err, Error::NotInGrid { field, .. } if field == c.field), "{err}");
+    assert!(err.to_string().contains(c.grid_list) && err.to_string().contains("add it to the grid"), "{err}");
+    let other = Config { estimator: c.ignored_by, ..c.missing };
+    if let Err(e) = other.validate(c.grid) {
+        panic!("{:?}, which takes no such steps, was refused for {}: {e}", c.ignored_by, c.field);
+    }
+    assert_eq!(c.missing.validate(c.with_count).map_err(|e| e.to_string()), Ok(()));
+    for name in c.names {
+        assert!(c.with_count.find(name).is_ok(), "{name} not generated");
+    }
+}
+
+/// March's step count outside 2, 4, 8, or one the grid did not generate,
 /// is refused by name; the other estimators ignore it.
 #[test]
+fn bad_and_missing_march_steps_are_named() {
+    static TWO_STEPS: ssgi::Registry =
+        ssgi::variants! { method: [ssao], estimator: [point, march], samples: [10], scale: [1] };
+    static FOUR_STEPS: ssgi::Registry =
+        ssgi::variants! { method: [ssao], samples: [10], scale: [1], march_steps: [2, 4] };
+    check_steps(StepsCase {
+        field: "march_steps",
+        bad: [0, 1, 3, 16].map(|march_steps| Config { march_steps, ..Config::default() }).into(),
+        takes: "2, 4 or 8",
+        missing: Config { method: Method::Ssao, scale: 1, filter_kernel: 1, march_steps: 4, ..Config::default() },
+        grid: &TWO_STEPS,
+        grid_list: "[2]",
+        ignored_by: Estimator::Point,
+        with_count: &FOUR_STEPS,
+        names: ["ssao_s10_m4", "ssao_s10"],
+    });
+}
+
+/// The bitmask's step count outside 2, 3, 6, or one the grid did not
+/// generate, is refused by name; the other estimators ignore it.
+#[test]
 fn bad_and_missing_bitmask_steps_are_named() {
-    for bitmask_steps in [0, 1, 4, 12] {
-        let config = Config { estimator: Estimator::Bitmask, bitmask_steps, ..Config::default() };
-        let Err(err) = config.validate(&DEFAULT_VARIANTS) else {
-            panic!("bitmask_steps {bitmask_steps} was accepted");
-        };
-        assert!(matches!(err, Error::InvalidConfig { field: "bitmask_steps", .. }), "{bitmask_steps}: {err}");
-        assert!(err.to_string().contains("2, 3 or 6"), "{err}");
-    }
     static SIX_STEPS: ssgi::Registry =
         ssgi::variants! { method: [ssao], estimator: [march, bitmask], samples: [10], scale: [1] };
-    let config = Config {
-        method: Method::Ssao,
-        scale: 1,
-        filter_kernel: 1,
-        estimator: Estimator::Bitmask,
-        bitmask_steps: 3,
-        ..Config::default()
-    };
-    let Err(err) = config.validate(&SIX_STEPS) else { panic!("3 steps in a grid of 6 was accepted") };
-    assert!(matches!(err, Error::NotInGrid { field: "bitmask_steps", .. }), "{err}");
-    assert!(err.to_string().contains("[6]") && err.to_string().contains("add it to the grid"), "{err}");
-    let march = Config { estimator: Estimator::March, ..config };
-    if let Err(e) = march.validate(&SIX_STEPS) {
-        panic!("march, which takes no bitmask steps, was refused for bitmask_steps: {e}");
-    }
     static BEVY_STEPS: ssgi::Registry =
         ssgi::variants! { method: [ssao], estimator: [bitmask], samples: [10], scale: [1], bitmask_steps: [3, 6] };
-    assert_eq!(config.validate(&BEVY_STEPS).map_err(|e| e.to_string()), Ok(()));
-    assert!(BEVY_STEPS.find("ssao_s10_bitmask_b3").is_ok() && BEVY_STEPS.find("ssao_s10_bitmask").is_ok());
+    let bitmask = Config { estimator: Estimator::Bitmask, ..Config::default() };
+    check_steps(StepsCase {
+        field: "bitmask_steps",
+        bad: [0, 1, 4, 12].map(|bitmask_steps| Config { bitmask_steps, ..bitmask }).into(),
+        takes: "2, 3 or 6",
+        missing: Config { method: Method::Ssao, scale: 1, filter_kernel: 1, bitmask_steps: 3, ..bitmask },
+        grid: &SIX_STEPS,
+        grid_list: "[6]",
+        ignored_by: Estimator::March,
+        with_count: &BEVY_STEPS,
+        names: ["ssao_s10_bitmask_b3", "ssao_s10_bitmask"],
+    });
 }
 
 #[test]
