@@ -121,8 +121,9 @@ struct BenchArgs {
     #[arg(long, conflicts_with_all = ["filters", "shaders", "triangles", "temporal", "estimators", "in_app"])]
     bent_normals: bool,
     /// Only the back-face layer and march's step count: each estimator that
-    /// assumes a thickness (march at 2, 4 and 8 steps) with and without the
-    /// layer against the ray-traced truth (converged and at the paper's
+    /// assumes a thickness (march at 2, 4 and 8 steps; the bitmask also at
+    /// Bevy's settings) with and without the layer against the ray-traced
+    /// truth (converged and at the paper's
     /// settings), its occlusion pass and GI against march's default and the
     /// extra raster, interleaved (default: the four scenes and the held-out
     /// CornellBox-Original.obj at 512x384; --quick: cornell at 96x72; pass --out).

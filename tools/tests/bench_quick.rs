@@ -183,7 +183,9 @@ fn bench_quick_writes_sane_results_and_tune_picks_from_them() {
 
 /// `ssgi bench --quick --scene` on an OBJ given by a path with folders,
 /// relative (to the working directory) and absolute: the truth pictures are
-/// named by the scene (its file name), not by the path.
+/// named by the scene (its file name), not by the path. The upsampling
+/// sweep judges its scene as the main sweep does (the same `SceneJudge`,
+/// which writes them) in a quarter of the main quick sweep's time.
 #[test]
 fn bench_takes_a_mesh_by_a_path_with_folders() {
     let dir = std::env::temp_dir().join(format!("ssgi-bench-path-{}", std::process::id()));
@@ -193,7 +195,7 @@ fn bench_takes_a_mesh_by_a_path_with_folders() {
         let (out, cache) = (dir.join(run), dir.join("cache"));
         let out_s = out.to_string_lossy().into_owned();
         let cache_s = cache.to_string_lossy().into_owned();
-        let args = ["bench", "--quick", "--scene", path, "--size", "48x36", "--gt-samples", "16"];
+        let args = ["bench", "--quick", "--upsampling", "--scene", path, "--size", "48x36", "--gt-samples", "16"];
         let output = Command::new(env!("CARGO_BIN_EXE_ssgi"))
             .args(args)
             .args(["--out", &out_s, "--cache", &cache_s])
