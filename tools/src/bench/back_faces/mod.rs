@@ -31,49 +31,43 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// An estimator that takes the layer, at its assumed thickness (kept where
-/// the layer shows no back) and, for march and the bitmask, its steps.
+/// the layer shows no back) and, for march and the bitmask, its steps (the
+/// other estimators' stay at the defaults, which their shaders ignore).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Setting {
     pub estimator: Estimator,
     pub thickness: f32,
-    /// The estimator's steps ([`Estimator::key_steps`]): march's per radius
-    /// ([`Config::march_steps`]), the bitmask's per slice side
-    /// ([`Config::bitmask_steps`]); 0 for the others.
-    pub steps: u32,
+    /// March's steps per radius ([`Config::march_steps`]).
+    pub march_steps: u32,
+    /// The bitmask's steps per slice side ([`Config::bitmask_steps`]).
+    pub bitmask_steps: u32,
 }
 
 impl Setting {
-    const fn new(estimator: Estimator, thickness: f32, steps: u32) -> Setting {
-        Setting { estimator, thickness, steps }
+    /// `estimator` at `thickness` and the default steps.
+    const fn new(estimator: Estimator, thickness: f32) -> Setting {
+        Setting { estimator, thickness, march_steps: DEFAULT_MARCH_STEPS, bitmask_steps: DEFAULT_BITMASK_STEPS }
     }
 
-    /// An estimator at its default steps.
-    const fn of_estimator(estimator: Estimator, thickness: f32) -> Setting {
-        let steps = match estimator {
-            Estimator::March => DEFAULT_MARCH_STEPS,
-            Estimator::Bitmask => DEFAULT_BITMASK_STEPS,
-            _ => 0,
-        };
-        Setting::new(estimator, thickness, steps)
+    const fn with_march_steps(self, march_steps: u32) -> Setting {
+        Setting { march_steps, ..self }
+    }
+
+    const fn with_bitmask_steps(self, bitmask_steps: u32) -> Setting {
+        Setting { bitmask_steps, ..self }
     }
 
     fn config(self, config: Config, back_faces: bool) -> Config {
-        let mut c = Config { estimator: self.estimator, thickness: self.thickness, back_faces, ..config };
-        match self.estimator {
-            Estimator::March => c.march_steps = self.steps,
-            Estimator::Bitmask => c.bitmask_steps = self.steps,
-            _ => {}
-        }
-        c
+        let (estimator, thickness) = (self.estimator, self.thickness);
+        let (march_steps, bitmask_steps) = (self.march_steps, self.bitmask_steps);
+        Config { estimator, thickness, march_steps, bitmask_steps, back_faces, ..config }
     }
 
     fn label(self, back_faces: bool) -> String {
-        let steps = match self.estimator {
-            Estimator::March if self.steps != DEFAULT_MARCH_STEPS => format!(", {} steps", self.steps),
-            Estimator::Bitmask if self.steps != DEFAULT_BITMASK_STEPS => format!(", {} steps", self.steps),
-            _ => String::new(),
-        };
-        let bevy = if self.is_bevy() { " (Bevy)" } else { "" };
+        let steps = self.estimator.key_steps(self.march_steps, self.bitmask_steps);
+        let default = self.estimator.key_steps(DEFAULT_MARCH_STEPS, DEFAULT_BITMASK_STEPS);
+        let steps = if steps != default { format!(", {steps} steps") } else { String::new() };
+        let bevy = if BEVY.contains(&self) { " (Bevy)" } else { "" };
         let back = if back_faces { " + back faces" } else { "" };
         // Three decimals at most (Bevy's thickness is 0.3432 …), no trailing zeros.
         let thickness = format!("{:.3}", self.thickness);
@@ -81,41 +75,13 @@ impl Setting {
         format!("{} {thickness}{steps}{bevy}{back}", self.estimator.name())
     }
 
-    /// Whether it is one of Bevy's own settings of the bitmask ([`BEVY`]).
-    fn is_bevy(self) -> bool {
-        BEVY.contains(&self)
-    }
-
     fn of(e: &ErrorRecord) -> Setting {
-        let steps = match e.estimator {
-            Estimator::March => e.march_steps,
-            Estimator::Bitmask => e.bitmask_steps,
-            _ => 0,
-        };
-        Setting::new(e.estimator, e.thickness, steps)
-    }
-
-    /// March's steps per radius, for the records (the default for the other estimators).
-    fn march_steps(self) -> u32 {
-        if self.estimator == Estimator::March {
-            self.steps
-        } else {
-            DEFAULT_MARCH_STEPS
-        }
-    }
-
-    /// The bitmask's steps per slice side, for the records (the default for the other estimators).
-    fn bitmask_steps(self) -> u32 {
-        if self.estimator == Estimator::Bitmask {
-            self.steps
-        } else {
-            DEFAULT_BITMASK_STEPS
-        }
+        Setting::new(e.estimator, e.thickness).with_march_steps(e.march_steps).with_bitmask_steps(e.bitmask_steps)
     }
 }
 
 /// What every setting is judged against: march at its default steps, without the layer.
-pub const MARCH: Setting = Setting::of_estimator(Estimator::March, 0.5);
+pub const MARCH: Setting = Setting::new(Estimator::March, 0.5);
 
 /// Bevy's assumed thickness as a fraction of the radius: Bevy's SSAO (0.15
 /// on, the visibility bitmask) assumes a constant object thickness of 0.25
@@ -129,17 +95,19 @@ pub const BEVY_THICKNESS: f32 = 0.25 / 0.7285;
 /// Ultra: 9). The slices follow from the sample count here, at 2 × steps
 /// depth fetches a slice ([`Estimator::bitmask_slices`]): at the paper's
 /// 10 samples 3 slices of 2 and 2 of 3, converged (50) 13 of 2 and 8 of 3.
-pub const BEVY: [Setting; 2] =
-    [Setting::new(Estimator::Bitmask, BEVY_THICKNESS, 2), Setting::new(Estimator::Bitmask, BEVY_THICKNESS, 3)];
+pub const BEVY: [Setting; 2] = [
+    Setting::new(Estimator::Bitmask, BEVY_THICKNESS).with_bitmask_steps(2),
+    Setting::new(Estimator::Bitmask, BEVY_THICKNESS).with_bitmask_steps(3),
+];
 
 /// Each estimator at its best assumed thickness (bench/lavapipe-estimators),
 /// march at each step count, and the bitmask at Bevy's settings.
 pub const SETTINGS: [Setting; 7] = [
-    Setting::of_estimator(Estimator::Thickness, 0.75),
+    Setting::new(Estimator::Thickness, 0.75),
     MARCH,
-    Setting::new(Estimator::March, 0.5, 4),
-    Setting::new(Estimator::March, 0.5, 8),
-    Setting::of_estimator(Estimator::Bitmask, 0.75),
+    MARCH.with_march_steps(4),
+    MARCH.with_march_steps(8),
+    Setting::new(Estimator::Bitmask, 0.75),
     BEVY[0],
     BEVY[1],
 ];
@@ -331,8 +299,8 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<BackFaceResults, Error> {
                         method: method.name().into(),
                         estimator: setting.estimator,
                         thickness: setting.thickness,
-                        march_steps: setting.march_steps(),
-                        bitmask_steps: setting.bitmask_steps(),
+                        march_steps: setting.march_steps,
+                        bitmask_steps: setting.bitmask_steps,
                         back_faces: back,
                         converged_rmse: c.rmse,
                         converged_mean_error: c.bias,
@@ -449,8 +417,8 @@ pub fn choose(errors: &[ErrorRecord]) -> Option<Choice> {
             (!relative.is_empty()).then(|| Choice {
                 estimator: setting.estimator,
                 thickness: setting.thickness,
-                march_steps: setting.march_steps(),
-                bitmask_steps: setting.bitmask_steps(),
+                march_steps: setting.march_steps,
+                bitmask_steps: setting.bitmask_steps,
                 relative_rmse: relative.iter().sum::<f32>() / relative.len() as f32,
             })
         })
@@ -471,8 +439,8 @@ mod tests {
             method: method.into(),
             estimator: setting.estimator,
             thickness: setting.thickness,
-            march_steps: setting.march_steps(),
-            bitmask_steps: setting.bitmask_steps(),
+            march_steps: setting.march_steps,
+            bitmask_steps: setting.bitmask_steps,
             back_faces,
             converged_rmse: rmse,
             converged_mean_error: bias,
@@ -491,7 +459,7 @@ mod tests {
     #[test]
     fn the_choice_and_the_standings_follow_the_records() {
         let (four, eight) = (SETTINGS[2], SETTINGS[3]);
-        assert_eq!((four.steps, eight.steps), (4, 8));
+        assert_eq!((four.march_steps, eight.march_steps), (4, 8));
         let mut errors = Vec::new();
         let mut ratios = Vec::new();
         for (i, scene) in crate::scenes::NAMES.iter().enumerate() {

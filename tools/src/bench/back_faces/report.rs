@@ -162,12 +162,8 @@ pub fn markdown(r: &BackFaceResults) -> String {
 
 /// The choice and the issue's targets, each met or missed.
 fn targets(r: &BackFaceResults, c: Choice) -> String {
-    let steps = match c.estimator {
-        Estimator::March => c.march_steps,
-        Estimator::Bitmask => c.bitmask_steps,
-        _ => 0,
-    };
-    let setting = Setting::new(c.estimator, c.thickness, steps);
+    let setting =
+        Setting::new(c.estimator, c.thickness).with_march_steps(c.march_steps).with_bitmask_steps(c.bitmask_steps);
     let mut md = format!(
         "\n## The choice and the targets\n\nRule: of the settings with the layer, the lowest mean converged RMSE \
          relative to march's default (2 steps, no layer), over {} and both methods. Chosen: **{}** ({:.3}).\n\n",
