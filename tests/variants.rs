@@ -4,20 +4,21 @@
 use ssgi::passes::Plan;
 use ssgi::registry::{PassKind, Stage};
 use ssgi::{Adaptive, Config, Error, Estimator, Method, Outputs, Samples, Shader, Temporal};
-use ssgi_tools::emit::{translate, Format};
+use ssgi_tools::emit::{Format, Parsed};
 use ssgi_tools::DEFAULT_VARIANTS;
 
 #[test]
 fn every_default_variant_translates_to_all_five_formats_and_each_app_module_to_wgsl() {
     for v in DEFAULT_VARIANTS.variants {
+        let parsed = Parsed::new(v).unwrap_or_else(|e| panic!("{e}"));
         for f in Format::ALL {
             // An app module has no entry point: it is WGSL for the app's own shader.
             if v.stage == Stage::Module && f != Format::Wgsl {
-                let e = translate(v, f).map(|_| ()).map_err(|e| e.to_string());
+                let e = parsed.write(f).map(|_| ()).map_err(|e| e.to_string());
                 assert!(e.as_ref().is_err_and(|e| e.contains("no entry point")), "{} {}: {e:?}", v.name, f.ext());
                 continue;
             }
-            let out = translate(v, f).unwrap_or_else(|e| panic!("{e}"));
+            let out = parsed.write(f).unwrap_or_else(|e| panic!("{e}"));
             assert!(!out.is_empty(), "{} {}: empty output", v.name, f.ext());
         }
     }

@@ -50,9 +50,33 @@ pub fn module(variant: &Variant) -> Result<(naga::Module, naga::valid::ModuleInf
     Ok((module, info))
 }
 
-/// The variant's entry point written in `format`: text, or SPIR-V words as bytes.
-pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
-    let (module, info) = module(variant)?;
+/// A variant parsed and validated once, to be written in several formats
+/// (each parse of a large variant costs more than one of the writes).
+pub struct Parsed<'a> {
+    variant: &'a Variant,
+    module: naga::Module,
+    info: naga::valid::ModuleInfo,
+}
+
+impl<'a> Parsed<'a> {
+    pub fn new(variant: &'a Variant) -> Result<Self, Error> {
+        let (module, info) = module(variant)?;
+        Ok(Self { variant, module, info })
+    }
+
+    /// The entry point written in `format`: text, or SPIR-V words as bytes.
+    pub fn write(&self, format: Format) -> Result<Vec<u8>, Error> {
+        let Self { variant, module, info } = self;
+        write(variant, module, info, format)
+    }
+}
+
+fn write(
+    variant: &Variant,
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    format: Format,
+) -> Result<Vec<u8>, Error> {
     let fail =
         |message: String| Error::Translate { key: variant.name.to_string(), format: format.ext().into(), message };
     let stage = match (format, naga_stage(variant.stage)) {
@@ -70,15 +94,15 @@ pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
         Format::Spv => {
             let options = naga::back::spv::Options { lang_version: (1, 3), ..Default::default() };
             let pipeline = naga::back::spv::PipelineOptions { shader_stage: stage, entry_point: entry };
-            let words = naga::back::spv::write_vec(&module, &info, &options, Some(&pipeline))
-                .map_err(|e| fail(e.to_string()))?;
+            let words =
+                naga::back::spv::write_vec(module, info, &options, Some(&pipeline)).map_err(|e| fail(e.to_string()))?;
             bytemuck::cast_slice(&words).to_vec()
         }
         Format::Msl => {
             let options = naga::back::msl::Options { lang_version: (2, 1), ..Default::default() };
             let pipeline = naga::back::msl::PipelineOptions { entry_point: Some((stage, entry)), ..Default::default() };
             let (text, _) =
-                naga::back::msl::write_string(&module, &info, &options, &pipeline).map_err(|e| fail(e.to_string()))?;
+                naga::back::msl::write_string(module, info, &options, &pipeline).map_err(|e| fail(e.to_string()))?;
             text.into_bytes()
         }
         Format::Hlsl => {
@@ -87,7 +111,7 @@ pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
             let pipeline = naga::back::hlsl::PipelineOptions { entry_point: Some((stage, entry)) };
             let mut text = String::new();
             naga::back::hlsl::Writer::new(&mut text, &options, &pipeline)
-                .write(&module, &info, None)
+                .write(module, info, None)
                 .map_err(|e| fail(e.to_string()))?;
             text.into_bytes()
         }
@@ -99,8 +123,8 @@ pub fn translate(variant: &Variant, format: Format) -> Result<Vec<u8>, Error> {
             let mut text = String::new();
             naga::back::glsl::Writer::new(
                 &mut text,
-                &module,
-                &info,
+                module,
+                info,
                 &options,
                 &pipeline,
                 naga::proc::BoundsCheckPolicies::default(),

@@ -379,8 +379,9 @@ fn emit<'a>(
     for v in variants {
         // An in-app module is WGSL for the app's own shader: it has no entry point to translate.
         let module = v.stage == ssgi::registry::Stage::Module;
+        let parsed = ssgi_tools::emit::Parsed::new(v)?;
         for &f in formats.iter().filter(|&&f| !module || f == Format::Wgsl) {
-            let bytes = ssgi_tools::emit::translate(v, f)?;
+            let bytes = parsed.write(f)?;
             let path = out.join(format!("{}.{}", v.name, f.ext()));
             output::write_atomic(&path, |tmp| std::fs::write(tmp, &bytes).map_err(|e| e.to_string()))?;
             written += 1;
