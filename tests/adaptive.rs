@@ -3,7 +3,7 @@
 //! (every tile in one list, empty lists, frames that are not a multiple of
 //! the tile size, quarter resolution).
 
-mod common;
+use crate::common;
 
 use common::synthetic::{self, SyntheticGBuffer};
 use ssgi::reference::{self, Image};

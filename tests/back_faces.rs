@@ -3,7 +3,7 @@
 //! estimator that takes it against the CPU reference, SSAO and SSDO, at
 //! half and at full resolution; and the configurations it refuses, by name.
 
-mod common;
+use crate::common;
 
 use common::read;
 use ssgi::reference::{self, Frame};

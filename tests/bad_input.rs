@@ -3,7 +3,7 @@
 //! over the memory budget, a lost device. Nothing panics. (Malformed meshes
 //! and the command line's errors: tools/tests/bad_input.rs.)
 
-mod common;
+use crate::common;
 
 use ssgi::{Config, Error, Method, Samples};
 use ssgi_tools::DEFAULT_VARIANTS;

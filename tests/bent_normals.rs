@@ -4,7 +4,7 @@
 //! them, the bound |bent| ≤ visibility, and the geometry they describe: on
 //! the open floor the normal, in front of a wall tilted away from it.
 
-mod common;
+use crate::common;
 
 use common::synthetic::{self, run, SyntheticGBuffer};
 use common::{diff, read};

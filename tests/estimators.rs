@@ -3,7 +3,7 @@
 //! the default one through the whole pipeline); and their settings at the
 //! extremes.
 
-mod common;
+use crate::common;
 
 use common::read;
 use ssgi::reference::{self, Frame};

@@ -2,7 +2,7 @@
 //! loader and the configuration (frame size, method, every Config field).
 //! Neither may panic; each returns a value or a typed error. CI runs the
 //! default 256 cases per property; `PROPTEST_CASES=2000000 cargo test
-//! --release --test fuzz` is the long run recorded in the README.
+//! --release --test integration fuzz::` is the long run recorded in the README.
 
 use proptest::prelude::*;
 use ssgi::{Config, Method, Samples};

@@ -2,7 +2,7 @@
 //! algorithm as the specialised variants: on the same G-buffer it gives the
 //! same outputs, so the bench's speed comparison compares like with like.
 
-mod common;
+use crate::common;
 
 use common::synthetic::{self, SyntheticGBuffer};
 use ssgi::{Config, Error, Method, Samples, Shader};

@@ -2,7 +2,7 @@
 //! frames of every scene. Each pass is checked in isolation: the CPU runs on
 //! the GPU's own input to that pass, read back.
 
-mod common;
+use crate::common;
 
 use common::{diff, max_relative_diff, read};
 use glam::Vec4;

@@ -4,7 +4,7 @@
 //! and resolution, within the tolerance on 8-bit display values;
 //! and the module the app includes is what its documentation says.
 
-mod common;
+use crate::common;
 
 use ssgi::registry::{PassKind, Stage};
 use ssgi::{Config, Method, Outputs};

@@ -3,7 +3,7 @@
 //! validation error (each run fails on one). Synthetic G-buffers
 //! (tests/common/synthetic.rs) make the extreme inputs.
 
-mod common;
+use crate::common;
 
 use common::synthetic::{self, assert_defined, run, SyntheticGBuffer};
 use glam::{Mat4, Vec3};

@@ -3,7 +3,7 @@
 //! exactly, a depth step uncovered by a moving camera is rejected, the GPU
 //! pass matches the CPU reference, and the extremes stay finite.
 
-mod common;
+use crate::common;
 
 use common::synthetic::{self, SyntheticGBuffer, Uploaded};
 use common::{diff, gpu, read};

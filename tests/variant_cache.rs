@@ -2,7 +2,7 @@
 //! a switch to a configuration compiles only what it adds, a switch back
 //! compiles nothing, and a cached pipeline computes what an uncached one does.
 
-mod common;
+use crate::common;
 
 use common::{gpu, read, synthetic::SyntheticGBuffer};
 use ssgi::passes::Plan;
