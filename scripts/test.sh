@@ -28,10 +28,24 @@ embed() {
 }
 
 step cargo fmt --all --check
-step cargo clippy --workspace --all-targets -- -D warnings
+# The lints: the tests' build compiles the workspace's own crates, every
+# target, with clippy's driver, as `cargo clippy --workspace --all-targets
+# -- -D warnings` would (the driver is rustc with clippy's lints, and
+# CLIPPY_ARGS is how cargo-clippy hands it its arguments); so they are
+# compiled once, linted and built, where `cargo clippy` would check them and
+# every dependency a second time (docs/testing.md). The dependencies are
+# compiled by rustc alone, as under `cargo clippy`.
+clippy_driver=$(command -v clippy-driver) || {
+    echo "clippy-driver not found: install clippy (rustup component add clippy)" >&2
+    exit 1
+}
+export RUSTC_WORKSPACE_WRAPPER=$clippy_driver CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
+step cargo test --workspace --all-targets --no-run --quiet
 step cargo test --workspace --no-fail-fast
 # Every public item documented, every intra-doc link resolved.
 RUSTDOCFLAGS="-D warnings" step cargo doc --workspace --no-deps --quiet
+# The packages and the app below are built as a user builds them.
+unset RUSTC_WORKSPACE_WRAPPER CLIPPY_ARGS
 # Each crate packages, and builds from its packaged sources alone: the
 # library with the one backend that examples/embed takes (its default
 # backends are built and tested above, and the sources are the same), so
