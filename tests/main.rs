@@ -1,6 +1,6 @@
 //! ssgi's integration tests, in one binary: each file below is a module
 //! (`cargo test --test integration stability::`). One binary links wgpu
-//! once, where one per file linked it fifteen times (docs/testing.md).
+//! once, where one per file linked it fourteen times (docs/testing.md).
 
 mod common;
 
