@@ -67,74 +67,70 @@ impl<'a> Parsed<'a> {
     /// The entry point written in `format`: text, or SPIR-V words as bytes.
     pub fn write(&self, format: Format) -> Result<Vec<u8>, Error> {
         let Self { variant, module, info } = self;
-        write(variant, module, info, format)
-    }
-}
-
-fn write(
-    variant: &Variant,
-    module: &naga::Module,
-    info: &naga::valid::ModuleInfo,
-    format: Format,
-) -> Result<Vec<u8>, Error> {
-    let fail =
-        |message: String| Error::Translate { key: variant.name.to_string(), format: format.ext().into(), message };
-    let stage = match (format, naga_stage(variant.stage)) {
-        (Format::Wgsl, _) => return Ok(variant.wgsl.as_bytes().to_vec()),
-        (_, Some(stage)) => stage,
-        (_, None) => {
-            let why =
-                "an app module has no entry point to translate: it is WGSL that the app includes in its own shader";
-            return Err(fail(why.into()));
-        }
-    };
-    let entry = variant.entry_point.to_string();
-    Ok(match format {
-        Format::Wgsl => variant.wgsl.as_bytes().to_vec(),
-        Format::Spv => {
-            let options = naga::back::spv::Options { lang_version: (1, 3), ..Default::default() };
-            let pipeline = naga::back::spv::PipelineOptions { shader_stage: stage, entry_point: entry };
-            let words =
-                naga::back::spv::write_vec(module, info, &options, Some(&pipeline)).map_err(|e| fail(e.to_string()))?;
-            bytemuck::cast_slice(&words).to_vec()
-        }
-        Format::Msl => {
-            let options = naga::back::msl::Options { lang_version: (2, 1), ..Default::default() };
-            let pipeline = naga::back::msl::PipelineOptions { entry_point: Some((stage, entry)), ..Default::default() };
-            let (text, _) =
-                naga::back::msl::write_string(module, info, &options, &pipeline).map_err(|e| fail(e.to_string()))?;
-            text.into_bytes()
-        }
-        Format::Hlsl => {
-            let options =
-                naga::back::hlsl::Options { shader_model: naga::back::hlsl::ShaderModel::V6_0, ..Default::default() };
-            let pipeline = naga::back::hlsl::PipelineOptions { entry_point: Some((stage, entry)) };
-            let mut text = String::new();
-            naga::back::hlsl::Writer::new(&mut text, &options, &pipeline)
-                .write(module, info, None)
+        let fail =
+            |message: String| Error::Translate { key: variant.name.to_string(), format: format.ext().into(), message };
+        let stage = match (format, naga_stage(variant.stage)) {
+            (Format::Wgsl, _) => return Ok(variant.wgsl.as_bytes().to_vec()),
+            (_, Some(stage)) => stage,
+            (_, None) => {
+                let why =
+                    "an app module has no entry point to translate: it is WGSL that the app includes in its own shader";
+                return Err(fail(why.into()));
+            }
+        };
+        let entry = variant.entry_point.to_string();
+        Ok(match format {
+            Format::Wgsl => variant.wgsl.as_bytes().to_vec(),
+            Format::Spv => {
+                let options = naga::back::spv::Options { lang_version: (1, 3), ..Default::default() };
+                let pipeline = naga::back::spv::PipelineOptions { shader_stage: stage, entry_point: entry };
+                let words = naga::back::spv::write_vec(module, info, &options, Some(&pipeline))
+                    .map_err(|e| fail(e.to_string()))?;
+                bytemuck::cast_slice(&words).to_vec()
+            }
+            Format::Msl => {
+                let options = naga::back::msl::Options { lang_version: (2, 1), ..Default::default() };
+                let pipeline =
+                    naga::back::msl::PipelineOptions { entry_point: Some((stage, entry)), ..Default::default() };
+                let (text, _) = naga::back::msl::write_string(module, info, &options, &pipeline)
+                    .map_err(|e| fail(e.to_string()))?;
+                text.into_bytes()
+            }
+            Format::Hlsl => {
+                let options = naga::back::hlsl::Options {
+                    shader_model: naga::back::hlsl::ShaderModel::V6_0,
+                    ..Default::default()
+                };
+                let pipeline = naga::back::hlsl::PipelineOptions { entry_point: Some((stage, entry)) };
+                let mut text = String::new();
+                naga::back::hlsl::Writer::new(&mut text, &options, &pipeline)
+                    .write(module, info, None)
+                    .map_err(|e| fail(e.to_string()))?;
+                text.into_bytes()
+            }
+            Format::Glsl => {
+                let options = naga::back::glsl::Options {
+                    version: naga::back::glsl::Version::Desktop(450),
+                    ..Default::default()
+                };
+                let pipeline =
+                    naga::back::glsl::PipelineOptions { shader_stage: stage, entry_point: entry, multiview: None };
+                let mut text = String::new();
+                naga::back::glsl::Writer::new(
+                    &mut text,
+                    module,
+                    info,
+                    &options,
+                    &pipeline,
+                    naga::proc::BoundsCheckPolicies::default(),
+                )
+                .map_err(|e| fail(e.to_string()))?
+                .write()
                 .map_err(|e| fail(e.to_string()))?;
-            text.into_bytes()
-        }
-        Format::Glsl => {
-            let options =
-                naga::back::glsl::Options { version: naga::back::glsl::Version::Desktop(450), ..Default::default() };
-            let pipeline =
-                naga::back::glsl::PipelineOptions { shader_stage: stage, entry_point: entry, multiview: None };
-            let mut text = String::new();
-            naga::back::glsl::Writer::new(
-                &mut text,
-                module,
-                info,
-                &options,
-                &pipeline,
-                naga::proc::BoundsCheckPolicies::default(),
-            )
-            .map_err(|e| fail(e.to_string()))?
-            .write()
-            .map_err(|e| fail(e.to_string()))?;
-            text.into_bytes()
-        }
-    })
+                text.into_bytes()
+            }
+        })
+    }
 }
 
 /// The naga stage of a variant's entry point; `None` for an app module.
