@@ -9,10 +9,14 @@
 
 //#include occlusion_inputs.wgsl
 //#include estimator.wgsl
+//#if gradient
+//#include gradient.wgsl
+//#else
 //#if bent
 @group(0) @binding(5) var occlusion_out: texture_storage_2d<rgba16float, write>;
 //#else
 @group(0) @binding(5) var occlusion_out: texture_storage_2d<r32float, write>;
+//#endif
 //#endif
 
 @compute @workgroup_size(TILE_SIZE, TILE_SIZE, 1)
@@ -21,7 +25,11 @@ fn main(
     @builtin(num_workgroups) groups: vec3<u32>,
     @builtin(local_invocation_id) local: vec3<u32>,
 ) {
-    // pixel, uv and depth of this invocation's tile-list entry
+    //#if gradient
+    // stratum, pixel, uv, depth, seed and previous of this invocation's stratum
+    //#include gradient_pixel.wgsl
+    //#else
+    // pixel, uv, depth and seed of this invocation's tile-list entry
     //#include tile_pixel.wgsl
     if (is_background(frame, depth)) {
         //#if bent
@@ -31,9 +39,10 @@ fn main(
         //#endif
         return;
     }
+    //#endif
     let p = world_position(frame, uv, depth);
     let n = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
-    let angle = pixel_rotation(pixel);
+    let angle = pixel_rotation(seed);
     let radius = frame.radius;
     let bias = frame.bias * radius;
     //#if bitmask
@@ -79,7 +88,11 @@ fn main(
     }
     //#endunroll
     let visibility = clamp(1.0 - occlusion / f32(SAMPLE_COUNT), 0.0, 1.0);
+    //#if gradient
+    store_gradient(stratum, previous.r, visibility);
+    //#else
     textureStore(occlusion_out, pixel, vec4<f32>(visibility, 0.0, 0.0, 1.0));
+    //#endif
     //#endif
     //#endif
 }

@@ -13,12 +13,16 @@
 
 //#include occlusion_inputs.wgsl
 //#include estimator.wgsl
+@group(0) @binding(6) var direct_tex: texture_2d<f32>;
+//#if gradient
+//#include gradient.wgsl
+//#else
 // rgb: environment irradiance through open directions, a: open fraction.
 @group(0) @binding(5) var visibility_out: texture_storage_2d<rgba16float, write>;
-@group(0) @binding(6) var direct_tex: texture_2d<f32>;
 //#if !ambient
 // rgb: irradiance of the one-bounce indirect light.
 @group(0) @binding(7) var bounce_out: texture_storage_2d<rgba16float, write>;
+//#endif
 //#endif
 //#if bent
 @group(0) @binding(21) var bent_out: texture_storage_2d<rgba16float, write>;
@@ -55,7 +59,11 @@ fn main(
     @builtin(num_workgroups) groups: vec3<u32>,
     @builtin(local_invocation_id) local: vec3<u32>,
 ) {
-    // pixel, uv and depth of this invocation's tile-list entry
+    //#if gradient
+    // stratum, pixel, uv, depth, seed and previous of this invocation's stratum
+    //#include gradient_pixel.wgsl
+    //#else
+    // pixel, uv, depth and seed of this invocation's tile-list entry
     //#include tile_pixel.wgsl
     if (is_background(frame, depth)) {
         textureStore(visibility_out, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
@@ -67,9 +75,10 @@ fn main(
         //#endif
         return;
     }
+    //#endif
     let p = world_position(frame, uv, depth);
     let n = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
-    let angle = pixel_rotation(pixel);
+    let angle = pixel_rotation(seed);
     let radius = frame.radius;
     let bias = frame.bias * radius;
     //#if bitmask
@@ -126,10 +135,19 @@ fn main(
     textureStore(bent_out, pixel, vec4<f32>(visibility.a, bent * inv_n));
     //#endif
     //#endif
+    //#if gradient
+    // The signal the temporal pass accumulates: with `ambient`, the sum.
+    //#if ambient
+    store_gradient(stratum, luminance(previous.rgb), luminance(visibility.rgb + bounce * frame.bounce_strength));
+    //#else
+    store_gradient(stratum, luminance(previous.rgb), luminance(visibility.rgb));
+    //#endif
+    //#else
     //#if ambient
     textureStore(visibility_out, pixel, visibility + vec4<f32>(bounce * frame.bounce_strength, 0.0));
     //#else
     textureStore(visibility_out, pixel, visibility);
     textureStore(bounce_out, pixel, vec4<f32>(bounce * frame.bounce_strength, 1.0));
+    //#endif
     //#endif
 }

@@ -19,7 +19,8 @@
 // previous camera, the average starts afresh; where part of it survives,
 // the history counts for that part of its length. Every test is written so that
 // NaN rejects. How long a history may grow depends on how far the view of
-// the point turned (`view_angle`, below).
+// the point turned (`view_angle`, below), and with `gradient` on how much
+// the signal itself changed there (the temporal gradient, gradient.wgsl).
 //
 // History texels: signal (and SSDO's bounce) in 32-bit float, so that a long
 // running average does not lose its small updates; geometry as (history
@@ -27,6 +28,7 @@
 //#include common.wgsl
 
 const TILE_SIZE: u32 = 8u; //#param
+const STRATUM: u32 = 3u; //#param
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 //#if guides
@@ -54,6 +56,10 @@ const TILE_SIZE: u32 = 8u; //#param
 //#if motion
 // Full resolution, rg: this frame's uv minus the previous frame's (y down).
 @group(0) @binding(13) var motion_tex: texture_2d<f32>;
+//#endif
+//#if gradient
+// λ, one texel per stratum (gradient.wgsl).
+@group(0) @binding(16) var gradient_tex: texture_2d<f32>;
 //#endif
 
 // Octahedral encoding of a unit normal, two values in [-1, 1].
@@ -180,7 +186,23 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         temporal.view_angle / turn,
         turn * temporal.max_history > temporal.view_angle,
     );
-    let cap = clamp(allowed, min(2.0, temporal.max_history), temporal.max_history);
+    var cap = clamp(allowed, min(2.0, temporal.max_history), temporal.max_history);
+    //#if gradient
+    // Where the previous frame's samples, re-evaluated now, changed by λ, a
+    // history keeps 1/λ frames, at least 2 as above: the largest λ of the
+    // 3 × 3 strata around this pixel's, as A-SVGF widens its sparse gradient.
+    let strata = (vec2<i32>(size) + i32(STRATUM) - 1) / i32(STRATUM);
+    let centre = vec2<i32>(pixel / STRATUM);
+    var lambda = 0.0;
+    for (var k = 0; k < 9; k++) {
+        let s = clamp(centre + vec2<i32>(k % 3 - 1, k / 3 - 1), vec2<i32>(0), strata - 1);
+        let suv = (vec2<f32>(s) + 0.5) / vec2<f32>(strata);
+        lambda = max(lambda, textureSampleLevel(gradient_tex, point_sampler, suv, 0.0).r);
+    }
+    if (lambda > 0.0) {
+        cap = min(cap, max(1.0 / lambda, min(2.0, temporal.max_history)));
+    }
+    //#endif
     var out_length = 1.0;
     var blended = current;
     //#if ssdo

@@ -54,7 +54,8 @@ struct TemporalUniforms {
     view_angle: f32,
     // The previous frame's eye (world space).
     previous_eye: vec3<f32>,
-    pad: f32,
+    // The temporal gradient's gain (gradient.wgsl).
+    gradient_gain: f32,
 }
 
 // The adaptive path's settings, shared by importance.wgsl and classify.wgsl.

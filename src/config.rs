@@ -1,8 +1,8 @@
 //! The one settings struct of an ssgi [`Pipeline`](crate::Pipeline).
 
 use crate::constants::{
-    one_of, BITMASK_STEPS, DEFAULT_BITMASK_STEPS, DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, MAX_HISTORY,
-    SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS,
+    one_of, BITMASK_STEPS, DEFAULT_BITMASK_STEPS, DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, MAX_GRADIENT_GAIN,
+    MAX_HISTORY, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS,
 };
 use crate::registry::Registry;
 pub use crate::variant_key::{Estimator, Method};
@@ -286,11 +286,33 @@ pub struct Temporal {
     /// Reproject with the app's motion vectors ([`Inputs::motion`](crate::Inputs::motion),
     /// for moving objects) instead of the two cameras (static geometry). Default false.
     pub motion_vectors: bool,
+    /// The temporal gradient's gain, 0 (off) to 64. At one texel in each
+    /// 3 × 3 stratum a pass re-evaluates the previous frame's samples (its
+    /// subset and rotation) under this frame's geometry; λ, this gain times
+    /// their relative change and at most 1, caps the histories within a
+    /// stratum of it at 1/λ frames (at least 2, as the view angle's cap). It
+    /// catches what the reprojection's depth and normal tests cannot: the
+    /// signal changing on geometry that did not (the floor beside a moving
+    /// object, and the view-dependent change of screen-space occlusion as
+    /// the camera moves). Where nothing moved, λ is 0 and a still camera
+    /// keeps its whole history. Uniform sampling only: with adaptive
+    /// sampling, whose tiles change sample counts from frame to frame, the
+    /// history is capped by the view angle alone. Default 2 (docs/temporal.md:
+    /// 4 trades flicker for error, 1 gains little).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub gradient: f32,
 }
 
 impl Default for Temporal {
     fn default() -> Self {
-        Self { max_history: 10, depth_tolerance: 0.1, normal_threshold: 0.8, view_angle: 2.0, motion_vectors: false }
+        Self {
+            max_history: 10,
+            depth_tolerance: 0.1,
+            normal_threshold: 0.8,
+            view_angle: 2.0,
+            motion_vectors: false,
+            gradient: 2.0,
+        }
     }
 }
 
@@ -484,6 +506,13 @@ impl Config {
         self.method == Method::Ssdo && self.outputs.lit() && !self.outputs.signals()
     }
 
+    /// Whether the temporal gradient runs: temporal accumulation with a gain
+    /// above 0, uniform sampling ([`Temporal::gradient`]) and a method.
+    pub fn runs_gradient(&self) -> bool {
+        let uniform = matches!(self.samples, Samples::Uniform(_));
+        self.method != Method::None && uniform && self.temporal.is_some_and(|t| t.gradient > 0.0)
+    }
+
     /// Checks every field's range, then that `registry` generated the variants
     /// this configuration runs.
     pub fn validate(&self, registry: &Registry) -> Result<(), Error> {
@@ -575,6 +604,13 @@ impl Config {
             }
             if t.view_angle.is_nan() || t.view_angle <= 0.0 {
                 return Err(invalid("temporal.view_angle", t.view_angle, "degrees > 0 (infinity: no limit)"));
+            }
+            if !(0.0..=MAX_GRADIENT_GAIN).contains(&t.gradient) {
+                return Err(invalid(
+                    "temporal.gradient",
+                    t.gradient,
+                    &format!("a gain in [0, {MAX_GRADIENT_GAIN}] (0: off)"),
+                ));
             }
             // Its frames take subsets of a Halton set; the bitmask has none.
             if !self.estimator.uses_halton_set() && self.method != Method::None {

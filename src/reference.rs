@@ -10,6 +10,7 @@
 
 mod bitmask;
 
+use crate::constants::STRATUM;
 use crate::halton;
 use crate::passes::{FrameUniforms, TemporalUniforms};
 use crate::Estimator;
@@ -330,13 +331,19 @@ struct Pixel {
 }
 
 fn pixel_setup(f: &Frame, depth: &Image, normals: &Image, x: u32, y: u32) -> Option<Pixel> {
-    let uv = uv_of(x, y, f.compute);
+    pixel_setup_seeded(f, depth, normals, (x, y), (x, y))
+}
+
+/// [`pixel_setup`] at `pixel` with the rotation of texel `seed` (the
+/// temporal gradient's re-evaluation of another frame's samples).
+fn pixel_setup_seeded(f: &Frame, depth: &Image, normals: &Image, pixel: (u32, u32), seed: (u32, u32)) -> Option<Pixel> {
+    let uv = uv_of(pixel.0, pixel.1, f.compute);
     let d = depth.sample(uv).x;
     if f.is_background(d) {
         return None;
     }
     let n = decode_normal(normals.sample(uv).truncate());
-    let angle = pixel_rotation(x, y);
+    let angle = pixel_rotation(seed.0, seed.1);
     Some(Pixel { p: f.world_position(uv, d), n, basis: tangent_frame(n), cos: angle.cos(), sin: angle.sin() })
 }
 
@@ -361,21 +368,32 @@ pub fn ssao_with(f: &Frame, depth: &Image, normals: &Image, set: &[halton::Hemis
                 out.store(x, y, Vec4::splat(open));
                 continue;
             }
-            let Some(px) = pixel_setup(f, depth, normals, x, y) else {
-                out.store(x, y, Vec4::ONE);
-                continue;
-            };
-            let occlusion: f32 = set
-                .iter()
-                .map(|s| {
-                    let end = px.p + sample_direction(&px, s) * (s.radius * f.radius);
-                    sample_occluder(f, depth, px.p, end, s.radius, (x, y)).1
-                })
-                .sum();
-            out.store(x, y, Vec4::splat((1.0 - occlusion / samples as f32).clamp(0.0, 1.0)));
+            let visibility = ssao_seeded(f, depth, normals, set, (x, y), (x, y)).unwrap_or(1.0);
+            out.store(x, y, Vec4::splat(visibility));
         }
     }
     out
+}
+
+/// SSAO's visibility at `pixel` with the rotation of texel `seed` (a Halton
+/// estimator); `None` on the background.
+fn ssao_seeded(
+    f: &Frame,
+    depth: &Image,
+    normals: &Image,
+    set: &[halton::HemisphereSample],
+    pixel: (u32, u32),
+    seed: (u32, u32),
+) -> Option<f32> {
+    let px = pixel_setup_seeded(f, depth, normals, pixel, seed)?;
+    let occlusion: f32 = set
+        .iter()
+        .map(|s| {
+            let end = px.p + sample_direction(&px, s) * (s.radius * f.radius);
+            sample_occluder(f, depth, px.p, end, s.radius, pixel).1
+        })
+        .sum();
+    Some((1.0 - occlusion / set.len() as f32).clamp(0.0, 1.0))
 }
 
 /// The bent normal at the compute resolution as ssao.wgsl and ssdo.wgsl
@@ -902,8 +920,10 @@ fn finite(v: Vec4) -> bool {
 /// `geometry_in`:
 /// `current` (this frame's signal, and SSDO's bounce) averaged into
 /// `history` reprojected by the cameras, or by `motion` (full resolution,
-/// uv this frame minus uv last frame). Returns the accumulated signals and
-/// the geometry the next frame reads as its history.
+/// uv this frame minus uv last frame), each history capped by the temporal
+/// gradient's λ (one texel per stratum, [`temporal_gradient`]) where given.
+/// Returns the accumulated signals and the geometry the next frame reads as
+/// its history.
 pub fn temporal(
     f: &Frame,
     t: &TemporalUniforms,
@@ -911,6 +931,7 @@ pub fn temporal(
     current: &[&Image],
     history: &History,
     motion: Option<&Image>,
+    gradient: Option<&Image>,
 ) -> (Vec<Image>, Image) {
     let previous_view_proj = Mat4::from_cols_array_2d(&t.previous_view_proj);
     let (w, h) = geometry_in.size();
@@ -968,7 +989,20 @@ pub fn temporal(
             let to_then = (p - Vec3::from(t.previous_eye)).normalize();
             let turn = to_then.cross(to_now).length().atan2(to_then.dot(to_now));
             let allowed = if turn * t.max_history > t.view_angle { t.view_angle / turn } else { t.max_history };
-            let cap = allowed.clamp(t.max_history.min(2.0), t.max_history);
+            let mut cap = allowed.clamp(t.max_history.min(2.0), t.max_history);
+            if let Some(g) = gradient {
+                // The largest λ of the 3 × 3 strata around this pixel's.
+                let (sx, sy) = ((x / STRATUM) as i32, (y / STRATUM) as i32);
+                let mut lambda = 0.0f32;
+                for k in 0..9 {
+                    let s =
+                        ((sx + k % 3 - 1).clamp(0, g.width as i32 - 1), (sy + k / 3 - 1).clamp(0, g.height as i32 - 1));
+                    lambda = lambda.max(g.load(s.0 as u32, s.1 as u32).x);
+                }
+                if lambda > 0.0 {
+                    cap = cap.min((1.0 / lambda).max(t.max_history.min(2.0)));
+                }
+            }
             let mut out_length = 1.0;
             let mut blended = now.clone();
             if accepted {
@@ -988,4 +1022,64 @@ pub fn temporal(
         }
     }
     (out, geometry)
+}
+
+/// What the temporal gradient reads of the previous frame.
+pub struct PreviousFrame<'a> {
+    /// Its subset of the temporal set.
+    pub set: &'a [halton::HemisphereSample],
+    /// Its occlusion output.
+    pub signal: &'a Image,
+    /// The history geometry it wrote (length, view distance, normal).
+    pub geometry: &'a Image,
+}
+
+/// The temporal gradient (gradient.wgsl) of SSAO with a Halton estimator:
+/// at the centre texel of each `STRATUM` × `STRATUM` stratum, the
+/// visibility of the previous frame's subset at the rotation of the texel
+/// where the previous frame saw the point, on this frame's `depth` and
+/// `normals`, against the previous frame's output there; λ = gain ×
+/// relative change, in [0, 1], and 0 where the previous frame did not see
+/// the point (its history geometry shows another view distance there).
+/// Reprojected by the cameras, or by `motion` (full resolution).
+pub fn temporal_gradient(
+    f: &Frame,
+    t: &TemporalUniforms,
+    depth: &Image,
+    normals: &Image,
+    previous: &PreviousFrame,
+    motion: Option<&Image>,
+) -> Image {
+    let previous_view_proj = Mat4::from_cols_array_2d(&t.previous_view_proj);
+    let (w, h) = (depth.width, depth.height);
+    let mut out = Image::new(w.div_ceil(STRATUM), h.div_ceil(STRATUM), 1);
+    for sy in 0..out.height {
+        for sx in 0..out.width {
+            let pixel = ((sx * STRATUM + STRATUM / 2).min(w - 1), (sy * STRATUM + STRATUM / 2).min(h - 1));
+            let uv = uv_of(pixel.0, pixel.1, f.compute);
+            let d = depth.sample(uv).x;
+            let seed = (t.history_valid != 0 && !f.is_background(d))
+                .then(|| {
+                    let clip = previous_view_proj * f.world_position(uv, d).extend(1.0);
+                    let previous_uv = match motion {
+                        Some(m) => uv - m.sample(uv).truncate().truncate(),
+                        None => Vec2::new(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w),
+                    };
+                    let texel = (previous_uv * f.compute).floor();
+                    let on_screen = texel.cmpge(Vec2::ZERO).all() && texel.cmplt(f.compute).all();
+                    let g = previous.geometry.sample((texel + 0.5) / f.compute);
+                    let same = g.x >= 1.0 && (g.y - clip.w).abs() < t.depth_tolerance * clip.w;
+                    (clip.w > 0.0 && on_screen && same).then_some((texel.x as u32, texel.y as u32))
+                })
+                .flatten();
+            let lambda = seed.and_then(|seed| {
+                let now = ssao_seeded(f, depth, normals, previous.set, pixel, seed)?;
+                let then = previous.signal.sample((Vec2::new(seed.0 as f32, seed.1 as f32) + 0.5) / f.compute).x;
+                let change = (now - then).abs() / now.max(then).max(1e-3);
+                Some((t.gradient_gain * change).clamp(0.0, 1.0))
+            });
+            out.store(sx, sy, Vec4::splat(lambda.filter(|l| !l.is_nan()).unwrap_or(0.0)));
+        }
+    }
+    out
 }

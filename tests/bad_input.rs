@@ -30,6 +30,11 @@ fn configuration_errors_name_the_field_and_the_range() {
         let message = bad(Config { temporal, ..ok });
         assert!(message.contains("`temporal.view_angle`") && message.contains("degrees > 0"), "{message}");
     }
+    for gradient in [-1.0, 65.0, f32::NAN] {
+        let temporal = Some(ssgi::Temporal { gradient, ..Default::default() });
+        let message = bad(Config { temporal, ..ok });
+        assert!(message.contains("`temporal.gradient`") && message.contains("a gain in [0, 64]"), "{message}");
+    }
 }
 
 #[test]

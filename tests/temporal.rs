@@ -57,15 +57,20 @@ impl Sequence {
     }
 
     fn with_motion(gpu: &Gpu, config: Config, cameras: &[Camera], motion: Option<&wgpu::TextureView>) -> Sequence {
-        let frames: Vec<_> = cameras
-            .iter()
-            .map(|&c| {
-                let g = SyntheticGBuffer::new(W, H, c);
+        let gbuffers = cameras.iter().map(|&c| SyntheticGBuffer::new(W, H, c)).collect();
+        Self::of(gpu, config, gbuffers, motion)
+    }
+
+    /// A sequence of the G-buffers `gbuffers`, each with its own camera.
+    fn of(gpu: &Gpu, config: Config, gbuffers: Vec<SyntheticGBuffer>, motion: Option<&wgpu::TextureView>) -> Sequence {
+        let frames: Vec<_> = gbuffers
+            .into_iter()
+            .map(|g| {
                 let up = g.upload(gpu);
                 (g, up)
             })
             .collect();
-        let inputs = Inputs { motion, ..frames[0].1.inputs(cameras[0]) };
+        let inputs = Inputs { motion, ..frames[0].1.inputs(frames[0].0.camera) };
         let pipeline = Pipeline::new(&gpu.device, &gpu.queue, &GRID, config, &inputs).unwrap_or_else(|e| panic!("{e}"));
         Sequence { frames, pipeline }
     }
@@ -312,7 +317,8 @@ fn reference_of(
     }
     let geometry = seq.previous(gpu, Target::HistoryGeometry);
     let history = History { signals: history.iter().collect(), geometry: &geometry };
-    reference::temporal(&f, &t, &geometry_in, &current.iter().collect::<Vec<_>>(), &history, motion)
+    let gradient = p.config().runs_gradient().then(|| seq.current(gpu, Target::Gradient));
+    reference::temporal(&f, &t, &geometry_in, &current.iter().collect::<Vec<_>>(), &history, motion, gradient.as_ref())
 }
 
 #[test]
@@ -321,9 +327,12 @@ fn the_gpu_pass_matches_the_cpu_reference_on_an_orbit() {
     let cameras: Vec<Camera> = (0..3).map(|k| orbit_camera(4.0 * k as f32)).collect();
     // A view angle of 12° over 4° turns: a cap of about 3 frames, reached at
     // frame 2, so that some pixels are capped by the turn and some not.
+    // With the temporal gradient, the reference caps by the GPU's λ.
     let turning = Temporal { view_angle: 12.0, ..Temporal::default() };
-    for (method, scale) in [(Method::Ssdo, 2), (Method::Ssao, 1)] {
-        let seq = Sequence::new(&gpu, Config { temporal: Some(turning), ..config(method, 10, scale, 5) }, &cameras);
+    let cases = [(Method::Ssdo, 2, 0.0), (Method::Ssao, 1, 0.0), (Method::Ssdo, 2, 2.0), (Method::Ssao, 1, 2.0)];
+    for (method, scale, gradient) in cases {
+        let temporal = Some(Temporal { gradient, ..turning });
+        let seq = Sequence::new(&gpu, Config { temporal, ..config(method, 10, scale, 5) }, &cameras);
         for frame in 0..3u32 {
             seq.render(&gpu, frame as usize, frame);
         }
@@ -380,8 +389,9 @@ fn a_turning_view_caps_the_history_and_a_still_one_does_not() {
     let last = &cameras[5];
     let (eye, previous_eye) = (last.view.inverse().w_axis.truncate(), cameras[4].view.inverse().w_axis.truncate());
     let inverse = (last.proj * last.view).inverse();
+    // The view angle's cap alone: no temporal gradient.
     let lengths_at = |view_angle: f32| {
-        let temporal = Temporal { view_angle, ..Temporal::default() };
+        let temporal = Temporal { view_angle, gradient: 0.0, ..Temporal::default() };
         let seq = Sequence::new(&gpu, Config { temporal: Some(temporal), ..config(Method::Ssao, 10, 1, 5) }, &cameras);
         for frame in 0..6u32 {
             seq.render(&gpu, frame as usize, frame);
@@ -543,7 +553,7 @@ fn extreme_frame_indices_and_non_finite_cameras_start_afresh_and_stay_finite() {
     t.previous_view_proj = [[f32::NAN; 4]; 4];
     let history = History { signals: vec![&signal], geometry: &geometry };
     let geometry_in = Geometry::Depth { depth: &depth, normals: &normals };
-    let (out, geometry_out) = reference::temporal(&f, &t, &geometry_in, &[&signal], &history, None);
+    let (out, geometry_out) = reference::temporal(&f, &t, &geometry_in, &[&signal], &history, None, None);
     assert_finite(&out[0], "reference");
     assert!(geometry_out.data.chunks_exact(4).all(|v| v[0] <= 1.0), "NaN reprojection kept a history");
 }
@@ -592,4 +602,134 @@ fn adaptive_sampling_accumulates_every_levels_subsets() {
     assert_finite(&out, "adaptive");
     let covered = seq.lengths(&gpu).iter().filter(|&&l| l == 4.0).count();
     assert!(covered * 2 > (W * H / 4) as usize, "{covered} pixels kept four frames");
+    // Its tiles change sample counts between frames: no temporal gradient.
+    let temporal = Some(Temporal { gradient: 2.0, ..Temporal::default() });
+    let plan = common::plan(&GRID, &Config { samples: adaptive, temporal, ..config(Method::Ssdo, 10, 2, 5) });
+    let names: Vec<_> = plan.passes().iter().map(|p| p.name).collect();
+    assert!(!names.contains(&"gradient"), "adaptive sampling planned a gradient: {names:?}");
+    let uniform = common::plan(&GRID, &Config { temporal, ..config(Method::Ssdo, 10, 2, 5) });
+    assert!(uniform.passes().iter().any(|p| p.name == "gradient"), "uniform sampling planned no gradient");
+}
+
+/// A G-buffer's depth and normals as the reference reads them.
+fn depth_and_normals(g: &SyntheticGBuffer) -> (Image, Image) {
+    let depth = Image { width: W, height: H, channels: 1, data: g.texels.iter().map(|t| t.depth).collect() };
+    let normals = Image { width: W, height: H, channels: 4, data: g.texels.iter().flat_map(|t| t.normal).collect() };
+    (depth, normals)
+}
+
+/// Five frames of a still camera and scene, then the box moved by 0.15
+/// (about 5 texels), with the temporal gradient at `gain` (0: off), filtered
+/// by `filter_kernel` (1: the accumulation is the output).
+fn moving_box(gpu: &Gpu, gain: f32, filter_kernel: u32) -> Sequence {
+    let camera = synthetic::standard_camera(W, H);
+    let gbuffers = vec![SyntheticGBuffer::new(W, H, camera), SyntheticGBuffer::with_box_shift(W, H, camera, 0.15)];
+    let temporal = Some(Temporal { gradient: gain, ..Temporal::default() });
+    Sequence::of(gpu, Config { temporal, ..config(Method::Ssao, 10, 1, filter_kernel) }, gbuffers, None)
+}
+
+#[test]
+fn the_temporal_gradient_is_zero_where_nothing_moved_and_matches_the_cpu_reference_where_the_box_did() {
+    let gpu = gpu();
+    let seq = moving_box(&gpu, 2.0, 5);
+    let names: Vec<_> = seq.pipeline.pass_names();
+    assert!(names.windows(2).any(|w| w == ["gradient", "temporal"]), "passes {names:?}");
+    for frame in 0..5u32 {
+        seq.render(&gpu, 0, frame);
+        // The previous frame's samples at the previous frame's texels: the
+        // same values, to the rounding of the generic variant against the
+        // specialised one that ran them.
+        let lambda = seq.current(&gpu, Target::Gradient);
+        let worst = lambda.data.iter().fold(0.0f32, |m, &l| m.max(l));
+        assert!(worst < 1e-3, "frame {frame}: λ up to {worst} on a still scene");
+        assert!(seq.lengths(&gpu).iter().all(|&l| l == 0.0 || l == (frame + 1) as f32), "frame {frame}: a history cut");
+    }
+    let raw = seq.current(&gpu, Target::Raw);
+    let geometry = seq.current(&gpu, Target::HistoryGeometry);
+    seq.render(&gpu, 1, 5);
+    let gpu_lambda = seq.current(&gpu, Target::Gradient);
+
+    let p = &seq.pipeline;
+    let camera = seq.frames[1].0.camera;
+    let f = Frame::new(&p.frame_uniforms(&camera));
+    let t = temporal_uniforms(&p.config().temporal.unwrap_or_default(), Some(&camera), &camera);
+    let (depth, normals) = depth_and_normals(&seq.frames[1].0);
+    let set = ssgi::halton::phase_samples(10, 4, ssgi::constants::TEMPORAL_PHASES);
+    let previous = reference::PreviousFrame { set: &set, signal: &raw, geometry: &geometry };
+    let cpu_lambda = reference::temporal_gradient(&f, &t, &depth, &normals, &previous, None);
+    assert_eq!((gpu_lambda.width, gpu_lambda.height), (cpu_lambda.width, cpu_lambda.height));
+    let strata = cpu_lambda.data.len();
+    // A sample on the edge of a depth test may fall either way in f32.
+    let differing = (0..strata).filter(|&i| (cpu_lambda.data[i] - gpu_lambda.data[i]).abs() > 1e-3).count();
+    assert!(differing * 100 < strata, "{differing} of {strata} strata: GPU λ differs from the CPU's");
+    let changed = cpu_lambda.data.iter().filter(|&&l| l > 0.2).count();
+    assert!(changed * 100 > strata, "only {changed} of {strata} strata saw the box move");
+    assert!(changed * 4 < strata, "{changed} of {strata} strata changed: the scene moved more than its box");
+
+    // The temporal pass caps each history by the largest λ around it, as
+    // the reference does.
+    let (signals, reference_geometry) = reference_of(&gpu, &seq, &camera, 1, None);
+    let lengths = |g: &Image| g.data.chunks_exact(4).map(|v| v[0]).collect::<Vec<_>>();
+    let (a, b) = (lengths(&reference_geometry), lengths(&seq.current(&gpu, Target::HistoryGeometry)));
+    let differing = (0..a.len()).filter(|&i| (a[i] - b[i]).abs() > 1e-3).count();
+    assert!(differing * 100 < a.len(), "{differing} of {} history lengths differ from the reference", a.len());
+    let cut = a.iter().filter(|&&l| l > 0.0 && l < 6.0).count();
+    assert!(cut * 100 > a.len(), "only {cut} of {} histories were cut by the gradient", a.len());
+    let d = diff(&signals[0], &seq.current(&gpu, Target::Accumulated), 1e-4);
+    assert!(d.above < 0.01, "{} of the accumulation's pixels differ from the reference", d.above);
+}
+
+#[test]
+fn the_temporal_gradient_cuts_the_ghost_of_a_moving_box_and_changes_nothing_elsewhere() {
+    let gpu = gpu();
+    let (off, on) = (moving_box(&gpu, 0.0, 1), moving_box(&gpu, 2.0, 1));
+    for seq in [&off, &on] {
+        for frame in 0..5u32 {
+            seq.render(&gpu, 0, frame);
+        }
+        seq.render(&gpu, 1, 5);
+    }
+    // What each should converge to: the moved scene's 50-sample estimate.
+    let fifty = |i: usize| {
+        let config = Config { samples: Samples::Uniform(50), temporal: None, ..config(Method::Ssao, 10, 1, 1) };
+        let out = common::synthetic::run(&gpu, &GRID, config, &on.frames[i].0);
+        out.occlusion.unwrap_or_else(|| panic!("no occlusion"))
+    };
+    let (before, after) = (fifty(0), fifty(1));
+    let (off_out, on_out) = (off.current(&gpu, Target::Occlusion), on.current(&gpu, Target::Occlusion));
+    let lambda = on.current(&gpu, Target::Gradient);
+    let n = before.data.len();
+    // Where the converged signal changed by more than 0.1 and the surface
+    // did not (the history was kept): the floor beside the box.
+    let off_lengths = off.lengths(&gpu);
+    let changed: Vec<usize> =
+        (0..n).filter(|&i| (after.data[i] - before.data[i]).abs() > 0.1 && off_lengths[i] > 1.0).collect();
+    assert!(changed.len() > 50, "only {} texels changed under a kept history", changed.len());
+    let rmse = |out: &Image, texels: &[usize]| {
+        let sum: f32 = texels.iter().map(|&i| (out.data[i] - after.data[i]).powi(2)).sum();
+        (sum / texels.len() as f32).sqrt()
+    };
+    // There the gradient cuts the six-frame history to its floor of 2
+    // frames, or a little above where λ < ½ (the old scene's share ½ to
+    // ⅔, against 5/6 without it), on most texels ...
+    let on_lengths = on.lengths(&gpu);
+    let cut = changed.iter().filter(|&&i| on_lengths[i] < 3.0 && off_lengths[i] == 6.0).count();
+    assert!(cut * 10 > changed.len() * 8, "{cut} of {} changed texels cut below 3 frames", changed.len());
+    // ... so the ghost's part of the error is 0.6 to 0.8 of it (the 10-sample
+    // noise of this frame, which both carry, is the rest; measured 0.66).
+    let (e_off, e_on) = (rmse(&off_out, &changed), rmse(&on_out, &changed));
+    assert!(e_on < 0.7 * e_off, "where the box moved: RMSE {e_on} with the gradient, {e_off} without");
+    // Farther than a stratum from every λ > 0 the two are the same.
+    let (sw, sh) = (lambda.width as i32, lambda.height as i32);
+    let quiet = |i: usize| {
+        let (sx, sy) = ((i as u32 % W / 3) as i32, (i as u32 / W / 3) as i32);
+        (0..9).all(|k| {
+            let (x, y) = ((sx + k % 3 - 1).clamp(0, sw - 1), (sy + k / 3 - 1).clamp(0, sh - 1));
+            lambda.data[(y * sw + x) as usize] == 0.0
+        })
+    };
+    let still: Vec<usize> = (0..n).filter(|&i| quiet(i)).collect();
+    assert!(still.len() * 2 > n, "only {} of {n} texels away from the change", still.len());
+    let moved = still.iter().filter(|&&i| off_out.data[i] != on_out.data[i]).count();
+    assert_eq!(moved, 0, "{moved} texels away from every λ > 0 changed with the gradient");
 }

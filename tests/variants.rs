@@ -42,9 +42,13 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // three bitmasks, seven that assume a thickness.
     assert_eq!(count(PassKind::Ssao), 6 * (5 * 10 + 2) + 3 * (5 * 2 + 2) + 6 * (5 * 2 + 2) + 7 * (5 * 2 + 2));
     assert_eq!(count(PassKind::Ssdo), 2 * (6 * (5 * 10 + 2) + 3 * (5 * 2 + 2)) + 6 * (5 * 2 + 2) + 2 * 7 * (5 * 2 + 2));
-    // The temporal pass: three signal layouts, by cameras or motion vectors;
-    // twice, as the filter (from the depth and normals, from the guides).
-    assert_eq!(count(PassKind::Temporal), 2 * 3 * 2);
+    // The temporal pass: three signal layouts, by cameras or motion vectors,
+    // capped by the temporal gradient or not; twice, as the filter (from the
+    // depth and normals, from the guides).
+    assert_eq!(count(PassKind::Temporal), 2 * 3 * 2 * 2);
+    // The temporal gradient: three signal layouts × the six Halton
+    // estimators (march per step count), by cameras or motion vectors; generic.
+    assert_eq!(count(PassKind::Gradient), 3 * 6 * 2);
     // Five signal layouts (three, and the two with the bent normal) × the
     // separable x and y passes, and the 2D kernel (`filter_2d: true`);
     // generic: one of each. Twice: at full resolution from the depth and
@@ -71,10 +75,11 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
     // then the bent normal's 96 occlusion, 60 filter and 14 upsampling variants;
     // then the back-face layer's 108 occlusion and 4 downsampling variants;
     // then march's at 4 and 8 steps: twice its 156, 24 bent and 36 back-face ones;
-    // then the bitmask's at 2 and 3 steps: twice its 36 and 36 back-face ones.
+    // then the bitmask's at 2 and 3 steps: twice its 36 and 36 back-face ones;
+    // then the temporal gradient's 36 and its 12 temporal passes.
     assert_eq!(
         DEFAULT_VARIANTS.variants.len(),
-        161 + 29 + 4 + 120 + 12 + 3 * 156 + 36 + 96 + 60 + 14 + 108 + 4 + 2 * (156 + 24 + 36) + 2 * (36 + 36)
+        161 + 29 + 4 + 120 + 12 + 3 * 156 + 36 + 96 + 60 + 14 + 108 + 4 + 2 * (156 + 24 + 36) + 2 * (36 + 36) + 36 + 12
     );
     let mut keys: Vec<_> = DEFAULT_VARIANTS.names().collect();
     keys.sort_unstable();

@@ -20,9 +20,10 @@ use std::collections::BTreeMap;
 /// `reach`, `march`, `bitmask`), `full` (the in-app resolve at full resolution,
 /// where there is nothing to upsample), `guides` (the filter reads the
 /// downsampling's packed guides), `bent` (the signal carries the bent normal)
-/// `packed` (SSAO's visibility and bent normal in one signal) and `back`
-/// (the pass reads the back-face layer).
-pub const FLAGS: [&str; 16] = [
+/// `packed` (SSAO's visibility and bent normal in one signal), `back`
+/// (the pass reads the back-face layer) and `gradient` (the occlusion
+/// estimator as the temporal gradient, and the temporal pass reading it).
+pub const FLAGS: [&str; 17] = [
     "none",
     "ssao",
     "ssdo",
@@ -39,6 +40,7 @@ pub const FLAGS: [&str; 16] = [
     "bent",
     "packed",
     "back",
+    "gradient",
 ];
 
 /// Where a generated line came from, for error messages.

@@ -32,6 +32,11 @@ pub const MAX_LEVELS: u32 = 8;
 pub const TEMPORAL_PHASES: u32 = 5;
 /// The longest temporal history, in frames, a configuration may ask for.
 pub const MAX_HISTORY: u32 = 255;
+/// The temporal gradient's strata: one texel in each `STRATUM` × `STRATUM`
+/// block re-evaluates the previous frame's samples (A-SVGF's 3 × 3).
+pub const STRATUM: u32 = 3;
+/// The largest gain of the temporal gradient a configuration may ask for.
+pub const MAX_GRADIENT_GAIN: f32 = 64.0;
 /// The step counts a `march` variant may bake in: it steps along each
 /// sample's segment by at most radius / steps, the sample point included.
 /// With 2, a segment longer than half the radius tests its midpoint and its
@@ -66,7 +71,7 @@ pub fn one_of(values: &[u32]) -> String {
 }
 
 /// The constants a template may declare with `//#param`, as WGSL literals.
-pub const WGSL: [(&str, u32); 6] = [
+pub const WGSL: [(&str, u32); 7] = [
     // March's variants set their own; the others never read it.
     ("MARCH_STEPS", DEFAULT_MARCH_STEPS),
     // The bitmask's variants set their own; the others never read it.
@@ -75,6 +80,7 @@ pub const WGSL: [(&str, u32); 6] = [
     ("MAX_LEVELS", MAX_LEVELS),
     ("MAX_SAMPLES", MAX_SAMPLES),
     ("FETCHES", FETCH_RATE_FETCHES),
+    ("STRATUM", STRATUM),
 ];
 
 const _: () = assert!(MAX_SAMPLES == SAMPLE_COUNTS[SAMPLE_COUNTS.len() - 1]);

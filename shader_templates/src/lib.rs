@@ -40,6 +40,8 @@ pub const TEMPLATES: &[(&str, &str)] = templates!(
     "estimator.wgsl",
     "fetch_rate.wgsl",
     "gbuffer.wgsl",
+    "gradient.wgsl",
+    "gradient_pixel.wgsl",
     "generic.wgsl",
     "importance.wgsl",
     "jbu.wgsl",

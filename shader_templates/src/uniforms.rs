@@ -114,8 +114,9 @@ pub struct TemporalUniforms {
     pub view_angle: f32,
     /// The previous frame's eye, world space.
     pub previous_eye: [f32; 3],
-    /// Pads the struct to 16 bytes.
-    pub pad: f32,
+    /// The temporal gradient's gain: λ is its times the relative change of
+    /// the re-evaluated samples (gradient.wgsl).
+    pub gradient_gain: f32,
 }
 
 /// A uniform struct's layout: its WGSL name, size and (member, offset) pairs.
@@ -171,6 +172,6 @@ pub const LAYOUTS: [Layout; 4] = [
         eye,
         view_angle,
         previous_eye,
-        pad,
+        gradient_gain,
     }),
 ];

@@ -25,6 +25,9 @@ pub enum PassKind {
     Ssao,
     /// Screen-space directional occlusion with one bounce.
     Ssdo,
+    /// The temporal gradient: the previous frame's samples re-evaluated
+    /// under this frame's geometry, at one texel per stratum.
+    Gradient,
     /// Temporal accumulation of the occlusion pass's signal.
     Temporal,
     /// Geometry-aware bilateral filter.
@@ -52,6 +55,7 @@ impl PassKind {
             PassKind::Classify => "classify",
             PassKind::Ssao => "ssao",
             PassKind::Ssdo => "ssdo",
+            PassKind::Gradient => "gradient",
             PassKind::Temporal => "temporal",
             PassKind::Filter => "filter",
             PassKind::Upsample => "upsample",
@@ -426,6 +430,21 @@ pub enum Key {
         /// where the layer shows its back ([`Estimator::uses_thickness`]).
         back_faces: bool,
     },
+    /// The temporal gradient (A-SVGF's change detection): at one texel per
+    /// stratum, the occlusion of the previous frame's subset and rotation
+    /// under this frame's geometry, against the previous frame's own value.
+    /// Generic (the subset read from its uniform), so that one variant
+    /// serves every sample count and phase.
+    Gradient {
+        /// The signal whose change it measures.
+        signal: Signal,
+        /// How a sample counts as blocked, as the occlusion pass's.
+        estimator: Estimator,
+        /// The estimator's steps, as the occlusion pass's.
+        steps: u32,
+        /// Reprojection by the app's motion vectors (else by the cameras).
+        motion: bool,
+    },
     /// Temporal accumulation: the history reprojected into this frame and
     /// blended with its signal, before the filter.
     Temporal {
@@ -433,6 +452,8 @@ pub enum Key {
         signal: Signal,
         /// Reprojection by the app's motion vectors (else by the cameras).
         motion: bool,
+        /// Caps each history by the temporal gradient ([`Key::Gradient`]).
+        gradient: bool,
         /// Reads the geometry from the downsampling's packed guides (at a
         /// reduced scale), else from the depth and normals (full resolution),
         /// as [`Key::Filter`]'s `guides`.
@@ -501,6 +522,7 @@ impl Key {
             Key::ClassifyLevels | Key::Classify | Key::ClassifyArgs => PassKind::Classify,
             Key::Occlusion { signal, .. } if signal.method() == Method::Ssao => PassKind::Ssao,
             Key::Occlusion { .. } => PassKind::Ssdo,
+            Key::Gradient { .. } => PassKind::Gradient,
             Key::Temporal { .. } => PassKind::Temporal,
             Key::Filter { .. } => PassKind::Filter,
             Key::Upsample { .. } => PassKind::Upsample,
@@ -581,9 +603,13 @@ impl fmt::Display for Key {
                 let (t, b) = (tile_suffix(tile), back_suffix(back_faces));
                 write!(f, "{}_generic{e}{m}{b}{t}", signal.name())
             }
-            Key::Temporal { signal, motion, guides } => {
+            Key::Gradient { signal, estimator, steps, motion } => {
+                let (e, s) = (estimator.suffix(), steps_suffix(estimator, steps));
+                write!(f, "gradient_{}{e}{s}{}", signal.name(), if motion { "_motion" } else { "" })
+            }
+            Key::Temporal { signal, motion, gradient, guides } => {
                 let (m, g) = (if motion { "_motion" } else { "" }, if guides { "_guides" } else { "" });
-                write!(f, "temporal_{}{m}{g}", signal.name())
+                write!(f, "temporal_{}{m}{}{g}", signal.name(), if gradient { "_gradient" } else { "" })
             }
             Key::Filter { signal, kernel, axis, guides } => {
                 let kernel = kernel.map_or("_generic".to_string(), |k| format!("_k{k}"));

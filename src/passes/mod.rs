@@ -3,8 +3,8 @@
 //!
 //! ```text
 //! app G-buffer ─► downsample (scale > 1) ─► [importance ─► classify] ─► ssao | ssdo per tile list
-//!              ─► [temporal] ─► filter (kernel > 1) ─┬─► resolve (scale > 1, the lighting alone: upsampling fused into the composite)
-//!                                      └─► upsample (scale > 1, full-resolution occlusion or bounce asked for) ─► composite
+//!              ─► [[gradient] ─► temporal] ─► filter (kernel > 1) ─┬─► resolve (scale > 1, the lighting alone: upsampling fused into the composite)
+//!                                                                  └─► upsample (scale > 1, full-resolution occlusion or bounce asked for) ─► composite
 //! ```
 //! The occlusion pass always runs over tile lists, one workgroup per tile:
 //! with uniform sampling one list holds every tile; with adaptive sampling
@@ -22,6 +22,7 @@ mod cache;
 mod composite;
 mod downsample;
 mod filter;
+mod gradient;
 mod occlusion;
 mod plan;
 mod planner;
@@ -39,6 +40,7 @@ pub use uniforms::{
 
 pub use plan::{InputNeeds, Plan, PlannedPass};
 
+use crate::constants::STRATUM;
 use crate::registry::{Registry, Variant};
 use crate::{Config, Error, Samples};
 use plan::TargetSpec;
@@ -93,7 +95,8 @@ pub enum Target {
     LowGuides,
     /// The importance map, one texel per tile (adaptive; -1 where a tile shows no geometry).
     Importance,
-    /// The occlusion pass's output (SSAO visibility, or SSDO's environment term).
+    /// The occlusion pass's output (SSAO visibility, or SSDO's environment
+    /// term; alternating with the temporal gradient, which reads last frame's).
     Raw,
     /// SSDO's raw bounce.
     RawBounce,
@@ -108,6 +111,8 @@ pub enum Target {
     /// The history's geometry: length in frames, view distance, octahedral
     /// normal (Rgba32Float, alternating; 0 where a pixel has no history).
     HistoryGeometry,
+    /// The temporal gradient's λ, one texel per stratum (R32Float).
+    Gradient,
     /// After the bilateral filter.
     Filtered,
     /// The bounce after the bilateral filter.
@@ -143,6 +148,7 @@ impl Target {
             Target::Accumulated => "accumulated",
             Target::AccumulatedBounce => "accumulated_bounce",
             Target::HistoryGeometry => "history_geometry",
+            Target::Gradient => "gradient",
             Target::Filtered => "filtered",
             Target::FilteredBounce => "filtered_bounce",
             Target::Occlusion => "occlusion",
@@ -194,6 +200,8 @@ pub(crate) enum Slot {
     BackDepth,
     /// `TemporalUniforms`.
     Temporal,
+    /// The temporal gradient's `GenericUniforms`: last frame's subset.
+    PreviousSubset,
     /// A target; of an alternating one, this frame's texture.
     Target(Target),
     /// Last frame's texture of an alternating target (the history).
@@ -208,6 +216,8 @@ pub(crate) enum Extent {
     Compute,
     /// One texel per tile.
     Tiles,
+    /// One texel per stratum of the temporal gradient.
+    Strata,
 }
 
 /// How a pass is dispatched.
@@ -280,6 +290,8 @@ struct FrameSizes {
     full: (u32, u32),
     compute: (u32, u32),
     tiles: (u32, u32),
+    /// The temporal gradient's strata.
+    strata: (u32, u32),
     /// Words from one level's tile list to the next (adaptive; lists start
     /// on the storage offset alignment, so each binds at an offset).
     list_stride: u32,
@@ -289,9 +301,10 @@ impl FrameSizes {
     fn new(config: &Config, width: u32, height: u32, limits: &wgpu::Limits) -> Self {
         let compute = (ceil_div(width, config.scale), ceil_div(height, config.scale));
         let tiles = (ceil_div(compute.0, config.tile_size), ceil_div(compute.1, config.tile_size));
+        let strata = (ceil_div(compute.0, STRATUM), ceil_div(compute.1, STRATUM));
         let align = limits.min_storage_buffer_offset_alignment.max(4) / 4;
         let list_stride = (tiles.0 * tiles.1 + 1).div_ceil(align) * align;
-        FrameSizes { full: (width, height), compute, tiles, list_stride }
+        FrameSizes { full: (width, height), compute, tiles, strata, list_stride }
     }
 
     fn extent(&self, extent: Extent) -> (u32, u32) {
@@ -299,6 +312,7 @@ impl FrameSizes {
             Extent::Full => self.full,
             Extent::Compute => self.compute,
             Extent::Tiles => self.tiles,
+            Extent::Strata => self.strata,
         }
     }
 
@@ -344,7 +358,14 @@ fn uniform_bytes(config: &Config) -> u64 {
         Samples::Uniform(_) if config.shader == crate::Shader::Generic => std::mem::size_of::<GenericUniforms>(),
         _ => 0,
     };
-    let temporal = if config.temporal.is_some() { std::mem::size_of::<TemporalUniforms>() } else { 0 };
+    let temporal = match config.temporal {
+        // The gradient's subset.
+        Some(_) if config.runs_gradient() => {
+            std::mem::size_of::<TemporalUniforms>() + std::mem::size_of::<GenericUniforms>()
+        }
+        Some(_) => std::mem::size_of::<TemporalUniforms>(),
+        None => 0,
+    };
     (std::mem::size_of::<FrameUniforms>() + generic + temporal) as u64
 }
 
@@ -419,7 +440,7 @@ impl Pipeline {
             }
             _ => None,
         };
-        let history = config.temporal.map(|_| History::new(device));
+        let history = config.temporal.map(|_| History::new(device, config.runs_gradient()));
         // Nearest, clamped: textureSampleLevel through it is exact and faster
         // than textureLoad on llvmpipe, and off-frame reads clamp to the edge.
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -716,7 +737,7 @@ impl Pipeline {
             + self.buffers.all_tiles.size()
             + self.frame.size()
             + self.generic.as_ref().map_or(0, |b| b.size())
-            + self.history.as_ref().map_or(0, |h| h.uniforms().size())
+            + self.history.as_ref().map_or(0, History::bytes)
     }
 
     /// The uniforms every pass reads for a frame seen by `camera`.
@@ -763,10 +784,17 @@ impl Pipeline {
         self.queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
         if let (Some(h), Some(t)) = (&self.history, &self.config.temporal) {
             h.next_frame(&self.queue, t, inputs.camera);
-            // The generic shader reads its frame's subset from its uniform.
-            if let (Some(buffer), Samples::Uniform(n)) = (&self.generic, self.config.samples) {
-                let values = generic_uniforms(&self.config, n, inputs.frame);
-                self.queue.write_buffer(buffer, 0, bytemuck::bytes_of(&values));
+            // The generic shader reads its frame's subset from its uniform,
+            // and the temporal gradient last frame's.
+            if let Samples::Uniform(n) = self.config.samples {
+                if let Some(buffer) = &self.generic {
+                    let values = generic_uniforms(&self.config, n, inputs.frame);
+                    self.queue.write_buffer(buffer, 0, bytemuck::bytes_of(&values));
+                }
+                if let Some(buffer) = h.previous_subset() {
+                    let values = generic_uniforms(&self.config, n, inputs.frame.wrapping_sub(1));
+                    self.queue.write_buffer(buffer, 0, bytemuck::bytes_of(&values));
+                }
             }
         }
         Ok(())
@@ -851,6 +879,7 @@ impl Pipeline {
             Slot::Motion => Resource::View(inputs?.motion?),
             Slot::BackDepth => Resource::View(inputs?.back_depth?),
             Slot::Temporal => Resource::Buffer(self.history.as_ref()?.uniforms()),
+            Slot::PreviousSubset => Resource::Buffer(self.history.as_ref()?.previous_subset()?),
             Slot::Target(t) => Resource::View(&self.texture(t, false)?.view),
             Slot::Previous(t) => Resource::View(&self.texture(t, true)?.view),
             Slot::Buffer(b) => Resource::Buffer(adaptive(b)?),

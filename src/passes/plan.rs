@@ -9,7 +9,7 @@
 
 use super::ambient::PlannedModule;
 use super::planner::{Planner, StageTargets, OUTPUT};
-use super::{ambient, composite, downsample, filter, occlusion, temporal, upsample};
+use super::{ambient, composite, downsample, filter, gradient, occlusion, temporal, upsample};
 use super::{AdaptiveBuffer, Dispatch, Extent, FrameSizes, Slot, Target};
 use crate::registry::{BindingType, Registry, Variant};
 use crate::{Config, Error, Method};
@@ -120,7 +120,12 @@ impl Plan {
                 Some(t) => {
                     // Config::validate: no bent normal with temporal accumulation.
                     let to = StageTargets { signal: Target::Accumulated, bounce: Target::AccumulatedBounce, ..raw };
-                    temporal::plan(&mut p, &geometry, raw, if later { to } else { OUTPUT }, t.motion_vectors)?
+                    let gradient = config.runs_gradient();
+                    if gradient {
+                        gradient::plan(&mut p, &occlusion_geometry, raw, t.motion_vectors)?;
+                    }
+                    let to = if later { to } else { OUTPUT };
+                    temporal::plan(&mut p, &geometry, raw, to, t.motion_vectors, gradient)?
                 }
                 None => raw,
             };
@@ -169,7 +174,7 @@ impl Plan {
         use BindingType as B;
         let target_format = |t: Target| self.targets.iter().find(|s| s.target == t).map(|s| s.format);
         let ok = match slot {
-            Slot::Frame | Slot::Generic | Slot::Temporal => ty == B::Uniform,
+            Slot::Frame | Slot::Generic | Slot::Temporal | Slot::PreviousSubset => ty == B::Uniform,
             Slot::Buffer(_) => matches!(ty, B::Uniform | B::Storage { .. }),
             Slot::AllTiles | Slot::LevelTiles(_) => matches!(ty, B::Storage { .. }),
             Slot::Sampler => ty == B::Sampler,
@@ -185,9 +190,13 @@ impl Plan {
         (!ok).then_some(match slot {
             Slot::Target(_) | Slot::Previous(_) => "a texture the plan allocates, in the binding's format",
             Slot::Sampler => "a sampler",
-            Slot::Frame | Slot::Generic | Slot::Temporal | Slot::Buffer(_) | Slot::AllTiles | Slot::LevelTiles(_) => {
-                "a buffer of the binding's kind"
-            }
+            Slot::Frame
+            | Slot::Generic
+            | Slot::Temporal
+            | Slot::PreviousSubset
+            | Slot::Buffer(_)
+            | Slot::AllTiles
+            | Slot::LevelTiles(_) => "a buffer of the binding's kind",
             Slot::Depth | Slot::BackDepth | Slot::Normals | Slot::Albedo | Slot::DirectLight | Slot::Motion => {
                 "a sampled texture"
             }

@@ -79,6 +79,14 @@ impl Planner<'_> {
         self.plan.targets.push(TargetSpec { target, format, extent, alternating: true });
     }
 
+    /// Makes the allocated `target` alternating: last frame's texture is
+    /// kept for [`Slot::Previous`].
+    pub fn alternate(&mut self, target: Target) {
+        for spec in self.plan.targets.iter_mut().filter(|s| s.target == target) {
+            spec.alternating = true;
+        }
+    }
+
     /// Allocates a stage's signal (and SSDO's separate bounce and bent normal).
     pub fn stage(&mut self, stage: StageTargets) {
         // SSAO's visibility alone is one channel; packed with its bent normal, four.

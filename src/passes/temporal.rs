@@ -5,7 +5,7 @@
 //! is what the next passes read, last frame's side is the history.
 
 use super::planner::{Planner, StageTargets, COMMON, GUIDES};
-use super::uniforms::{temporal_uniforms, Camera, TemporalUniforms};
+use super::uniforms::{temporal_uniforms, Camera, GenericUniforms, TemporalUniforms};
 use super::{Dispatch, Extent, Slot, Target};
 use crate::registry::Key;
 use crate::{Error, Temporal};
@@ -19,6 +19,7 @@ pub(super) fn plan(
     from: StageTargets,
     to: StageTargets,
     motion_vectors: bool,
+    gradient: bool,
 ) -> Result<StageTargets, Error> {
     // 32-bit float: a running average's small updates survive.
     let format = if p.config.method == crate::Method::Ssao {
@@ -48,12 +49,15 @@ pub(super) fn plan(
     if motion_vectors {
         wiring.push(("motion_tex", Slot::Motion));
     }
+    if gradient {
+        wiring.push(("gradient_tex", Slot::Target(Target::Gradient)));
+    }
     // At a reduced scale the geometry comes from the downsampling's packed guides.
     let guides = p.config.scale > 1;
     if guides {
         wiring.push(GUIDES);
     }
-    let key = Key::Temporal { signal: p.signal(), motion: motion_vectors, guides };
+    let key = Key::Temporal { signal: p.signal(), motion: motion_vectors, gradient, guides };
     p.pass(Some("temporal"), key, wiring, Dispatch::Texels(Extent::Compute))?;
     Ok(to)
 }
@@ -64,6 +68,8 @@ pub(super) fn plan(
 pub(super) struct History {
     /// `TemporalUniforms`.
     uniforms: wgpu::Buffer,
+    /// With the temporal gradient: `GenericUniforms` of last frame's subset.
+    previous_subset: Option<wgpu::Buffer>,
     /// Frames prepared: its parity is this frame's side of each alternating target.
     frames: AtomicU32,
     /// Whether last frame's side holds a whole frame at this size.
@@ -73,14 +79,19 @@ pub(super) struct History {
 }
 
 impl History {
-    pub(super) fn new(device: &wgpu::Device) -> Self {
-        History {
-            uniforms: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("ssgi temporal uniforms"),
-                size: std::mem::size_of::<TemporalUniforms>() as u64,
+    pub(super) fn new(device: &wgpu::Device, gradient: bool) -> Self {
+        let uniform = |label, size: usize| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size as u64,
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
-            }),
+            })
+        };
+        History {
+            uniforms: uniform("ssgi temporal uniforms", std::mem::size_of::<TemporalUniforms>()),
+            previous_subset: gradient
+                .then(|| uniform("ssgi temporal gradient subset", std::mem::size_of::<GenericUniforms>())),
             frames: AtomicU32::new(0),
             written: AtomicBool::new(false),
             camera: Mutex::new(None),
@@ -89,6 +100,15 @@ impl History {
 
     pub(super) fn uniforms(&self) -> &wgpu::Buffer {
         &self.uniforms
+    }
+
+    pub(super) fn previous_subset(&self) -> Option<&wgpu::Buffer> {
+        self.previous_subset.as_ref()
+    }
+
+    /// Bytes of its uniforms.
+    pub(super) fn bytes(&self) -> u64 {
+        self.uniforms.size() + self.previous_subset.as_ref().map_or(0, wgpu::Buffer::size)
     }
 
     /// This frame's side of an alternating target, or (`previous`) last frame's.

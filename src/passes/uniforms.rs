@@ -126,6 +126,6 @@ pub fn temporal_uniforms(temporal: &Temporal, previous: Option<&Camera>, camera:
         eye: camera.eye().to_array(),
         view_angle: temporal.view_angle.to_radians(),
         previous_eye: previous.map_or(Vec3::ZERO, Camera::eye).to_array(),
-        pad: 0.0,
+        gradient_gain: temporal.gradient,
     }
 }

@@ -36,8 +36,9 @@ pub fn standard_camera(width: u32, height: u32) -> Camera {
     camera(Vec3::new(0.5, 2.0, 5.0), Vec3::new(0.0, 0.6, 0.0), Mat4::perspective_rh(0.9, aspect, 0.1, 100.0))
 }
 
-/// Nearest hit of the ray with the scene: (t, normal, albedo).
-pub fn hit(eye: Vec3, dir: Vec3) -> Option<(f32, Vec3, Vec3)> {
+/// Nearest hit of the ray with the scene, its box moved by `box_shift`
+/// along x: (t, normal, albedo).
+pub fn hit(eye: Vec3, dir: Vec3, box_shift: f32) -> Option<(f32, Vec3, Vec3)> {
     let mut best: Option<(f32, Vec3, Vec3)> = None;
     let mut take = |t: f32, n: Vec3, a: Vec3| {
         if t > 0.0 && t.is_finite() && best.is_none_or(|b| t < b.0) {
@@ -61,7 +62,8 @@ pub fn hit(eye: Vec3, dir: Vec3) -> Option<(f32, Vec3, Vec3)> {
         take(t, (eye + dir * t - c).normalize(), Vec3::new(0.8, 0.3, 0.2));
     }
     // Box [0.3, 1.5] × [0, 1.2] × [-0.6, 0.6] (slab test).
-    let (lo, hi) = (Vec3::new(0.3, 0.0, -0.6), Vec3::new(1.5, 1.2, 0.6));
+    let shift = Vec3::new(box_shift, 0.0, 0.0);
+    let (lo, hi) = (Vec3::new(0.3, 0.0, -0.6) + shift, Vec3::new(1.5, 1.2, 0.6) + shift);
     let inv = dir.recip();
     let (t0, t1) = ((lo - eye) * inv, (hi - eye) * inv);
     let (tmin, tmax) = (t0.min(t1), t0.max(t1));
@@ -83,6 +85,11 @@ pub fn hit(eye: Vec3, dir: Vec3) -> Option<(f32, Vec3, Vec3)> {
 
 impl SyntheticGBuffer {
     pub fn new(width: u32, height: u32, camera: Camera) -> Self {
+        Self::with_box_shift(width, height, camera, 0.0)
+    }
+
+    /// The scene with its box moved by `box_shift` along x (a moving object).
+    pub fn with_box_shift(width: u32, height: u32, camera: Camera, box_shift: f32) -> Self {
         let view_proj = camera.proj * camera.view;
         let inv = view_proj.inverse();
         let eye = camera.view.inverse().w_axis.truncate();
@@ -99,7 +106,7 @@ impl SyntheticGBuffer {
                 );
                 let p = inv * ndc;
                 let dir = (p.truncate() / p.w - eye).normalize();
-                texels.push(match hit(eye, dir) {
+                texels.push(match hit(eye, dir, box_shift) {
                     Some((t, n, a)) => {
                         let clip = view_proj * (eye + dir * t).extend(1.0);
                         Texel {

@@ -94,6 +94,9 @@ struct BenchArgs {
     /// --temporal: the accumulation's longest history, frames.
     #[arg(long, default_value_t = ssgi::Temporal::default().max_history, allow_negative_numbers = true)]
     max_history: u32,
+    /// --temporal: the temporal gradient's gain, 0 (off) to 64.
+    #[arg(long, default_value_t = ssgi::Temporal::default().gradient, allow_negative_numbers = true)]
+    gradient: f32,
     /// --temporal: the errors alone, no timing.
     #[arg(long)]
     errors_only: bool,
@@ -308,6 +311,11 @@ struct ConfigArgs {
     /// most view-angle / θ frames.
     #[arg(long, default_value_t = ssgi::Temporal::default().view_angle, allow_negative_numbers = true)]
     view_angle: f32,
+    /// Temporal accumulation: the temporal gradient's gain, 0 (off) to 64:
+    /// where the previous frame's samples, re-evaluated, changed by a share
+    /// c, a history keeps 1 / (gain · c) frames.
+    #[arg(long, default_value_t = ssgi::Temporal::default().gradient, allow_negative_numbers = true)]
+    gradient: f32,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -412,6 +420,7 @@ fn run_bench(args: &BenchArgs) -> Result<(), Error> {
                 options.view_angles = args.view_angles.clone();
             }
             options.temporal.max_history = args.max_history;
+            options.temporal.gradient = args.gradient;
             if args.errors_only {
                 options.rounds = 0;
             }
@@ -595,6 +604,7 @@ impl ConfigArgs {
                 OnOff::On => Some(ssgi::Temporal {
                     max_history: self.max_history,
                     view_angle: self.view_angle,
+                    gradient: self.gradient,
                     ..ssgi::Temporal::default()
                 }),
                 OnOff::Off => None,

@@ -14,6 +14,7 @@ mod downsample;
 mod fetch_rate;
 mod filter;
 mod gbuffer;
+mod gradient;
 mod occlusion;
 mod temporal;
 mod upsample;
@@ -47,11 +48,12 @@ pub struct Pass {
 
 /// Every pass, in frame order: the scene renderer's raster passes, then the
 /// GI's, then the bench's.
-pub const PASSES: [Pass; 10] = [
+pub const PASSES: [Pass; 11] = [
     gbuffer::PASS,
     downsample::PASS,
     adaptive::PASS,
     occlusion::PASS,
+    gradient::PASS,
     temporal::PASS,
     filter::PASS,
     upsample::PASS,

@@ -52,7 +52,7 @@ pub(super) const PASS: Pass = Pass {
 
 /// Each estimator with each step count the grid gives it (march's and the
 /// bitmask's steps, 0 for the others).
-fn estimators(grid: &Grid, estimators: impl Iterator<Item = Estimator>) -> Vec<(Estimator, u32)> {
+pub(super) fn estimators(grid: &Grid, estimators: impl Iterator<Item = Estimator>) -> Vec<(Estimator, u32)> {
     estimators.flat_map(|e| grid.steps_of(e).into_iter().map(move |steps| (e, steps))).collect()
 }
 

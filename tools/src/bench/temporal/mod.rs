@@ -151,6 +151,9 @@ pub struct TemporalResults {
     #[serde(default)]
     pub truth: (u32, u32),
     pub max_history: u32,
+    /// The temporal gradient's gain (0: off).
+    #[serde(default)]
+    pub gradient: f32,
     pub records: Vec<TemporalRecord>,
     /// Per scene and method: the temporal and the uniform-10 frame,
     /// interleaved: GI, occlusion pass and temporal pass.
@@ -249,6 +252,7 @@ pub fn run(gpu: &Gpu, options: &Options) -> Result<TemporalResults, Error> {
         orbits: options.orbit_degrees.clone(),
         truth: if options.truth_rays > 0 { (options.truth_rays, options.truth_stride) } else { (0, 0) },
         max_history: options.temporal.max_history,
+        gradient: options.temporal.gradient,
         records,
         ratios,
     })
@@ -288,9 +292,12 @@ fn cost(
         a: (&temporal, "temporal 10".into()),
         b: (&temporal, "temporal 10".into()),
     };
+    // The temporal path: the temporal pass, and the gradient's where it runs.
+    let gradient = temporal.pipeline.config().runs_gradient();
+    let own: &[&str] = if gradient { &["GI", "temporal", "gradient"] } else { &["GI", "temporal"] };
     let measured = [
         ratio::measure(gpu, name, &pair, &["GI", method.name()], options.rounds)?,
-        ratio::measure(gpu, name, &control, &["GI", "temporal"], options.rounds)?,
+        ratio::measure(gpu, name, &control, own, options.rounds)?,
     ];
     for r in measured.into_iter().flatten() {
         eprintln!(

@@ -110,12 +110,13 @@ pub fn markdown(r: &TemporalResults) -> String {
         return "# Temporal accumulation\n\nNo temporal records.\n".into();
     };
     let mut md = format!(
-        "# Temporal accumulation on {}\n\n`{}`, {}×{}; 10 samples a frame (subset f mod 5 of the 50-sample set) against uniform 10, 20, 50, at the paper's settings (1/2 resolution, 7×7 filter, 3×3 upsampling); history up to {} frames, capped by the view angle where one is given; orbits about the scene's centre. Errors are RMSE to the converged screen-space result of each frame's camera (250 samples: the five 50-sample phases of a still camera averaged, full resolution, unfiltered). Flicker is the RMS change of the error between consecutive frames at the same points (reprojected on the CPU by the cameras or the scene's motion vectors, view distance within 2 %): the output's change less the converged result's. Disoccluded pixels show a point the previous frame did not (off screen, or a view distance more than 10 % off). The truth is ray traced for each judged frame after warm-up ({} rays a pixel, one pixel in {}×{}; its own noise, from its replicates, beside). Means over frames {}+; the targets are judged on **{}**.\n\n",
+        "# Temporal accumulation on {}\n\n`{}`, {}×{}; 10 samples a frame (subset f mod 5 of the 50-sample set) against uniform 10, 20, 50, at the paper's settings (1/2 resolution, 7×7 filter, 3×3 upsampling); history up to {} frames, capped by the view angle where one is given{}; orbits about the scene's centre. Errors are RMSE to the converged screen-space result of each frame's camera (250 samples: the five 50-sample phases of a still camera averaged, full resolution, unfiltered). Flicker is the RMS change of the error between consecutive frames at the same points (reprojected on the CPU by the cameras or the scene's motion vectors, view distance within 2 %): the output's change less the converged result's. Disoccluded pixels show a point the previous frame did not (off screen, or a view distance more than 10 % off). The truth is ray traced for each judged frame after warm-up ({} rays a pixel, one pixel in {}×{}; its own noise, from its replicates, beside). Means over frames {}+; the targets are judged on **{}**.\n\n",
         r.device,
         r.command,
         r.width,
         r.height,
         r.max_history,
+        if r.gradient > 0.0 { format!(" and by the temporal gradient at gain {}", r.gradient) } else { String::new() },
         r.truth.0,
         r.truth.1,
         r.truth.1,
@@ -234,7 +235,7 @@ fn path_section(r: &TemporalResults, title: &str, path: (&str, f32), scenes: &BT
 }
 
 fn cost_table(r: &TemporalResults) -> String {
-    let mut md = String::from("\n## Cost (still camera, interleaved rounds)\n\n| scene | method | temporal pass ms | GI ms (temporal 10) | temporal pass share | target ≤ 15 % | GI temporal 10 / uniform 10 (median, IQR) | occlusion pass temporal / uniform | GI ms uniform 10, 20, 50 |\n|---|---|---|---|---|---|---|---|---|\n");
+    let mut md = String::from("\n## Cost (still camera, interleaved rounds)\n\n| scene | method | temporal path ms | GI ms (temporal 10) | temporal path share | target ≤ 15 % | GI temporal 10 / uniform 10 (median, IQR) | occlusion pass temporal / uniform | GI ms uniform 10, 20, 50 |\n|---|---|---|---|---|---|---|---|---|\n");
     for scene in scenes(r) {
         for method in ["ssao", "ssdo"] {
             let ratio = |name: &str, pass: &str| {
@@ -250,10 +251,12 @@ fn cost_table(r: &TemporalResults) -> String {
                 continue;
             };
             let ms = |s| find(r, scene, method, ("static", 0.0), s).first().map_or(f64::NAN, |x| x.ms);
-            let share = tp.b_ms / own.b_ms;
+            // The temporal path: the temporal pass and, where it ran, the gradient.
+            let path_ms = tp.b_ms + ratio("temporal 10 A/A", "gradient").map_or(0.0, |g| g.b_ms);
+            let share = path_ms / own.b_ms;
             md.push_str(&format!(
                 "| {scene} | {method} | {:.2} | {:.2} | {:.1} % | {} | {} | {} | {:.1}, {:.1}, {:.1} |\n",
-                tp.b_ms,
+                path_ms,
                 own.b_ms,
                 share * 100.0,
                 met(share <= 0.15),
@@ -266,7 +269,7 @@ fn cost_table(r: &TemporalResults) -> String {
         }
     }
     md.push_str(&format!(
-        "\nThe temporal pass's share is its median ms over the GI's median ms, both of the temporal frame, from the same {} rounds (the frame timed against itself); ratios are the median of the per-round ratios with their interquartile range.\n",
+        "\nThe temporal path's share is its median ms (the temporal pass's, plus the temporal gradient's where it runs) over the GI's median ms, both of the temporal frame, from the same {} rounds (the frame timed against itself); ratios are the median of the per-round ratios with their interquartile range.\n",
         r.ratios.first().map_or(0, |x| x.rounds)
     ));
     md
