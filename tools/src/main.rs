@@ -313,7 +313,7 @@ struct ConfigArgs {
     view_angle: f32,
     /// Temporal accumulation: the temporal gradient's gain, 0 (off) to 64:
     /// where the previous frame's samples, re-evaluated, changed by a share
-    /// c, a history keeps 1 / (gain · c) frames.
+    /// c, a history keeps 1 / (gain · c) frames, at least 2.
     #[arg(long, default_value_t = ssgi::Temporal::default().gradient, allow_negative_numbers = true)]
     gradient: f32,
 }
