@@ -358,15 +358,10 @@ fn uniform_bytes(config: &Config) -> u64 {
         Samples::Uniform(_) if config.shader == crate::Shader::Generic => std::mem::size_of::<GenericUniforms>(),
         _ => 0,
     };
-    let temporal = match config.temporal {
-        // The gradient's subset.
-        Some(_) if config.runs_gradient() => {
-            std::mem::size_of::<TemporalUniforms>() + std::mem::size_of::<GenericUniforms>()
-        }
-        Some(_) => std::mem::size_of::<TemporalUniforms>(),
-        None => 0,
-    };
-    (std::mem::size_of::<FrameUniforms>() + generic + temporal) as u64
+    let temporal = if config.temporal.is_some() { std::mem::size_of::<TemporalUniforms>() } else { 0 };
+    // The temporal gradient's subset.
+    let gradient = if config.runs_gradient() { std::mem::size_of::<GenericUniforms>() } else { 0 };
+    (std::mem::size_of::<FrameUniforms>() + generic + temporal + gradient) as u64
 }
 
 impl Pipeline {
