@@ -9,6 +9,7 @@
 // λ in [0, 1], and the temporal pass caps the histories around it at 1/λ
 // frames. Unlike the reprojection's tests, this sees a changed signal on
 // unchanged geometry: the floor beside a moving object.
+//#include reproject.wgsl
 const STRATUM: u32 = 3u; //#param
 
 @group(0) @binding(13) var<uniform> temporal: TemporalUniforms;
@@ -32,11 +33,7 @@ fn previous_texel(uv: vec2<f32>, depth: f32) -> vec3<u32> {
     }
     let p = world_position(frame, uv, depth);
     let clip = temporal.previous_view_proj * vec4<f32>(p, 1.0);
-    //#if motion
-    let previous_uv = uv - textureSampleLevel(motion_tex, point_sampler, uv, 0.0).xy;
-    //#else
-    let previous_uv = vec2<f32>(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w);
-    //#endif
+    let previous_uv = reprojected_uv(uv, clip);
     let texel = floor(previous_uv * frame.compute_size);
     if (!(clip.w > 0.0) || any(texel < vec2<f32>(0.0)) || !all(texel < frame.compute_size)) {
         return vec3<u32>(0u);

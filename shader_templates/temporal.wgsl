@@ -26,6 +26,7 @@
 // running average does not lose its small updates; geometry as (history
 // length in frames, view distance, octahedral normal).
 //#include common.wgsl
+//#include reproject.wgsl
 
 const TILE_SIZE: u32 = 8u; //#param
 const STRATUM: u32 = 3u; //#param
@@ -122,11 +123,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 
     // Where the surface was in the previous frame, and its view distance then.
     let clip = temporal.previous_view_proj * vec4<f32>(p, 1.0);
-    //#if motion
-    let previous_uv = uv - textureSampleLevel(motion_tex, point_sampler, uv, 0.0).xy;
-    //#else
-    let previous_uv = vec2<f32>(0.5 + 0.5 * clip.x / clip.w, 0.5 - 0.5 * clip.y / clip.w);
-    //#endif
+    let previous_uv = reprojected_uv(uv, clip);
     let expected = clip.w;
 
     var history = vec4<f32>(0.0);
@@ -186,7 +183,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         temporal.view_angle / turn,
         turn * temporal.max_history > temporal.view_angle,
     );
-    var cap = clamp(allowed, min(2.0, temporal.max_history), temporal.max_history);
+    let shortest = min(2.0, temporal.max_history);
+    var cap = clamp(allowed, shortest, temporal.max_history);
     //#if gradient
     // Where the previous frame's samples, re-evaluated now, changed by λ, a
     // history keeps 1/λ frames, at least 2 as above: the largest λ of the
@@ -200,7 +198,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         lambda = max(lambda, textureSampleLevel(gradient_tex, point_sampler, suv, 0.0).r);
     }
     if (lambda > 0.0) {
-        cap = min(cap, max(1.0 / lambda, min(2.0, temporal.max_history)));
+        cap = min(cap, max(1.0 / lambda, shortest));
     }
     //#endif
     var out_length = 1.0;

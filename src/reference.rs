@@ -989,7 +989,8 @@ pub fn temporal(
             let to_then = (p - Vec3::from(t.previous_eye)).normalize();
             let turn = to_then.cross(to_now).length().atan2(to_then.dot(to_now));
             let allowed = if turn * t.max_history > t.view_angle { t.view_angle / turn } else { t.max_history };
-            let mut cap = allowed.clamp(t.max_history.min(2.0), t.max_history);
+            let shortest = t.max_history.min(2.0);
+            let mut cap = allowed.clamp(shortest, t.max_history);
             if let Some(g) = gradient {
                 // The largest λ of the 3 × 3 strata around this pixel's.
                 let (sx, sy) = ((x / STRATUM) as i32, (y / STRATUM) as i32);
@@ -1000,7 +1001,7 @@ pub fn temporal(
                     lambda = lambda.max(g.load(s.0 as u32, s.1 as u32).x);
                 }
                 if lambda > 0.0 {
-                    cap = cap.min((1.0 / lambda).max(t.max_history.min(2.0)));
+                    cap = cap.min((1.0 / lambda).max(shortest));
                 }
             }
             let mut out_length = 1.0;

@@ -49,6 +49,7 @@ pub const TEMPLATES: &[(&str, &str)] = templates!(
     "lighting.wgsl",
     "neighbourhood.wgsl",
     "occlusion_inputs.wgsl",
+    "reproject.wgsl",
     "resolve.wgsl",
     "shade.wgsl",
     "ssao.wgsl",
