@@ -23,42 +23,9 @@ pub mod passes;
 pub mod uniforms;
 pub mod variant_key;
 
-macro_rules! templates {
-    ($($name:literal),* $(,)?) => {
-        &[$(($name, include_str!(concat!("../", $name)))),*]
-    };
-}
-
-/// Every template: file name → WGSL text with `//#` directives.
-pub const TEMPLATES: &[(&str, &str)] = templates!(
-    "ambient.wgsl",
-    "bilateral.wgsl",
-    "classify.wgsl",
-    "common.wgsl",
-    "composite.wgsl",
-    "downsample.wgsl",
-    "estimator.wgsl",
-    "fetch_rate.wgsl",
-    "gbuffer.wgsl",
-    "gradient.wgsl",
-    "gradient_pixel.wgsl",
-    "generic.wgsl",
-    "importance.wgsl",
-    "jbu.wgsl",
-    "jbu_kernel.wgsl",
-    "lighting.wgsl",
-    "neighbourhood.wgsl",
-    "occlusion_inputs.wgsl",
-    "reproject.wgsl",
-    "resolve.wgsl",
-    "shade.wgsl",
-    "ssao.wgsl",
-    "ssdo.wgsl",
-    "temporal.wgsl",
-    "tile_pixel.wgsl",
-    "uniforms.wgsl",
-    "upsample.wgsl",
-);
+/// Every template: file name → WGSL text with `//#` directives, in name
+/// order (every `*.wgsl` of this crate, listed by its build script).
+pub const TEMPLATES: &[(&str, &str)] = include!(concat!(env!("OUT_DIR"), "/templates.rs"));
 
 /// The text of template `name` (`"ssao.wgsl"`), if there is one.
 pub fn template(name: &str) -> Option<&'static str> {
