@@ -10,7 +10,7 @@
 // frames. Unlike the reprojection's tests, this sees a changed signal on
 // unchanged geometry: the floor beside a moving object.
 //#include reproject.wgsl
-const STRATUM: u32 = 3u; //#param
+const STRATUM: u32 = 4u; //#param
 
 @group(0) @binding(13) var<uniform> temporal: TemporalUniforms;
 // The occlusion pass's output of the previous frame.

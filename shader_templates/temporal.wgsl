@@ -29,7 +29,7 @@
 //#include reproject.wgsl
 
 const TILE_SIZE: u32 = 8u; //#param
-const STRATUM: u32 = 3u; //#param
+const STRATUM: u32 = 4u; //#param
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 //#if guides

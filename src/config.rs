@@ -287,7 +287,7 @@ pub struct Temporal {
     /// for moving objects) instead of the two cameras (static geometry). Default false.
     pub motion_vectors: bool,
     /// The temporal gradient's gain, 0 (off) to 64. At one texel in each
-    /// 3 × 3 stratum a pass re-evaluates the previous frame's samples (its
+    /// 4 × 4 stratum a pass re-evaluates the previous frame's samples (its
     /// subset and rotation) under this frame's geometry; λ, this gain times
     /// their relative change and at most 1, caps the histories within a
     /// stratum of it at 1/λ frames (at least 2, as the view angle's cap). It

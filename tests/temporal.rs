@@ -722,7 +722,8 @@ fn the_temporal_gradient_cuts_the_ghost_of_a_moving_box_and_changes_nothing_else
     // Farther than a stratum from every λ > 0 the two are the same.
     let (sw, sh) = (lambda.width as i32, lambda.height as i32);
     let quiet = |i: usize| {
-        let (sx, sy) = ((i as u32 % W / 3) as i32, (i as u32 / W / 3) as i32);
+        let stratum = ssgi::constants::STRATUM;
+        let (sx, sy) = ((i as u32 % W / stratum) as i32, (i as u32 / W / stratum) as i32);
         (0..9).all(|k| {
             let (x, y) = ((sx + k % 3 - 1).clamp(0, sw - 1), (sy + k / 3 - 1).clamp(0, sh - 1));
             lambda.data[(y * sw + x) as usize] == 0.0

@@ -33,8 +33,9 @@ pub const TEMPORAL_PHASES: u32 = 5;
 /// The longest temporal history, in frames, a configuration may ask for.
 pub const MAX_HISTORY: u32 = 255;
 /// The temporal gradient's strata: one texel in each `STRATUM` × `STRATUM`
-/// block re-evaluates the previous frame's samples (A-SVGF's 3 × 3).
-pub const STRATUM: u32 = 3;
+/// block re-evaluates the previous frame's samples. A-SVGF takes 3 × 3; 4 × 4
+/// costs 0.56× that and detects as well (docs/temporal.md, stop 39).
+pub const STRATUM: u32 = 4;
 /// The largest gain of the temporal gradient a configuration may ask for.
 pub const MAX_GRADIENT_GAIN: f32 = 64.0;
 /// The step counts a `march` variant may bake in: it steps along each
