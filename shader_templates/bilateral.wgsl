@@ -65,16 +65,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
     let background = is_background(frame, depth);
     //#endif
-    if (background) {
-        textureStore(signal_out, pixel, center_signal);
-        //#if ssdo
-        textureStore(bounce_out, pixel, center_bounce);
-        //#if bent
-        textureStore(bent_out, pixel, center_bent);
-        //#endif
-        //#endif
-        return;
-    }
+    // A background texel keeps its signal: selected at the one store of each
+    // output, not stored in a branch of its own, since llvmpipe runs both
+    // sides of a branch under a mask.
     //#if guides
     let d0 = guide.x;
     let n0 = guide.yzw;
@@ -109,70 +102,74 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     var weight_sum = 0.0;
     let reach_y = select(half_kernel, 0, AXIS == 0u);
     let reach_x = select(half_kernel, 0, AXIS == 1u);
-    for (var dy = -reach_y; dy <= reach_y; dy++) {
-        for (var dx = -reach_x; dx <= reach_x; dx++) {
-            let q = pixel + vec2<i32>(dx, dy);
-            if (q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y) {
-                continue;
+    // The kernel's loop stays behind the branch: a group of background
+    // texels alone leaves it at once.
+    if (!background) {
+        for (var dy = -reach_y; dy <= reach_y; dy++) {
+            for (var dx = -reach_x; dx <= reach_x; dx++) {
+                let q = pixel + vec2<i32>(dx, dy);
+                if (q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y) {
+                    continue;
+                }
+                let quv = (vec2<f32>(q) + 0.5) * texel;
+                //#if guides
+                let qg = textureSampleLevel(guides_tex, point_sampler, quv, 0.0);
+                if (!(qg.x > 0.0)) {
+                    continue;
+                }
+                let geometry = geometry_log2_weight(frame, d0, scale0, n0, qg.x, qg.yzw);
+                //#else
+                let qd = textureSampleLevel(depth_tex, point_sampler, quv, 0.0).r;
+                if (is_background(frame, qd)) {
+                    continue;
+                }
+                let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
+                let geometry = geometry_log2_weight(frame, d0, scale0, n0, view_distance(frame, qd), qn);
+                //#endif
+                //#if bent
+                //#if guides
+                let nq = qg.yzw;
+                //#else
+                let nq = qn;
+                //#endif
+                //#endif
+                let w = bilateral_weight(f32(dx * dx + dy * dy) * spatial_log2 + geometry);
+                //#if ssao
+                sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).r;
+                //#endif
+                //#if ambient
+                sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).rgb;
+                //#endif
+                //#if packed
+                sum += w * onto_normal(textureSampleLevel(signal_in, point_sampler, quv, 0.0), nq, n0);
+                //#endif
+                //#if ssdo
+                sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
+                bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
+                //#if bent
+                bent_sum += w * onto_normal(textureSampleLevel(bent_in, point_sampler, quv, 0.0), nq, n0);
+                //#endif
+                //#endif
+                weight_sum += w;
             }
-            let quv = (vec2<f32>(q) + 0.5) * texel;
-            //#if guides
-            let qg = textureSampleLevel(guides_tex, point_sampler, quv, 0.0);
-            if (!(qg.x > 0.0)) {
-                continue;
-            }
-            let geometry = geometry_log2_weight(frame, d0, scale0, n0, qg.x, qg.yzw);
-            //#else
-            let qd = textureSampleLevel(depth_tex, point_sampler, quv, 0.0).r;
-            if (is_background(frame, qd)) {
-                continue;
-            }
-            let qn = decode_normal(textureSampleLevel(normal_tex, point_sampler, quv, 0.0).xyz);
-            let geometry = geometry_log2_weight(frame, d0, scale0, n0, view_distance(frame, qd), qn);
-            //#endif
-            //#if bent
-            //#if guides
-            let nq = qg.yzw;
-            //#else
-            let nq = qn;
-            //#endif
-            //#endif
-            let w = bilateral_weight(f32(dx * dx + dy * dy) * spatial_log2 + geometry);
-            //#if ssao
-            sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).r;
-            //#endif
-            //#if ambient
-            sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).rgb;
-            //#endif
-            //#if packed
-            sum += w * onto_normal(textureSampleLevel(signal_in, point_sampler, quv, 0.0), nq, n0);
-            //#endif
-            //#if ssdo
-            sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
-            bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
-            //#if bent
-            bent_sum += w * onto_normal(textureSampleLevel(bent_in, point_sampler, quv, 0.0), nq, n0);
-            //#endif
-            //#endif
-            weight_sum += w;
         }
     }
     // weight_sum >= 1: the centre is always accepted with weight 1.
     let inv = 1.0 / max(weight_sum, 1.0);
     //#if ssao
-    textureStore(signal_out, pixel, vec4<f32>(sum * inv, 0.0, 0.0, 1.0));
+    textureStore(signal_out, pixel, select(vec4<f32>(sum * inv, 0.0, 0.0, 1.0), center_signal, background));
     //#endif
     //#if ambient
-    textureStore(signal_out, pixel, vec4<f32>(sum * inv, 1.0));
+    textureStore(signal_out, pixel, select(vec4<f32>(sum * inv, 1.0), center_signal, background));
     //#endif
     //#if packed
-    textureStore(signal_out, pixel, sum * inv);
+    textureStore(signal_out, pixel, select(sum * inv, center_signal, background));
     //#endif
     //#if ssdo
-    textureStore(signal_out, pixel, sum * inv);
-    textureStore(bounce_out, pixel, bounce_sum * inv);
+    textureStore(signal_out, pixel, select(sum * inv, center_signal, background));
+    textureStore(bounce_out, pixel, select(bounce_sum * inv, center_bounce, background));
     //#if bent
-    textureStore(bent_out, pixel, bent_sum * inv);
+    textureStore(bent_out, pixel, select(bent_sum * inv, center_bent, background));
     //#endif
     //#endif
 }

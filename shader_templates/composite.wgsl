@@ -33,10 +33,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let uv = (vec2<f32>(id.xy) + 0.5) / frame.full_size;
     let depth = textureSampleLevel(full_depth_tex, point_sampler, uv, 0.0).r;
-    if (is_background(frame, depth)) {
-        textureStore(lighting_out, id.xy, background_radiance(uv));
-        return;
-    }
+    // The background's radiance is selected at the one store, not stored in
+    // a branch of its own: llvmpipe runs both sides of a branch under a mask.
+    let background = is_background(frame, depth);
     let n = decode_normal(textureSampleLevel(full_normal_tex, point_sampler, uv, 0.0).xyz);
     var occlusion = vec4<f32>(1.0);
     var bounce = vec4<f32>(0.0);
@@ -50,5 +49,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if ambient
     occlusion = textureSampleLevel(occlusion_tex, point_sampler, uv, 0.0);
     //#endif
-    textureStore(lighting_out, id.xy, surface_radiance(uv, ambient_irradiance(n, occlusion, bounce)));
+    let surface = surface_radiance(uv, ambient_irradiance(n, occlusion, bounce));
+    textureStore(lighting_out, id.xy, select(surface, background_radiance(uv), background));
 }

@@ -4,8 +4,10 @@
 // per full-resolution pixel, reading its depth and normal and upsampling
 // with jbu_kernel.wgsl. Each includer declares its outputs and what to do
 // with a pixel:
-// `fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled)`
-// and `fn jbu_store_background(pixel: vec2<i32>, uv: vec2<f32>)`.
+// `fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled,
+// background: bool)`, which stores the background's values where
+// `background` is set: one store per output, not a branch with stores of
+// its own (llvmpipe runs both sides of a branch under a mask).
 //#include jbu_kernel.wgsl
 
 const TILE_SIZE: u32 = 8u; //#param
@@ -29,10 +31,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 fn jbu_resolve_pixel(pixel: vec2<i32>) {
     let uv = (vec2<f32>(pixel) + 0.5) / frame.full_size;
     let depth = textureSampleLevel(full_depth_tex, point_sampler, uv, 0.0).r;
-    if (is_background(frame, depth)) {
-        jbu_store_background(pixel, uv);
-        return;
-    }
+    let background = is_background(frame, depth);
     let n0 = decode_normal(textureSampleLevel(full_normal_tex, point_sampler, uv, 0.0).xyz);
-    jbu_store(pixel, uv, n0, jbu_upsample(pixel, depth, n0));
+    // The kernel's loop stays behind the branch: a group of background
+    // pixels alone leaves it at once.
+    var up: Upsampled;
+    if (!background) {
+        up = jbu_upsample(pixel, depth, n0);
+    }
+    jbu_store(pixel, uv, n0, up, background);
 }

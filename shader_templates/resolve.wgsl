@@ -10,10 +10,7 @@
 @group(0) @binding(11) var direct_tex: texture_2d<f32>;
 @group(0) @binding(14) var lighting_out: texture_storage_2d<rgba16float, write>;
 
-fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled) {
-    textureStore(lighting_out, pixel, surface_radiance(uv, ambient_irradiance(n, up.signal, up.bounce)));
-}
-
-fn jbu_store_background(pixel: vec2<i32>, uv: vec2<f32>) {
-    textureStore(lighting_out, pixel, background_radiance(uv));
+fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled, background: bool) {
+    let surface = surface_radiance(uv, ambient_irradiance(n, up.signal, up.bounce));
+    textureStore(lighting_out, pixel, select(surface, background_radiance(uv), background));
 }

@@ -102,15 +102,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
     let background = is_background(frame, depth);
     //#endif
-    if (background) {
-        // No surface, no history: the signal passes through.
-        textureStore(signal_out, pixel, current);
-        //#if ssdo
-        textureStore(bounce_out, pixel, current_bounce);
-        //#endif
-        textureStore(geometry_out, pixel, vec4<f32>(0.0));
-        return;
-    }
+    // A background pixel (no surface, no history) passes its signal through:
+    // its history is rejected and its geometry zeroed at the one set of
+    // stores at the end. llvmpipe runs both sides of a branch under a mask,
+    // so stores of its own here would cost every pixel.
     //#if guides
     let distance = guide.x;
     let n = guide.yzw;
@@ -132,7 +127,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#endif
     var length = 0.0;
     var weight = 0.0;
-    if (temporal.history_valid != 0u && clip.w > 0.0) {
+    if (temporal.history_valid != 0u && clip.w > 0.0 && !background) {
         // The 2 × 2 texels around the previous position, at 1/256 texel (the
         // sub-texel precision of hardware bilinear filtering), so that an
         // unchanged camera reads its own texel with weight exactly 1.
@@ -162,7 +157,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             weight += w;
         }
     }
-    var accepted = weight > 0.25 && finite(history) && length < 3.0e38;
+    var accepted = !background && weight > 0.25 && finite(history) && length < 3.0e38;
     //#if ssdo
     accepted = accepted && finite(history_bounce);
     //#endif
@@ -185,28 +180,31 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     );
     let shortest = min(2.0, temporal.max_history);
     var cap = clamp(allowed, shortest, temporal.max_history);
-    //#if gradient
-    // Where the previous frame's samples, re-evaluated now, changed by λ, a
-    // history keeps 1/λ frames, at least 2 as above: the largest λ of the
-    // 3 × 3 strata around this pixel's, as A-SVGF widens its sparse gradient.
-    let strata = (vec2<i32>(size) + i32(STRATUM) - 1) / i32(STRATUM);
-    let centre = vec2<i32>(pixel / STRATUM);
-    var lambda = 0.0;
-    for (var k = 0; k < 9; k++) {
-        let s = clamp(centre + vec2<i32>(k % 3 - 1, k / 3 - 1), vec2<i32>(0), strata - 1);
-        let suv = (vec2<f32>(s) + 0.5) / vec2<f32>(strata);
-        lambda = max(lambda, textureSampleLevel(gradient_tex, point_sampler, suv, 0.0).r);
-    }
-    if (lambda > 0.0) {
-        cap = min(cap, max(1.0 / lambda, shortest));
-    }
-    //#endif
     var out_length = 1.0;
     var blended = current;
     //#if ssdo
     var blended_bounce = current_bounce;
     //#endif
     if (accepted) {
+        //#if gradient
+        // Where the previous frame's samples, re-evaluated now, changed by λ, a
+        // history keeps 1/λ frames, at least 2 as above: the largest λ of the
+        // 3 × 3 strata around this pixel's, as A-SVGF widens its sparse
+        // gradient. Four gathers of 2 × 2 strata, each centred on a corner of
+        // this pixel's stratum, cover them (the sampler's clamp to edge
+        // repeats the border strata, as a clamp of the indices would).
+        let strata = vec2<f32>((size + STRATUM - 1u) / STRATUM);
+        let centre = vec2<f32>(pixel / STRATUM);
+        var lambda = 0.0;
+        for (var k = 0u; k < 4u; k++) {
+            let corner = centre + vec2<f32>(f32(k & 1u), f32(k >> 1u));
+            let l = textureGather(0, gradient_tex, point_sampler, corner / strata);
+            lambda = max(lambda, max(max(l.x, l.y), max(l.z, l.w)));
+        }
+        if (lambda > 0.0) {
+            cap = min(cap, max(1.0 / lambda, shortest));
+        }
+        //#endif
         // The history counts by the part of its footprint that survived
         // (`length` is the surviving texels' lengths times their bilinear
         // weights, not divided by their sum): one resampled across a depth
@@ -224,5 +222,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if ssdo
     textureStore(bounce_out, pixel, blended_bounce);
     //#endif
-    textureStore(geometry_out, pixel, vec4<f32>(out_length, distance, encode_octahedral(n)));
+    let geometry = vec4<f32>(out_length, distance, encode_octahedral(n));
+    textureStore(geometry_out, pixel, select(geometry, vec4<f32>(0.0), background));
 }

@@ -16,29 +16,19 @@
 //#endif
 //#endif
 
-fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled) {
-    textureStore(signal_out, pixel, up.signal);
-    //#if ssdo
-    textureStore(bounce_out, pixel, up.bounce);
-    //#if bent
-    textureStore(bent_out, pixel, up.bent);
-    //#endif
-    //#endif
-}
-
-fn jbu_store_background(pixel: vec2<i32>, uv: vec2<f32>) {
-    // Visibility 1; a bent normal of 0.
+fn jbu_store(pixel: vec2<i32>, uv: vec2<f32>, n: vec3<f32>, up: Upsampled, background: bool) {
+    // The background: visibility 1, no bounce, a bent normal of 0.
     //#if ssao
-    textureStore(signal_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 1.0));
+    textureStore(signal_out, pixel, select(up.signal, vec4<f32>(1.0, 0.0, 0.0, 1.0), background));
     //#endif
     //#if packed
-    textureStore(signal_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 0.0));
+    textureStore(signal_out, pixel, select(up.signal, vec4<f32>(1.0, 0.0, 0.0, 0.0), background));
     //#endif
     //#if ssdo
-    textureStore(signal_out, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
-    textureStore(bounce_out, pixel, vec4<f32>(0.0));
+    textureStore(signal_out, pixel, select(up.signal, vec4<f32>(0.0, 0.0, 0.0, 1.0), background));
+    textureStore(bounce_out, pixel, select(up.bounce, vec4<f32>(0.0), background));
     //#if bent
-    textureStore(bent_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 0.0));
+    textureStore(bent_out, pixel, select(up.bent, vec4<f32>(1.0, 0.0, 0.0, 0.0), background));
     //#endif
     //#endif
 }
