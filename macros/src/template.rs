@@ -3,7 +3,8 @@
 //!
 //! - `//#include FILE` inlines another template;
 //! - `//#if FLAG` (or `//#if !FLAG`), `//#else`, `//#endif` keep or drop lines
-//!   by the variant's flags; a flag outside [`FLAGS`] is an error;
+//!   by the variant's flags; a flag that no pass's declaration sets
+//!   ([`known_flags`]) is an error;
 //! - `const NAME: T = DEFAULT; //#param` takes the variant's value of NAME,
 //!   or the shared constant NAME (`ssgi_templates::constants::WGSL`);
 //! - `//#unroll COUNT` … `//#endunroll` repeats its body once per sample, each
@@ -11,37 +12,15 @@
 //!   in a generic variant (flag `generic`) it is one loop over the uniform
 //!   `generic.samples` instead (see generic.wgsl).
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
+use std::sync::OnceLock;
 
-/// The flags a variant may set, which `//#if` tests: the method (`none`,
-/// `ssao`, `ssdo`), `ambient` (SSDO's environment and bounce summed into one
-/// signal), `generic` and `motion` (the temporal accumulation's reprojection
-/// by motion vectors), the occlusion estimator (`point`, `thickness`,
-/// `reach`, `march`, `bitmask`), `full` (the in-app resolve at full resolution,
-/// where there is nothing to upsample), `guides` (the filter reads the
-/// downsampling's packed guides), `bent` (the signal carries the bent normal)
-/// `packed` (SSAO's visibility and bent normal in one signal), `back`
-/// (the pass reads the back-face layer) and `gradient` (the occlusion
-/// estimator as the temporal gradient, and the temporal pass reading it).
-pub const FLAGS: [&str; 17] = [
-    "none",
-    "ssao",
-    "ssdo",
-    "ambient",
-    "generic",
-    "motion",
-    "point",
-    "thickness",
-    "reach",
-    "march",
-    "bitmask",
-    "full",
-    "guides",
-    "bent",
-    "packed",
-    "back",
-    "gradient",
-];
+/// The flags a template may test: those some pass's declaration sets
+/// ([`ssgi_templates::passes::flags`]), found once.
+fn known_flags() -> &'static BTreeSet<&'static str> {
+    static FLAGS: OnceLock<BTreeSet<&'static str>> = OnceLock::new();
+    FLAGS.get_or_init(ssgi_templates::passes::flags)
+}
 
 /// Where a generated line came from, for error messages.
 #[derive(Clone, Debug)]
@@ -119,8 +98,12 @@ pub fn expand(templates: &dyn Templates, file: &str, subs: &Substitutions) -> Re
                 Some(f) => (true, f.trim()),
                 None => (false, flag.trim()),
             };
-            if !FLAGS.contains(&flag) {
-                return Err(error(origin, format!("unknown flag `{flag}` (flags: {})", FLAGS.join(", "))));
+            if !known_flags().contains(flag) {
+                let known: Vec<_> = known_flags().iter().copied().collect();
+                return Err(error(
+                    origin,
+                    format!("unknown flag `{flag}`: no pass's declaration sets it (flags: {})", known.join(", ")),
+                ));
             }
             let outer_dropped = conditions.iter().any(|(keep, dropped, _)| !keep || *dropped);
             conditions.push((subs.flags.contains(&flag) != negated, outer_dropped, origin.clone()));

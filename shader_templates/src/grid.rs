@@ -4,6 +4,9 @@
 //! which checks a configuration against it. One type for both, so what one
 //! generates and the other accepts cannot drift apart.
 
+use crate::constants::{
+    BITMASK_STEPS, FILTER_KERNELS, MARCH_STEPS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS,
+};
 use crate::variant_key::{Estimator, Method, Signal};
 use std::borrow::Cow;
 
@@ -56,6 +59,30 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// Every value each key allows, every switch on: the grid whose variants
+    /// set every flag a declaration can set ([`passes::flags`](crate::passes::flags)).
+    pub fn widest() -> Grid {
+        Grid {
+            methods: Cow::Borrowed(&[Method::Ssao, Method::Ssdo]),
+            estimators: Cow::Borrowed(&Estimator::ALL),
+            march_steps: Cow::Borrowed(&MARCH_STEPS),
+            bitmask_steps: Cow::Borrowed(&BITMASK_STEPS),
+            samples: Cow::Borrowed(&SAMPLE_COUNTS),
+            filter_kernels: Cow::Borrowed(&FILTER_KERNELS),
+            upsample_kernels: Cow::Borrowed(&UPSAMPLE_KERNELS),
+            scales: Cow::Borrowed(&SCALES),
+            tile_sizes: Cow::Borrowed(&TILE_SIZES),
+            adaptive: true,
+            gbuffer: true,
+            filter_2d: true,
+            generic: true,
+            fetch_rate: true,
+            temporal: true,
+            bent_normals: true,
+            back_faces: true,
+        }
+    }
+
     /// The signal layouts of the grid's methods: SSAO's visibility; SSDO's
     /// environment and bounce, separate (for apps that want them at full
     /// resolution) and summed (for the lighting alone).

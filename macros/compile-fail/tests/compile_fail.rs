@@ -11,6 +11,7 @@ fn generator_errors_fail_the_build() {
     build_the_cases_unoptimised();
     let t = trybuild::TestCases::new();
     t.compile_fail("tests/ui/broken_template.rs");
+    t.compile_fail("tests/ui/unknown_flag.rs");
     t.compile_fail("tests/ui/samples_out_of_range.rs");
     t.compile_fail("tests/ui/samples_too_many.rs");
     t.compile_fail("tests/ui/even_kernel.rs");

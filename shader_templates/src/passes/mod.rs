@@ -5,7 +5,9 @@
 //! of the same name (`src/passes/filter.rs` beside `filter.rs` here).
 //!
 //! A new pass is its template, its declaration here (a module and one line
-//! in [`PASSES`]), its [`Key`] variant, and its plan in the runtime.
+//! in [`PASSES`]), its [`Key`] variant, and its plan in the runtime. The
+//! flags its templates test need no list of their own: they are those its
+//! declaration sets ([`flags`]).
 
 mod adaptive;
 mod ambient;
@@ -21,7 +23,7 @@ mod upsample;
 
 use crate::grid::Grid;
 use crate::variant_key::Key;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Shader stage of a variant's entry point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,6 +67,13 @@ pub const PASSES: [Pass; 11] = [
 /// Every variant the grid asks for, pass by pass in frame order.
 pub fn variants(grid: &Grid) -> Vec<Spec> {
     PASSES.iter().flat_map(|pass| (pass.variants)(grid)).collect()
+}
+
+/// Every `//#if` flag some declaration sets: those of the variants of the
+/// [widest grid](Grid::widest). The generator takes a template's test of any
+/// other flag for a typo, and fails.
+pub fn flags() -> BTreeSet<&'static str> {
+    variants(&Grid::widest()).into_iter().flat_map(|spec| spec.flags).collect()
 }
 
 /// How one variant specialises its template.
