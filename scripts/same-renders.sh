@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Renders five configurations (SSDO, SSAO at full resolution, adaptive, the
-# lighting alone, the generic shader) with the `ssgi` of BASELINE and of
-# HEAD, and compares their EXR and PNG outputs byte for byte: a refactor that
-# should change nothing must print no DIFFERS.
+# Renders nine configurations (SSDO, SSAO at full resolution, adaptive, the
+# lighting alone, the generic shader, three temporal orbits, bent normals)
+# with the `ssgi` of BASELINE and of HEAD, and compares their EXR and PNG
+# outputs byte for byte: a refactor that should change nothing must print no
+# DIFFERS.
 #
 #   ./scripts/same-renders.sh BASELINE
 cd "$(dirname "$0")/.."
@@ -21,7 +22,7 @@ run() {
     for side in baseline current; do
         (cd "$work/$side" && "$work/target-$side/release/ssgi" render "$@" --out "$work/out-$side-$name" >/dev/null)
     done
-    for f in occlusion.exr final.png occlusion.png bounce.png; do
+    for f in occlusion.exr final.png occlusion.png bounce.png bent_normals.exr; do
         [[ -f $work/out-baseline-$name/$f ]] || continue
         if cmp -s "$work/out-baseline-$name/$f" "$work/out-current-$name/$f"; then
             echo "$name $f identical"
@@ -35,3 +36,9 @@ run cornell-ssao --scene cornell --method ssao --samples 20 --scale 1 --size 320
 run boxes-adaptive --scene boxes --samples adaptive --counts 20,30,40,50 --budget 30 --size 320x240
 run buddha-final --scene buddha --outputs final --size 320x240
 run cornell-generic --scene cornell --shader generic --size 256x192
+# Temporal accumulation along orbits (the last frame's files), with and
+# without the temporal gradient, and the moving block's motion vectors.
+run cornell-orbit --scene cornell --size 333x251 --frames 6 --camera-path orbit --orbit-degrees 1
+run dragon-orbit-ssao --scene dragon --method ssao --size 400x300 --frames 6 --camera-path orbit --orbit-degrees 3 --gradient 0
+run moving-block --scene cornell-moving --size 320x240 --frames 6
+run dragon-bent --scene dragon --method ssao --outputs final,occlusion,bent_normals --size 301x203
