@@ -20,7 +20,9 @@ run() {
     local name=$1
     shift
     for side in baseline current; do
-        (cd "$work/$side" && "$work/target-$side/release/ssgi" render "$@" --out "$work/out-$side-$name" >/dev/null)
+        # Its progress (stderr) is shown only if the render fails.
+        (cd "$work/$side" && "$work/target-$side/release/ssgi" render "$@" --out "$work/out-$side-$name" \
+            >/dev/null 2>"$work/log-$side-$name") || { cat "$work/log-$side-$name" >&2; exit 1; }
     done
     for f in occlusion.exr final.png occlusion.png bounce.png bent_normals.exr; do
         [[ -f $work/out-baseline-$name/$f ]] || continue

@@ -88,6 +88,14 @@ fn default_grid_makes_one_variant_per_pass_parameter_not_a_product() {
 }
 
 #[test]
+fn the_default_grid_is_the_widest_grid_whose_declarations_give_the_template_flags() {
+    // The flags a template may test are those the passes' declarations set
+    // over `Grid::widest()`; the default grid asks for every value too, so a
+    // key or value added to one and not the other fails here.
+    assert_eq!(DEFAULT_VARIANTS.grid, ssgi::registry::Grid::widest());
+}
+
+#[test]
 fn samples_are_baked_as_unrolled_literals() {
     let v = DEFAULT_VARIANTS.find("ssao_s50").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(v.wgsl.matches("let SAMPLE = vec4<f32>(").count(), 50);

@@ -647,7 +647,7 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
     let timings = if args.timings {
         let mut raster = |e: &mut wgpu::CommandEncoder| frame.renderer.encode(e, &frame.camera);
         let t = ssgi_tools::timing::time_passes(&gpu, &frame.pipeline, &frame.inputs(), Some(&mut raster), 3, 20)?;
-        print_timings(&t);
+        print!("{t}");
         // The sequence below starts its own history.
         frame.pipeline.reset_history();
         Some(t)
@@ -681,20 +681,6 @@ fn render(args: &RenderArgs) -> Result<(), Error> {
         args.out.display()
     );
     Ok(())
-}
-
-fn print_timings(t: &ssgi_tools::timing::PassTimes) {
-    println!("{:<12} {:>12} {:>14}", "pass", "median ms", "first run ms");
-    for ((p, m), f) in t.passes.iter().zip(&t.median_ms).zip(&t.first_ms) {
-        println!("{p:<12} {m:>12.2} {f:>14.2}");
-    }
-    println!(
-        "{:<12} {:>12.2}   (GI passes; median of {} frames, {} clock)",
-        "total GI",
-        t.total_ms(&["gbuffer"]),
-        t.frames,
-        t.clock
-    );
 }
 
 fn view(args: &ViewArgs) -> Result<(), Error> {

@@ -23,6 +23,25 @@ pub struct PassTimes {
     pub clock: &'static str,
 }
 
+/// The table `ssgi render --timings` prints: each pass's median and first
+/// run, then the GI's total (the passes but the scene's G-buffer).
+impl std::fmt::Display for PassTimes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "{:<12} {:>12} {:>14}", "pass", "median ms", "first run ms")?;
+        for ((p, m), first) in self.passes.iter().zip(&self.median_ms).zip(&self.first_ms) {
+            writeln!(f, "{p:<12} {m:>12.2} {first:>14.2}")?;
+        }
+        writeln!(
+            f,
+            "{:<12} {:>12.2}   (GI passes; median of {} frames, {} clock)",
+            "total GI",
+            self.total_ms(&["gbuffer"]),
+            self.frames,
+            self.clock
+        )
+    }
+}
+
 impl PassTimes {
     /// Sum of the medians of the passes whose name is not in `exclude`.
     pub fn total_ms(&self, exclude: &[&str]) -> f64 {
