@@ -144,45 +144,14 @@ fn debug_tokens(value: &impl std::fmt::Debug) -> syn::Result<TokenStream> {
 
 /// The tokens of the grid as a `static` `ssgi::registry::Grid`.
 fn grid_tokens(grid: &Grid) -> syn::Result<TokenStream> {
-    let list = |items: TokenStream| quote! { ::std::borrow::Cow::Borrowed(&#items) };
-    let methods = grid.methods.iter().map(debug_tokens).collect::<syn::Result<Vec<_>>>()?;
-    let methods = list(quote! { [#(::ssgi::Method::#methods),*] });
-    let estimators = debug_tokens(&grid.estimators)?;
-    let [march_steps, bitmask_steps, samples, filter_kernels, upsample_kernels, scales, tile_sizes] = [
-        &grid.march_steps,
-        &grid.bitmask_steps,
-        &grid.samples,
-        &grid.filter_kernels,
-        &grid.upsample_kernels,
-        &grid.scales,
-        &grid.tile_sizes,
-    ]
-    .map(|l| {
-        let l = l.iter();
-        list(quote! { [#(#l),*] })
-    });
-    let (estimators, adaptive, gbuffer, filter_2d) = (list(estimators), grid.adaptive, grid.gbuffer, grid.filter_2d);
-    let (generic, fetch_rate, temporal, bent_normals, back_faces) =
-        (grid.generic, grid.fetch_rate, grid.temporal, grid.bent_normals, grid.back_faces);
+    let rust = grid.to_rust();
+    let grid: TokenStream = rust.parse().map_err(|e| syn::Error::new(Span::call_site(), format!("{rust}: {e}")))?;
     Ok(quote! {
-        ::ssgi::registry::Grid {
-            methods: #methods,
-            estimators: #estimators,
-            march_steps: #march_steps,
-            bitmask_steps: #bitmask_steps,
-            samples: #samples,
-            filter_kernels: #filter_kernels,
-            upsample_kernels: #upsample_kernels,
-            scales: #scales,
-            tile_sizes: #tile_sizes,
-            adaptive: #adaptive,
-            gbuffer: #gbuffer,
-            filter_2d: #filter_2d,
-            generic: #generic,
-            fetch_rate: #fetch_rate,
-            temporal: #temporal,
-            bent_normals: #bent_normals,
-            back_faces: #back_faces,
+        {
+            use ::ssgi::registry::Grid;
+            use ::ssgi::variant_key::{Estimator, Method};
+            use ::std::borrow::Cow;
+            #grid
         }
     })
 }

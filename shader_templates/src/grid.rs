@@ -3,9 +3,15 @@
 //! ([`passes`](crate::passes)), and handed to the runtime with the registry,
 //! which checks a configuration against it. One type for both, so what one
 //! generates and the other accepts cannot drift apart.
+//!
+//! A grid key is declared here alone: its field, its range and default
+//! ([`Grid::set`], [`Grid::empty`]), its place in [`Grid::widest`] and in
+//! the `static` the generator emits ([`Grid::to_rust`]). The generator only
+//! reads the invocation's tokens and points its errors at them.
 
 use crate::constants::{
-    BITMASK_STEPS, FILTER_KERNELS, MARCH_STEPS, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS,
+    BITMASK_STEPS, DEFAULT_BITMASK_STEPS, DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, SAMPLE_COUNTS, SCALES,
+    TILE_SIZE, TILE_SIZES, UPSAMPLE_KERNELS,
 };
 use crate::variant_key::{Estimator, Method, Signal};
 use std::borrow::Cow;
@@ -58,7 +64,267 @@ pub struct Grid {
     pub back_faces: bool,
 }
 
+/// A grid key's value as an invocation writes it: `[ssao, ssdo]`,
+/// `[10, 20]`, `true`, `"dir"`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Value {
+    /// A bracketed list of names (and an empty list, `[]`).
+    Names(Vec<String>),
+    /// A bracketed list of numbers.
+    Numbers(Vec<u32>),
+    /// `true` or `false`.
+    Switch(bool),
+    /// A string literal.
+    Text(String),
+}
+
+/// Why a key's value was refused, and where: at one of its items (the
+/// index in its list), or at the key.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct KeyError {
+    /// The item the error is about; `None`: the key as a whole.
+    pub item: Option<usize>,
+    /// What is wrong, and what the key takes.
+    pub message: String,
+}
+
+impl KeyError {
+    fn at_key(message: String) -> KeyError {
+        KeyError { item: None, message }
+    }
+
+    fn at_item(item: usize, message: String) -> KeyError {
+        KeyError { item: Some(item), message }
+    }
+}
+
+/// `value`, a list of the names in `all`, each once, in the order given.
+fn names<T: Copy + PartialEq>(key: &str, value: Value, all: &[(&str, T)]) -> Result<Vec<T>, KeyError> {
+    let quoted: Vec<String> = all.iter().map(|(name, _)| format!("`{name}`")).collect();
+    let Value::Names(items) = value else {
+        return Err(KeyError::at_key(format!("`{key}` takes a list of {}", quoted.join(", "))));
+    };
+    let mut out = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let Some(&(_, v)) = all.iter().find(|(name, _)| name == item) else {
+            return Err(KeyError::at_item(i, format!("unknown {key} `{item}`: expected {}", or_list(&quoted))));
+        };
+        if out.contains(&v) {
+            return Err(KeyError::at_item(i, format!("`{key}` lists {item} twice")));
+        }
+        out.push(v);
+    }
+    Ok(out)
+}
+
+/// `a`, `b` or `c`.
+fn or_list(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [rest @ .., last] => format!("{} or {last}", rest.join(", ")),
+    }
+}
+
+/// `value`, a list of numbers in `allowed`, each once, sorted ascending;
+/// `rule` says in words what the key takes.
+fn numbers(key: &str, value: Value, allowed: &[u32], rule: &str) -> Result<Vec<u32>, KeyError> {
+    let Value::Numbers(items) = value else {
+        return Err(KeyError::at_key(format!("`{key}` takes a list of numbers: {rule}")));
+    };
+    let mut out = Vec::new();
+    for (i, &v) in items.iter().enumerate() {
+        if !allowed.contains(&v) {
+            return Err(KeyError::at_item(i, format!("`{key}: {v}` is out of range: {rule}")));
+        }
+        if out.contains(&v) {
+            return Err(KeyError::at_item(i, format!("`{key}` lists {v} twice")));
+        }
+        out.push(v);
+    }
+    if out.is_empty() {
+        return Err(KeyError::at_key(format!("`{key}` is empty: {rule}")));
+    }
+    out.sort_unstable();
+    Ok(out)
+}
+
+fn switch(key: &str, value: Value) -> Result<bool, KeyError> {
+    match value {
+        Value::Switch(on) => Ok(on),
+        _ => Err(KeyError::at_key(format!("`{key}` takes `true` or `false`"))),
+    }
+}
+
+/// A list as Rust source: `Cow::Borrowed(&[a, b])`, each item by `item`.
+fn rust_list<T>(items: &[T], item: impl Fn(&T) -> String) -> String {
+    format!("Cow::Borrowed(&[{}])", items.iter().map(item).collect::<Vec<_>>().join(", "))
+}
+
 impl Grid {
+    /// The keys an invocation may give, in the order error messages list them.
+    pub const KEYS: [&'static str; 17] = [
+        "method",
+        "estimator",
+        "march_steps",
+        "bitmask_steps",
+        "samples",
+        "filter_kernel",
+        "upsample_kernel",
+        "scale",
+        "tile_size",
+        "adaptive",
+        "gbuffer",
+        "filter_2d",
+        "generic",
+        "fetch_rate",
+        "temporal",
+        "bent_normals",
+        "back_faces",
+    ];
+
+    /// What an invocation asks for before its keys: no method and no sample
+    /// count (it must give both), march at its default steps (and the
+    /// bitmask's default, should it add it), no filter, full resolution only,
+    /// the default tile size, every switch off.
+    pub fn empty() -> Grid {
+        Grid {
+            methods: Cow::Borrowed(&[]),
+            estimators: Cow::Owned(vec![Estimator::default()]),
+            march_steps: Cow::Owned(vec![DEFAULT_MARCH_STEPS]),
+            bitmask_steps: Cow::Owned(vec![DEFAULT_BITMASK_STEPS]),
+            samples: Cow::Borrowed(&[]),
+            filter_kernels: Cow::Borrowed(&[]),
+            upsample_kernels: Cow::Borrowed(&[]),
+            scales: Cow::Owned(vec![1]),
+            tile_sizes: Cow::Owned(vec![TILE_SIZE]),
+            adaptive: false,
+            gbuffer: false,
+            filter_2d: false,
+            generic: false,
+            fetch_rate: false,
+            temporal: false,
+            bent_normals: false,
+            back_faces: false,
+        }
+    }
+
+    /// Sets `key` (one of [`Grid::KEYS`]) to `value`, checked against the
+    /// values the key allows; lists of numbers sorted ascending.
+    pub fn set(&mut self, key: &str, value: Value) -> Result<(), KeyError> {
+        let list = |allowed: &[u32], rule: &str| numbers(key, value.clone(), allowed, rule).map(Cow::Owned);
+        match key {
+            "method" => {
+                self.methods = names(key, value, &[("ssao", Method::Ssao), ("ssdo", Method::Ssdo)])?.into();
+            }
+            "estimator" => {
+                let all = Estimator::ALL.map(|e| (e.name(), e));
+                let estimators = names(key, value, &all)?;
+                if estimators.is_empty() {
+                    let quoted: Vec<String> = all.iter().map(|(name, _)| format!("`{name}`")).collect();
+                    return Err(KeyError::at_key(format!("`estimator` is empty: list {}", or_list(&quoted))));
+                }
+                self.estimators = estimators.into();
+            }
+            "march_steps" => {
+                self.march_steps = list(&MARCH_STEPS, "the march estimator takes 2, 4 or 8 steps per radius")?
+            }
+            "bitmask_steps" => {
+                self.bitmask_steps = list(&BITMASK_STEPS, "the bitmask estimator takes 2, 3 or 6 steps per slice side")?
+            }
+            "samples" => {
+                self.samples =
+                    list(&SAMPLE_COUNTS, "sample counts are multiples of the Halton period 10, from 10 to 50")?
+            }
+            "filter_kernel" => {
+                self.filter_kernels =
+                    list(&FILTER_KERNELS, "filter kernels are odd, from 3 to 9 (1, no filter, needs no variant)")?
+            }
+            "upsample_kernel" => {
+                self.upsample_kernels =
+                    list(&UPSAMPLE_KERNELS, "upsampling kernels are 2 (the bilinear footprint), 3 or 5")?
+            }
+            "scale" => self.scales = list(&SCALES, "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
+            "tile_size" => self.tile_sizes = list(&TILE_SIZES, "tile sizes are 8 or 16 pixels")?,
+            "adaptive" => self.adaptive = switch(key, value)?,
+            "gbuffer" => self.gbuffer = switch(key, value)?,
+            "filter_2d" => self.filter_2d = switch(key, value)?,
+            "generic" => self.generic = switch(key, value)?,
+            "fetch_rate" => self.fetch_rate = switch(key, value)?,
+            "temporal" => self.temporal = switch(key, value)?,
+            "bent_normals" => self.bent_normals = switch(key, value)?,
+            "back_faces" => self.back_faces = switch(key, value)?,
+            _ => return Err(KeyError::at_key(format!("unknown grid key `{key}`"))),
+        }
+        Ok(())
+    }
+
+    /// The rules between keys, once every key is set.
+    pub fn check(&self) -> Result<(), String> {
+        let fail = |message: &str| Err(message.to_string());
+        if self.methods.is_empty() {
+            return fail("the grid needs `method: [ssao, ssdo]` (one or both)");
+        }
+        if self.samples.is_empty() {
+            return fail("the grid needs `samples: [...]` (10 to 50, multiples of 10)");
+        }
+        if !self.reduced_scales().is_empty() && self.upsample_kernels.is_empty() {
+            return fail("a scale below full resolution needs `upsample_kernel: [3]` or `[3, 5]`");
+        }
+        if self.adaptive && self.samples.len() < 2 {
+            return fail("`adaptive: true` needs at least two sample counts");
+        }
+        if *self.march_steps != [DEFAULT_MARCH_STEPS] && !self.estimators.contains(&Estimator::March) {
+            return fail("`march_steps` needs `march` in `estimator`");
+        }
+        if *self.bitmask_steps != [DEFAULT_BITMASK_STEPS] && !self.estimators.contains(&Estimator::Bitmask) {
+            return fail("`bitmask_steps` needs `bitmask` in `estimator`");
+        }
+        Ok(())
+    }
+
+    /// The grid as a Rust expression, for the generator to emit in the
+    /// registry's `static`: `Grid`, `Cow`, `Method` and `Estimator` in scope.
+    pub fn to_rust(&self) -> String {
+        // Destructured whole, so that a new field fails to compile here
+        // until it is emitted.
+        let Grid {
+            methods,
+            estimators,
+            march_steps,
+            bitmask_steps,
+            samples,
+            filter_kernels,
+            upsample_kernels,
+            scales,
+            tile_sizes,
+            adaptive,
+            gbuffer,
+            filter_2d,
+            generic,
+            fetch_rate,
+            temporal,
+            bent_normals,
+            back_faces,
+        } = self;
+        let number = |n: &u32| n.to_string();
+        format!(
+            "Grid {{ methods: {}, estimators: {}, march_steps: {}, bitmask_steps: {}, samples: {}, \
+             filter_kernels: {}, upsample_kernels: {}, scales: {}, tile_sizes: {}, adaptive: {adaptive}, \
+             gbuffer: {gbuffer}, filter_2d: {filter_2d}, generic: {generic}, fetch_rate: {fetch_rate}, \
+             temporal: {temporal}, bent_normals: {bent_normals}, back_faces: {back_faces} }}",
+            rust_list(methods, |m| format!("Method::{m:?}")),
+            rust_list(estimators, |e| format!("Estimator::{e:?}")),
+            rust_list(march_steps, number),
+            rust_list(bitmask_steps, number),
+            rust_list(samples, number),
+            rust_list(filter_kernels, number),
+            rust_list(upsample_kernels, number),
+            rust_list(scales, number),
+            rust_list(tile_sizes, number),
+        )
+    }
+
     /// Every value each key allows, every switch on: the grid whose variants
     /// set every flag a declaration can set ([`passes::flags`](crate::passes::flags)).
     pub fn widest() -> Grid {
