@@ -53,3 +53,76 @@ pub(super) fn plan(
     }
     Ok(to)
 }
+
+/// The pass's CPU reference, re-exported in [`crate::reference`]: the geometry-aware bilateral filter, and its bent normal.
+pub mod reference {
+    #![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+    use crate::reference::*;
+    use glam::Vec4;
+
+    /// The bilateral filter of a bent normal (see [`bent_normals`]) relative to
+    /// each texel's normal, as bilateral.wgsl filters it with `bent`.
+    pub fn bilateral_bent(f: &Frame, depth: &Image, normals: &Image, bent: &Image, kernel: u32, axis: u32) -> Image {
+        along_own_normal(
+            bent,
+            normals,
+            |images| bilateral(f, depth, normals, images, kernel, axis),
+            |x, y| decode_normal(normals.load(x, y).truncate()),
+        )
+    }
+
+    /// The geometry-aware bilateral filter of `signals` (one or two images) at
+    /// the compute resolution; `axis` 0 and 1 are the separable passes (x, y),
+    /// 2 the 2D kernel.
+    pub fn bilateral(
+        f: &Frame,
+        depth: &Image,
+        normals: &Image,
+        signals: &[&Image],
+        kernel: u32,
+        axis: u32,
+    ) -> Vec<Image> {
+        let mut out: Vec<Image> = signals.iter().map(|s| Image::new(s.width, s.height, s.channels)).collect();
+        let half = kernel as i32 / 2;
+        let sigma = 0.5 * half as f32 + 0.5;
+        let inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
+        let (w, h) = (depth.width as i32, depth.height as i32);
+        for y in 0..h {
+            for x in 0..w {
+                let uv = uv_of(x as u32, y as u32, f.compute);
+                let d = depth.sample(uv).x;
+                if f.is_background(d) {
+                    for (o, s) in out.iter_mut().zip(signals) {
+                        o.store(x as u32, y as u32, s.sample(uv));
+                    }
+                    continue;
+                }
+                let d0 = f.view_distance(d);
+                let n0 = decode_normal(normals.sample(uv).truncate());
+                let mut sums = vec![Vec4::ZERO; signals.len()];
+                let mut weight_sum = 0.0;
+                let reach_y = if axis == 0 { 0 } else { half };
+                let reach_x = if axis == 1 { 0 } else { half };
+                for dy in -reach_y..=reach_y {
+                    for dx in -reach_x..=reach_x {
+                        let Some((quv, qd, qn)) = neighbour(f, depth, normals, (x + dx, y + dy), (w, h)) else {
+                            continue;
+                        };
+                        let spatial = (-((dx * dx + dy * dy) as f32) * inv_two_sigma2).exp();
+                        let wgt = spatial * f.geometry_weight(d0, n0, qd, qn);
+                        for (sum, s) in sums.iter_mut().zip(signals) {
+                            *sum += wgt * s.sample(quv);
+                        }
+                        weight_sum += wgt;
+                    }
+                }
+                let inv = 1.0 / weight_sum.max(1.0);
+                for (o, sum) in out.iter_mut().zip(sums) {
+                    o.store(x as u32, y as u32, sum * inv);
+                }
+            }
+        }
+        out
+    }
+}

@@ -40,10 +40,23 @@ pub use uniforms::{
 
 pub use plan::{InputNeeds, Plan, PlannedPass};
 
+/// Each pass's CPU reference, re-exported as [`crate::reference`].
+pub(crate) mod references {
+    pub use super::adaptive::reference::*;
+    pub use super::composite::reference::*;
+    pub use super::downsample::reference::*;
+    pub use super::filter::reference::*;
+    pub use super::gradient::reference::*;
+    pub use super::occlusion::reference::*;
+    pub use super::temporal::reference::*;
+    pub use super::upsample::reference::*;
+}
+
 use crate::constants::STRATUM;
 use crate::registry::{Registry, Variant};
-use crate::{Config, Error, Samples};
+use crate::{Config, Error, Method, Samples};
 use plan::TargetSpec;
+use planner::{Planner, StageTargets, OUTPUT};
 use temporal::History;
 
 /// The app's G-buffer, at the pipeline's full resolution: every texture the
@@ -251,6 +264,74 @@ struct Texture {
 struct Buffers {
     all_tiles: wgpu::Buffer,
     adaptive: Vec<(AdaptiveBuffer, wgpu::Buffer)>,
+}
+
+/// The frame, pass by pass. Written here, beside the modules it calls, so
+/// that a new pass is registered in this one file: its module, the textures
+/// it writes ([`Target`]) and its place in the frame.
+impl Plan {
+    /// The plan of `config` with `registry`'s variants: fails if the
+    /// configuration is out of range or needs a variant the registry lacks.
+    pub fn new(registry: &Registry, config: &Config) -> Result<Plan, Error> {
+        config.validate(registry)?;
+        let mut p = Planner { registry, config, plan: Plan::empty(*config) };
+        if config.method != Method::None {
+            // Compute-resolution geometry: the app's own at scale 1.
+            let geometry = if config.scale > 1 { downsample::plan(&mut p)? } else { [Slot::Depth, Slot::Normals] };
+            let geometry = [("depth_tex", geometry[0]), ("normal_tex", geometry[1])];
+            // With the back-face layer the occlusion pass reads each texel's
+            // thickness beside its depth: at full resolution, packed for it alone.
+            let occlusion_geometry = if config.back_faces && config.scale == 1 {
+                [("depth_tex", downsample::plan_layer(&mut p)?), geometry[1]]
+            } else {
+                geometry
+            };
+            // Each stage writes a new signal texture; at scale 1 the last one
+            // writes the full-resolution outputs.
+            let filter = config.filter_kernel > 1;
+            let reduced = config.scale > 1;
+            let later = filter || reduced;
+            let raw = StageTargets {
+                signal: Target::Raw,
+                bounce: Target::RawBounce,
+                bent: Target::RawBent,
+                extent: Extent::Compute,
+            };
+            let raw = occlusion::plan(
+                &mut p,
+                &occlusion_geometry,
+                if later || config.temporal.is_some() { raw } else { OUTPUT },
+            )?;
+            let accumulated = match config.temporal {
+                Some(t) => {
+                    // Config::validate: no bent normal with temporal accumulation.
+                    let to = StageTargets { signal: Target::Accumulated, bounce: Target::AccumulatedBounce, ..raw };
+                    let gradient = config.runs_gradient();
+                    if gradient {
+                        gradient::plan(&mut p, &occlusion_geometry, raw, t.motion_vectors)?;
+                    }
+                    let to = if later { to } else { OUTPUT };
+                    temporal::plan(&mut p, &geometry, raw, to, t.motion_vectors, gradient)?
+                }
+                None => raw,
+            };
+            let filtered = if filter { filter::plan(&mut p, &geometry, accumulated)? } else { accumulated };
+            if reduced {
+                upsample::plan(&mut p, &geometry, filtered)?;
+            }
+            if config.outputs.ambient {
+                ambient::plan(&mut p, &geometry, filtered)?;
+            }
+            p.plan.signal = Some((filtered.signal, filtered.bounce));
+        }
+        // The paper's separate composite, from the full-resolution outputs
+        // (or, without GI, from the environment alone), unless the resolve made the lighting.
+        if config.outputs.lighting && !p.plan.has(Target::Lighting) {
+            composite::plan(&mut p)?;
+        }
+        p.plan.check_wiring()?;
+        Ok(p.plan)
+    }
 }
 
 /// The SSAO/SSDO pipeline for one configuration and frame size.

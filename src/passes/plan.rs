@@ -4,15 +4,14 @@
 //! and tested anywhere, and [`Pipeline::new`](super::Pipeline::new) builds
 //! exactly what it lists.
 //!
-//! [`Plan::new`] reads top to bottom like the frame; each pass's part (its
-//! key and its wiring) lives in the pass's own module.
+//! [`Plan::new`] (in the passes' `mod.rs`, beside the modules it calls)
+//! reads top to bottom like the frame; each pass's part (its key and its
+//! wiring) lives in the pass's own module.
 
 use super::ambient::PlannedModule;
-use super::planner::{Planner, StageTargets, OUTPUT};
-use super::{ambient, composite, downsample, filter, gradient, occlusion, temporal, upsample};
 use super::{AdaptiveBuffer, Dispatch, Extent, FrameSizes, Slot, Target};
-use crate::registry::{BindingType, Registry, Variant};
-use crate::{Config, Error, Method};
+use crate::registry::{BindingType, Variant};
+use crate::{Config, Error};
 
 /// One pass of a plan.
 #[derive(Clone, Debug)]
@@ -84,69 +83,6 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// The plan of `config` with `registry`'s variants: fails if the
-    /// configuration is out of range or needs a variant the registry lacks.
-    pub fn new(registry: &Registry, config: &Config) -> Result<Plan, Error> {
-        config.validate(registry)?;
-        let mut p = Planner { registry, config, plan: Plan::empty(*config) };
-        if config.method != Method::None {
-            // Compute-resolution geometry: the app's own at scale 1.
-            let geometry = if config.scale > 1 { downsample::plan(&mut p)? } else { [Slot::Depth, Slot::Normals] };
-            let geometry = [("depth_tex", geometry[0]), ("normal_tex", geometry[1])];
-            // With the back-face layer the occlusion pass reads each texel's
-            // thickness beside its depth: at full resolution, packed for it alone.
-            let occlusion_geometry = if config.back_faces && config.scale == 1 {
-                [("depth_tex", downsample::plan_layer(&mut p)?), geometry[1]]
-            } else {
-                geometry
-            };
-            // Each stage writes a new signal texture; at scale 1 the last one
-            // writes the full-resolution outputs.
-            let filter = config.filter_kernel > 1;
-            let reduced = config.scale > 1;
-            let later = filter || reduced;
-            let raw = StageTargets {
-                signal: Target::Raw,
-                bounce: Target::RawBounce,
-                bent: Target::RawBent,
-                extent: Extent::Compute,
-            };
-            let raw = occlusion::plan(
-                &mut p,
-                &occlusion_geometry,
-                if later || config.temporal.is_some() { raw } else { OUTPUT },
-            )?;
-            let accumulated = match config.temporal {
-                Some(t) => {
-                    // Config::validate: no bent normal with temporal accumulation.
-                    let to = StageTargets { signal: Target::Accumulated, bounce: Target::AccumulatedBounce, ..raw };
-                    let gradient = config.runs_gradient();
-                    if gradient {
-                        gradient::plan(&mut p, &occlusion_geometry, raw, t.motion_vectors)?;
-                    }
-                    let to = if later { to } else { OUTPUT };
-                    temporal::plan(&mut p, &geometry, raw, to, t.motion_vectors, gradient)?
-                }
-                None => raw,
-            };
-            let filtered = if filter { filter::plan(&mut p, &geometry, accumulated)? } else { accumulated };
-            if reduced {
-                upsample::plan(&mut p, &geometry, filtered)?;
-            }
-            if config.outputs.ambient {
-                ambient::plan(&mut p, &geometry, filtered)?;
-            }
-            p.plan.signal = Some((filtered.signal, filtered.bounce));
-        }
-        // The paper's separate composite, from the full-resolution outputs
-        // (or, without GI, from the environment alone), unless the resolve made the lighting.
-        if config.outputs.lighting && !p.plan.has(Target::Lighting) {
-            composite::plan(&mut p)?;
-        }
-        p.plan.check_wiring()?;
-        Ok(p.plan)
-    }
-
     /// Every group-0 binding of every variant a pass runs (and of the in-app
     /// resolve's module) has a slot in the pass's wiring that can bind it: a uniform or storage buffer, a
     /// sampler, a texture the plan allocates (a storage texture in the
@@ -242,7 +178,7 @@ impl Plan {
         FrameSizes::new(&self.config, width, height, limits).bytes(&self.config, &self.targets)
     }
 
-    fn has(&self, target: Target) -> bool {
+    pub(super) fn has(&self, target: Target) -> bool {
         self.targets.iter().any(|t| t.target == target)
     }
 }
@@ -258,7 +194,7 @@ impl std::fmt::Display for Plan {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Outputs;
+    use crate::{Method, Outputs, Registry};
 
     static GRID: Registry = crate::variants! {
         method: [ssao, ssdo],

@@ -133,7 +133,7 @@ fn slice(at: &At, angle: f32, reach: f32) -> Slice {
 
 /// The pixel's slices summed by weight: (open fraction, environment
 /// irradiance, bounce irradiance); `None` on the background.
-pub(super) fn pixel(
+pub(crate) fn pixel(
     f: &Frame,
     depth: &Image,
     normals: &Image,
