@@ -1,4 +1,4 @@
-//! The GPU passes against the CPU reference (src/reference.rs) on 64×48
+//! The GPU passes against the CPU reference (`ssgi::reference`) on 64×48
 //! frames of every scene. Each pass is checked in isolation: the CPU runs on
 //! the GPU's own input to that pass, read back.
 
