@@ -212,7 +212,7 @@ impl Grid {
     /// Sets `key` (one of [`Grid::KEYS`]) to `value`, checked against the
     /// values the key allows; lists of numbers sorted ascending.
     pub fn set(&mut self, key: &str, value: Value) -> Result<(), KeyError> {
-        let list = |allowed: &[u32], rule: &str| numbers(key, value.clone(), allowed, rule).map(Cow::Owned);
+        let list = |value, allowed: &[u32], rule: &str| numbers(key, value, allowed, rule).map(Cow::Owned);
         match key {
             "method" => {
                 self.methods = names(key, value, &[("ssao", Method::Ssao), ("ssdo", Method::Ssdo)])?.into();
@@ -227,25 +227,29 @@ impl Grid {
                 self.estimators = estimators.into();
             }
             "march_steps" => {
-                self.march_steps = list(&MARCH_STEPS, "the march estimator takes 2, 4 or 8 steps per radius")?
+                self.march_steps = list(value, &MARCH_STEPS, "the march estimator takes 2, 4 or 8 steps per radius")?
             }
             "bitmask_steps" => {
-                self.bitmask_steps = list(&BITMASK_STEPS, "the bitmask estimator takes 2, 3 or 6 steps per slice side")?
+                self.bitmask_steps =
+                    list(value, &BITMASK_STEPS, "the bitmask estimator takes 2, 3 or 6 steps per slice side")?
             }
             "samples" => {
                 self.samples =
-                    list(&SAMPLE_COUNTS, "sample counts are multiples of the Halton period 10, from 10 to 50")?
+                    list(value, &SAMPLE_COUNTS, "sample counts are multiples of the Halton period 10, from 10 to 50")?
             }
             "filter_kernel" => {
-                self.filter_kernels =
-                    list(&FILTER_KERNELS, "filter kernels are odd, from 3 to 9 (1, no filter, needs no variant)")?
+                self.filter_kernels = list(
+                    value,
+                    &FILTER_KERNELS,
+                    "filter kernels are odd, from 3 to 9 (1, no filter, needs no variant)",
+                )?
             }
             "upsample_kernel" => {
                 self.upsample_kernels =
-                    list(&UPSAMPLE_KERNELS, "upsampling kernels are 2 (the bilinear footprint), 3 or 5")?
+                    list(value, &UPSAMPLE_KERNELS, "upsampling kernels are 2 (the bilinear footprint), 3 or 5")?
             }
-            "scale" => self.scales = list(&SCALES, "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
-            "tile_size" => self.tile_sizes = list(&TILE_SIZES, "tile sizes are 8 or 16 pixels")?,
+            "scale" => self.scales = list(value, &SCALES, "resolution scales are 1, 2 or 4 (full, 1/2, 1/4)")?,
+            "tile_size" => self.tile_sizes = list(value, &TILE_SIZES, "tile sizes are 8 or 16 pixels")?,
             "adaptive" => self.adaptive = switch(key, value)?,
             "gbuffer" => self.gbuffer = switch(key, value)?,
             "filter_2d" => self.filter_2d = switch(key, value)?,
