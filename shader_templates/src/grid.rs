@@ -98,9 +98,14 @@ impl KeyError {
     }
 }
 
+/// The names of `all`, each in backquotes.
+fn quoted<T>(all: &[(&str, T)]) -> Vec<String> {
+    all.iter().map(|(name, _)| format!("`{name}`")).collect()
+}
+
 /// `value`, a list of the names in `all`, each once, in the order given.
 fn names<T: Copy + PartialEq>(key: &str, value: Value, all: &[(&str, T)]) -> Result<Vec<T>, KeyError> {
-    let quoted: Vec<String> = all.iter().map(|(name, _)| format!("`{name}`")).collect();
+    let quoted = quoted(all);
     let Value::Names(items) = value else {
         return Err(KeyError::at_key(format!("`{key}` takes a list of {}", quoted.join(", "))));
     };
@@ -221,8 +226,7 @@ impl Grid {
                 let all = Estimator::ALL.map(|e| (e.name(), e));
                 let estimators = names(key, value, &all)?;
                 if estimators.is_empty() {
-                    let quoted: Vec<String> = all.iter().map(|(name, _)| format!("`{name}`")).collect();
-                    return Err(KeyError::at_key(format!("`estimator` is empty: list {}", or_list(&quoted))));
+                    return Err(KeyError::at_key(format!("`estimator` is empty: list {}", or_list(&quoted(&all)))));
                 }
                 self.estimators = estimators.into();
             }
