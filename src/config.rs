@@ -4,9 +4,11 @@ use crate::constants::{
     one_of, BITMASK_STEPS, DEFAULT_BITMASK_STEPS, DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, MAX_GRADIENT_GAIN,
     MAX_HISTORY, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS,
 };
-use crate::registry::Registry;
+use crate::passes::Plan;
+use crate::registry::{Key, Registry};
 pub use crate::variant_key::{Estimator, Method};
 use crate::Error;
+use ssgi_templates::grid::Lack;
 
 /// Parses a frame size `WIDTHxHEIGHT` (each side a whole number; validity
 /// against the adapter is checked when the pipeline is made).
@@ -487,15 +489,6 @@ fn invalid(field: &'static str, value: impl std::fmt::Display, expected: &str) -
     Error::InvalidConfig { field, value: value.to_string(), expected: expected.to_string() }
 }
 
-fn list<T: std::fmt::Display>(items: &[T]) -> String {
-    let s: Vec<String> = items.iter().map(|i| i.to_string()).collect();
-    if s.is_empty() {
-        "none".to_string()
-    } else {
-        format!("[{}]", s.join(", "))
-    }
-}
-
 impl Config {
     /// Whether SSDO's environment and bounce travel summed in one signal:
     /// when the app asks for the lit result alone (ssgi's lighting or the
@@ -514,8 +507,32 @@ impl Config {
     }
 
     /// Checks every field's range, then that `registry` generated the variants
-    /// this configuration runs.
+    /// this configuration runs: plans its frame, which looks each up
+    /// ([`Error::NotInGrid`] names the field whose value the grid lacks).
     pub fn validate(&self, registry: &Registry) -> Result<(), Error> {
+        Plan::new(registry, self).map(drop)
+    }
+
+    /// A variant the plan needs that `registry` lacks, named by the field
+    /// that asks for it and the value the grid would list
+    /// ([`Grid::lacks`](crate::registry::Grid::lacks)); else the variant's key.
+    pub(crate) fn not_generated(&self, registry: &Registry, key: Key, error: Error) -> Error {
+        let Some(Lack { key, value, has: generated }) = registry.grid.lacks(key) else { return error };
+        // The grid's keys are the fields' names, but for these.
+        let (field, value) = match (key, value) {
+            ("generic", _) => ("shader", "generic".to_string()),
+            ("adaptive", _) => ("samples", "adaptive".to_string()),
+            ("bent_normals", _) => ("outputs.bent_normals", "on".to_string()),
+            ("filter_2d", _) => ("filter_2d", "true".to_string()),
+            (key, None) => (key, "on".to_string()),
+            (key, Some(value)) => (key, value),
+        };
+        Error::NotInGrid { field, value, generated }
+    }
+
+    /// Checks every field's range and the rules between fields: what
+    /// [`validate`](Self::validate) checks before it plans.
+    pub(crate) fn check_ranges(&self) -> Result<(), Error> {
         match self.samples {
             Samples::Uniform(n) if !SAMPLE_COUNTS.contains(&n) => {
                 return Err(invalid("samples", n, &one_of(&SAMPLE_COUNTS)));
@@ -654,116 +671,15 @@ impl Config {
             }
         }
 
-        let grid = &registry.grid;
-        if self.back_faces && self.method != Method::None && !grid.back_faces {
-            return Err(Error::NotInGrid {
-                field: "back_faces",
-                value: "on".into(),
-                generated: "no back-face variants (`back_faces: true`)".into(),
-            });
+        if self.shader == Shader::Generic && matches!(self.samples, Samples::Adaptive(_)) {
+            return Err(invalid("shader", "generic", "uniform samples (the generic shader has no adaptive path)"));
         }
-        if self.outputs.bent_normals && self.method != Method::None && !grid.bent_normals {
-            return Err(Error::NotInGrid {
-                field: "outputs.bent_normals",
-                value: "on".into(),
-                generated: "no bent-normal variants (`bent_normals: true`)".into(),
-            });
-        }
-        if self.temporal.is_some() && self.method != Method::None && !grid.temporal {
-            return Err(Error::NotInGrid {
-                field: "temporal",
-                value: "on".into(),
-                generated: "no temporal accumulation (`temporal: true`)".into(),
-            });
-        }
-        if self.shader == Shader::Generic {
-            if matches!(self.samples, Samples::Adaptive(_)) {
-                return Err(invalid("shader", "generic", "uniform samples (the generic shader has no adaptive path)"));
-            }
-            if !grid.generic {
-                return Err(Error::NotInGrid {
-                    field: "shader",
-                    value: "generic".into(),
-                    generated: "no generic variants (`generic: true`)".into(),
-                });
-            }
-        }
-        // The generic variants read samples, kernels and scale at run time.
-        let specialised = self.shader == Shader::Specialised;
-        let not_in_grid =
-            |field, value: u32, generated: String| Error::NotInGrid { field, value: value.to_string(), generated };
-        if self.method != Method::None && !grid.methods.contains(&self.method) {
-            return Err(Error::NotInGrid {
-                field: "method",
-                value: self.method.name().to_string(),
-                generated: list(&grid.methods.iter().map(|m| m.name()).collect::<Vec<_>>()),
-            });
-        }
-        if self.method != Method::None && !grid.estimators.contains(&self.estimator) {
-            return Err(Error::NotInGrid {
-                field: "estimator",
-                value: self.estimator.name().to_string(),
-                generated: list(&grid.estimators.iter().map(|e| e.name()).collect::<Vec<_>>()),
-            });
-        }
-        let marches = self.method != Method::None && self.estimator == Estimator::March;
-        if marches && !grid.march_steps.contains(&self.march_steps) {
-            return Err(not_in_grid("march_steps", self.march_steps, list(&grid.march_steps)));
-        }
-        let bitmask = self.method != Method::None && self.estimator == Estimator::Bitmask;
-        if bitmask && !grid.bitmask_steps.contains(&self.bitmask_steps) {
-            return Err(not_in_grid("bitmask_steps", self.bitmask_steps, list(&grid.bitmask_steps)));
-        }
-        for n in self.samples.counts() {
-            if specialised && !grid.samples.contains(&n) {
-                return Err(not_in_grid("samples", n, list(&grid.samples)));
-            }
-        }
-        if matches!(self.samples, Samples::Adaptive(_)) && !grid.adaptive {
-            return Err(Error::NotInGrid {
-                field: "samples",
-                value: "adaptive".into(),
-                generated: "no adaptive passes (`adaptive: true`)".into(),
-            });
-        }
-        if specialised && !grid.scales.contains(&self.scale) {
-            return Err(not_in_grid("scale", self.scale, list(&grid.scales)));
-        }
-        if self.method != Method::None && !grid.tile_sizes.contains(&self.tile_size) {
-            return Err(not_in_grid("tile_size", self.tile_size, list(&grid.tile_sizes)));
-        }
-        if specialised && self.filter_kernel > 1 && !grid.filter_kernels.contains(&self.filter_kernel) {
-            return Err(not_in_grid(
-                "filter_kernel",
-                self.filter_kernel,
-                format!("{} and 1 (off)", list(&grid.filter_kernels)),
+        if self.outputs.ambient && self.method == Method::None {
+            return Err(invalid(
+                "outputs.ambient",
+                "true with method none",
+                "a method (ssao or ssdo): without GI the app's pass has nothing to resolve",
             ));
-        }
-        if self.filter_2d && self.filter_kernel > 1 && !grid.filter_2d {
-            return Err(Error::NotInGrid {
-                field: "filter_2d",
-                value: "true".into(),
-                generated: "no 2D filter (`filter_2d: true`)".into(),
-            });
-        }
-        if specialised && self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
-            return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(&grid.upsample_kernels)));
-        }
-        if self.outputs.ambient {
-            if self.method == Method::None {
-                return Err(invalid(
-                    "outputs.ambient",
-                    "true with method none",
-                    "a method (ssao or ssdo): without GI the app's pass has nothing to resolve",
-                ));
-            }
-            // The in-app resolve is always specialised: the app's pass is its own code.
-            if !grid.scales.contains(&self.scale) {
-                return Err(not_in_grid("scale", self.scale, list(&grid.scales)));
-            }
-            if self.scale > 1 && !grid.upsample_kernels.contains(&self.upsample_kernel) {
-                return Err(not_in_grid("upsample_kernel", self.upsample_kernel, list(&grid.upsample_kernels)));
-            }
         }
         Ok(())
     }

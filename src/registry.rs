@@ -2,6 +2,8 @@
 //! WGSL source, entry point, workgroup size and the bindings it expects.
 
 use crate::{Config, Error, Samples};
+use std::collections::HashMap;
+use std::sync::OnceLock;
 
 pub use crate::variant_key::{Key, PassKind};
 /// The grid a registry was generated from (`Registry::grid`), and the
@@ -74,9 +76,19 @@ pub struct Registry {
     pub grid: Grid,
     /// Every variant, validated.
     pub variants: &'static [Variant],
+    /// Each key's place in `variants`, made at the first lookup: a plan looks
+    /// up a dozen keys, and a scan of the default grid's 1,736 for each was
+    /// most of planning's time.
+    index: OnceLock<HashMap<Key, usize>>,
 }
 
 impl Registry {
+    /// The registry of `variants`, generated from `grid`: what
+    /// `ssgi::variants!` expands to.
+    pub const fn new(grid: Grid, variants: &'static [Variant]) -> Registry {
+        Registry { grid, variants, index: OnceLock::new() }
+    }
+
     /// The registry's first configuration: the first method, sample count,
     /// filter kernel (no filter if the grid has none), upsampling kernel,
     /// scale (the smallest above 1, if any: the paper's reduced resolution)
@@ -99,7 +111,14 @@ impl Registry {
 
     /// The variant of `key`, or an error listing the variants that were generated.
     pub fn get(&self, key: Key) -> Result<&'static Variant, Error> {
-        self.variants.iter().find(|v| v.key == key).ok_or_else(|| self.not_generated(key.to_string()))
+        let index = self.index.get_or_init(|| {
+            let mut index = HashMap::new();
+            for (i, v) in self.variants.iter().enumerate() {
+                index.entry(v.key).or_insert(i);
+            }
+            index
+        });
+        index.get(&key).map(|&i| &self.variants[i]).ok_or_else(|| self.not_generated(key.to_string()))
     }
 
     /// The variant named `name` (`ssao_s10`), as [`Variant::name`] and

@@ -48,6 +48,40 @@ fn a_value_the_registry_did_not_generate_lists_what_it_has() {
     assert!(msg(Config { method: Method::Ssdo, ..ok }).contains("`method` = ssdo was not generated"));
 }
 
+/// A grid miss is found from the passes' declarations (the plan's first
+/// variant the registry lacks, and the grid key that would make it), not
+/// from checks of each field: so every field a plan asks of a grid is named,
+/// the ones above and these, each with the value to add and what the grid has.
+#[test]
+fn each_field_the_grid_lacks_is_named_with_what_to_add() {
+    static SMALL: ssgi::Registry = ssgi::variants! {
+        method: [ssao], samples: [10, 20, 30, 40, 50], filter_kernel: [3], scale: [1, 2], upsample_kernel: [3]
+    };
+    let ok = Config { method: Method::Ssao, scale: 2, filter_kernel: 3, ..Config::default() };
+    assert_eq!(ok.validate(&SMALL).map_err(|e| e.to_string()), Ok(()));
+    let bent = ssgi::Outputs { bent_normals: true, ..ssgi::Outputs::OCCLUSION };
+    let adaptive = Samples::Adaptive(Default::default());
+    let cases = [
+        (Config { tile_size: 16, ..ok }, "tile_size", "16", "[8]"),
+        (Config { upsample_kernel: 5, ..ok }, "upsample_kernel", "5", "[3]"),
+        (Config { scale: 4, ..ok }, "scale", "4", "[1, 2]"),
+        (Config { filter_2d: true, ..ok }, "filter_2d", "true", "no 2D filter (`filter_2d: true`)"),
+        (Config { temporal: Some(Default::default()), ..ok }, "temporal", "on", "no temporal accumulation"),
+        (Config { outputs: bent, ..ok }, "outputs.bent_normals", "on", "no bent-normal variants"),
+        (Config { samples: adaptive, ..ok }, "samples", "adaptive", "no adaptive passes (`adaptive: true`)"),
+        (Config { shader: ssgi::Shader::Generic, ..ok }, "shader", "generic", "no generic variants"),
+    ];
+    for (config, name, value, has) in cases {
+        let err = config.validate(&SMALL);
+        let Err(Error::NotInGrid { field, value: v, generated }) = &err else { panic!("{name}: {err:?}") };
+        assert_eq!((*field, v.as_str()), (name, value), "{err:?}");
+        assert!(generated.contains(has), "{name}: {generated}");
+    }
+    // A variant two keys short: one of them is named, with what to add.
+    let err = Config { tile_size: 16, estimator: ssgi::Estimator::Point, ..ok }.validate(&SMALL);
+    assert!(matches!(&err, Err(Error::NotInGrid { field: "estimator" | "tile_size", .. })), "{err:?}");
+}
+
 #[test]
 fn size_zero_is_a_frame_size_error() {
     let gpu = common::gpu();

@@ -130,7 +130,7 @@ fn expand(invocation: &grid::Invocation) -> syn::Result<TokenStream> {
             // The keys' enums, for the keys written as their Debug output.
             #[allow(unused_imports)]
             use ::ssgi::variant_key::{Axis::*, Estimator::*, Key::*, Signal::*, Upsampling};
-            ::ssgi::registry::Registry { grid: #grid, variants: &[#(#variants),*] }
+            ::ssgi::registry::Registry::new(#grid, &[#(#variants),*])
         }
     })
 }

@@ -5,14 +5,18 @@
 //! generates and the other accepts cannot drift apart.
 //!
 //! A grid key is declared here alone: its field, its range and default
-//! ([`Grid::set`], [`Grid::empty`]), its place in [`Grid::widest`] and in
-//! the `static` the generator emits ([`Grid::to_rust`]). The generator only
-//! reads the invocation's tokens and points its errors at them.
+//! ([`Grid::set`], [`Grid::get`], [`Grid::empty`]), its place in
+//! [`Grid::widest`] and in the `static` the generator emits
+//! ([`Grid::to_rust`]). The generator only reads the invocation's tokens and
+//! points its errors at them. The runtime writes no check of its own: a
+//! variant its plan needs and the registry lacks is named by the key that
+//! would make it ([`Grid::lacks`]).
 
 use crate::constants::{
     BITMASK_STEPS, DEFAULT_BITMASK_STEPS, DEFAULT_MARCH_STEPS, FILTER_KERNELS, MARCH_STEPS, SAMPLE_COUNTS, SCALES,
     TILE_SIZE, TILE_SIZES, UPSAMPLE_KERNELS,
 };
+use crate::passes::{self, Key};
 use crate::variant_key::{Estimator, Method, Signal};
 use std::borrow::Cow;
 
@@ -88,6 +92,18 @@ pub struct KeyError {
     pub message: String,
 }
 
+/// The key of a grid that lacks a variant ([`Grid::lacks`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Lack {
+    /// The grid key, one of [`Grid::KEYS`].
+    pub key: &'static str,
+    /// The value it would list to make the variant; `None`: a switch to turn on.
+    pub value: Option<String>,
+    /// What the grid has of that key, in words: `[10, 30]`, or `no generic
+    /// variants (`generic: true`)`.
+    pub has: String,
+}
+
 impl KeyError {
     fn at_key(message: String) -> KeyError {
         KeyError { item: None, message }
@@ -158,6 +174,21 @@ fn switch(key: &str, value: Value) -> Result<bool, KeyError> {
     match value {
         Value::Switch(on) => Ok(on),
         _ => Err(KeyError::at_key(format!("`{key}` takes `true` or `false`"))),
+    }
+}
+
+/// What a switch makes when it is on, for error messages.
+fn switch_makes(key: &str) -> &'static str {
+    match key {
+        "adaptive" => "adaptive passes",
+        "gbuffer" => "G-buffer passes",
+        "filter_2d" => "2D filter",
+        "generic" => "generic variants",
+        "fetch_rate" => "fetch rate microbenchmark",
+        "temporal" => "temporal accumulation",
+        "bent_normals" => "bent-normal variants",
+        "back_faces" => "back-face variants",
+        _ => "variants",
     }
 }
 
@@ -289,6 +320,113 @@ impl Grid {
             return fail("`bitmask_steps` needs `bitmask` in `estimator`");
         }
         Ok(())
+    }
+
+    /// Key `key`'s value (one of [`Grid::KEYS`]) as an invocation writes
+    /// it; `None` for any other name.
+    pub fn get(&self, key: &str) -> Option<Value> {
+        let numbers = |list: &[u32]| Some(Value::Numbers(list.to_vec()));
+        match key {
+            "method" => Some(Value::Names(self.methods.iter().map(|m| m.name().to_string()).collect())),
+            "estimator" => Some(Value::Names(self.estimators.iter().map(|e| e.name().to_string()).collect())),
+            "march_steps" => numbers(&self.march_steps),
+            "bitmask_steps" => numbers(&self.bitmask_steps),
+            "samples" => numbers(&self.samples),
+            "filter_kernel" => numbers(&self.filter_kernels),
+            "upsample_kernel" => numbers(&self.upsample_kernels),
+            "scale" => numbers(&self.scales),
+            "tile_size" => numbers(&self.tile_sizes),
+            "adaptive" => Some(Value::Switch(self.adaptive)),
+            "gbuffer" => Some(Value::Switch(self.gbuffer)),
+            "filter_2d" => Some(Value::Switch(self.filter_2d)),
+            "generic" => Some(Value::Switch(self.generic)),
+            "fetch_rate" => Some(Value::Switch(self.fetch_rate)),
+            "temporal" => Some(Value::Switch(self.temporal)),
+            "bent_normals" => Some(Value::Switch(self.bent_normals)),
+            "back_faces" => Some(Value::Switch(self.back_faces)),
+            _ => None,
+        }
+    }
+
+    /// Which of this grid's keys lacks `variant`: the first in
+    /// [`Grid::KEYS`] that makes it with one value more (or its switch on);
+    /// else, where it takes more than one key, the first that makes it once
+    /// the keys before it list every value. Found from the passes'
+    /// declarations alone ([`passes::variants`]), so that what a
+    /// configuration needs of a grid is written nowhere else. `None`: no
+    /// grid makes it.
+    pub fn lacks(&self, variant: Key) -> Option<Lack> {
+        let widest = Grid::widest();
+        let makes = |grid: &Grid| passes::variants(grid).iter().any(|spec| spec.key == variant);
+        if !makes(&widest) {
+            return None;
+        }
+        let lack = |grid: &Grid, key| {
+            let (value, _) = grid.one_more(key, &widest).into_iter().find(|(_, wider)| makes(wider))?;
+            Some(Lack { key, value, has: self.has(key) })
+        };
+        if let Some(lack) = Grid::KEYS.into_iter().find_map(|key| lack(self, key)) {
+            return Some(lack);
+        }
+        let mut wider = self.clone();
+        for key in Grid::KEYS {
+            if let Some(lack) = lack(&wider, key) {
+                return Some(lack);
+            }
+            wider = widest.get(key).and_then(|every| wider.with(key, every)).unwrap_or(wider);
+        }
+        None
+    }
+
+    /// This grid with `key` set to `value`, if that is in range.
+    fn with(&self, key: &str, value: Value) -> Option<Grid> {
+        let mut grid = self.clone();
+        grid.set(key, value).ok().map(|()| grid)
+    }
+
+    /// Each grid that lists one of `all`'s values of `key` more than this
+    /// one, with that value; or, for a switch that is off, the grid with it on.
+    fn one_more(&self, key: &str, all: &Grid) -> Vec<(Option<String>, Grid)> {
+        let mut out = Vec::new();
+        let mut grow = |value, name| out.extend(self.with(key, value).map(|grid| (name, grid)));
+        match (self.get(key), all.get(key)) {
+            (Some(Value::Switch(false)), _) => grow(Value::Switch(true), None),
+            (Some(Value::Names(have)), Some(Value::Names(every))) => {
+                for v in every.into_iter().filter(|v| !have.contains(v)) {
+                    grow(Value::Names([&have[..], std::slice::from_ref(&v)].concat()), Some(v));
+                }
+            }
+            (Some(Value::Numbers(have)), Some(Value::Numbers(every))) => {
+                for v in every.into_iter().filter(|v| !have.contains(v)) {
+                    grow(Value::Numbers([&have[..], &[v]].concat()), Some(v.to_string()));
+                }
+            }
+            _ => {}
+        }
+        out
+    }
+
+    /// What the grid has of `key`, in words: its list (`[10, 30]`, `none`),
+    /// or for a switch what turning it on makes.
+    fn has(&self, key: &str) -> String {
+        let list = |items: Vec<String>| {
+            if items.is_empty() {
+                "none".to_string()
+            } else {
+                format!("[{}]", items.join(", "))
+            }
+        };
+        match self.get(key) {
+            Some(Value::Names(names)) => list(names),
+            // A kernel of 1, no filter, needs no variant.
+            Some(Value::Numbers(n)) if key == "filter_kernel" => {
+                format!("{} and 1 (off)", list(n.iter().map(u32::to_string).collect()))
+            }
+            Some(Value::Numbers(n)) => list(n.iter().map(u32::to_string).collect()),
+            Some(Value::Switch(_)) => format!("no {} (`{key}: true`)", switch_makes(key)),
+            Some(Value::Text(text)) => text,
+            None => String::new(),
+        }
     }
 
     /// The grid as a Rust expression, for the generator to emit in the

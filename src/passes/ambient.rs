@@ -26,7 +26,7 @@ pub(super) fn plan(p: &mut Planner, geometry: &[(&'static str, Slot); 2], signal
     // Always specialised: the module is compiled into the app's own pipeline.
     let upsampling = (config.scale > 1).then_some(Upsampling { kernel: config.upsample_kernel, scale: config.scale });
     // The bent normal, if asked for too, is the upsampling's output, not the module's.
-    let variant = p.registry.get(Key::Ambient { signal: p.signal().without_bent(), upsampling })?;
+    let variant = p.variant(Key::Ambient { signal: p.signal().without_bent(), upsampling })?;
     // The module's names carry the `ssgi_` prefix (see ambient.wgsl).
     let mut wiring = vec![
         ("ssgi_frame", Slot::Frame),

@@ -273,7 +273,7 @@ impl Plan {
     /// The plan of `config` with `registry`'s variants: fails if the
     /// configuration is out of range or needs a variant the registry lacks.
     pub fn new(registry: &Registry, config: &Config) -> Result<Plan, Error> {
-        config.validate(registry)?;
+        config.check_ranges()?;
         let mut p = Planner { registry, config, plan: Plan::empty(*config) };
         if config.method != Method::None {
             // Compute-resolution geometry: the app's own at scale 1.

@@ -5,7 +5,7 @@
 
 use super::plan::{Plan, PlannedPass, TargetSpec};
 use super::{Dispatch, Extent, Slot, Target};
-use crate::registry::{Key, Registry};
+use crate::registry::{Key, Registry, Variant};
 use crate::variant_key::{Signal, Upsampling};
 use crate::{Config, Error, Method, Shader};
 
@@ -35,6 +35,12 @@ pub(super) struct Planner<'a> {
 }
 
 impl Planner<'_> {
+    /// The variant of `key`; if the grid did not generate it, an error that
+    /// names the configuration's field whose value the grid lacks.
+    pub fn variant(&self, key: Key) -> Result<&'static Variant, Error> {
+        self.registry.get(key).map_err(|e| self.config.not_generated(self.registry, key, e))
+    }
+
     /// Appends a pass running the variant of `key`.
     pub fn pass(
         &mut self,
@@ -43,7 +49,7 @@ impl Planner<'_> {
         wiring: Vec<(&'static str, Slot)>,
         dispatch: Dispatch,
     ) -> Result<&mut PlannedPass, Error> {
-        let variant = self.registry.get(key)?;
+        let variant = self.variant(key)?;
         let name = name.unwrap_or(variant.name);
         let index = self.plan.passes.len();
         self.plan.passes.push(PlannedPass { name, variant, phases: Vec::new(), wiring, dispatch, clears: Vec::new() });
@@ -60,7 +66,7 @@ impl Planner<'_> {
         dispatch: Dispatch,
     ) -> Result<&mut PlannedPass, Error> {
         let phases = if keys.len() > 1 {
-            keys.iter().map(|&k| self.registry.get(k)).collect::<Result<Vec<_>, _>>()?
+            keys.iter().map(|&k| self.variant(k)).collect::<Result<Vec<_>, _>>()?
         } else {
             Vec::new()
         };
