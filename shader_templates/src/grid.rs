@@ -1,6 +1,6 @@
 //! The grid of a `variants!` invocation: what it asks for, parsed and
 //! range-checked by the generator, which makes its variants from it
-//! ([`passes`](crate::passes)), and handed to the runtime with the registry,
+//! ([`passes`]), and handed to the runtime with the registry,
 //! which checks a configuration against it. One type for both, so what one
 //! generates and the other accepts cannot drift apart.
 //!
@@ -472,7 +472,7 @@ impl Grid {
     }
 
     /// Every value each key allows, every switch on: the grid whose variants
-    /// set every flag a declaration can set ([`passes::flags`](crate::passes::flags)).
+    /// set every flag a declaration can set ([`passes::flags`]).
     pub fn widest() -> Grid {
         Grid {
             methods: Cow::Borrowed(&[Method::Ssao, Method::Ssdo]),
