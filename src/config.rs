@@ -5,7 +5,7 @@ use crate::constants::{
     MAX_HISTORY, SAMPLE_COUNTS, SCALES, TILE_SIZES, UPSAMPLE_KERNELS,
 };
 use crate::passes::Plan;
-use crate::registry::{Key, Registry};
+use crate::registry::Registry;
 pub use crate::variant_key::{Estimator, Method};
 use crate::Error;
 use ssgi_templates::grid::Lack;
@@ -489,6 +489,22 @@ fn invalid(field: &'static str, value: impl std::fmt::Display, expected: &str) -
     Error::InvalidConfig { field, value: value.to_string(), expected: expected.to_string() }
 }
 
+/// The grid key that lacks a variant the plan needs
+/// ([`Grid::lacks`](crate::registry::Grid::lacks)), as the error that names
+/// the configuration's field asking for it.
+pub(crate) fn not_in_grid(Lack { key, value, has }: Lack) -> Error {
+    // The grid's keys are the fields' names, but for these.
+    let (field, value) = match (key, value) {
+        ("generic", _) => ("shader", "generic".to_string()),
+        ("adaptive", _) => ("samples", "adaptive".to_string()),
+        ("bent_normals", _) => ("outputs.bent_normals", "on".to_string()),
+        ("filter_2d", _) => ("filter_2d", "true".to_string()),
+        (key, None) => (key, "on".to_string()),
+        (key, Some(value)) => (key, value),
+    };
+    Error::NotInGrid { field, value, generated: has }
+}
+
 impl Config {
     /// Whether SSDO's environment and bounce travel summed in one signal:
     /// when the app asks for the lit result alone (ssgi's lighting or the
@@ -511,23 +527,6 @@ impl Config {
     /// ([`Error::NotInGrid`] names the field whose value the grid lacks).
     pub fn validate(&self, registry: &Registry) -> Result<(), Error> {
         Plan::new(registry, self).map(drop)
-    }
-
-    /// A variant the plan needs that `registry` lacks, named by the field
-    /// that asks for it and the value the grid would list
-    /// ([`Grid::lacks`](crate::registry::Grid::lacks)); else the variant's key.
-    pub(crate) fn not_generated(&self, registry: &Registry, key: Key, error: Error) -> Error {
-        let Some(Lack { key, value, has: generated }) = registry.grid.lacks(key) else { return error };
-        // The grid's keys are the fields' names, but for these.
-        let (field, value) = match (key, value) {
-            ("generic", _) => ("shader", "generic".to_string()),
-            ("adaptive", _) => ("samples", "adaptive".to_string()),
-            ("bent_normals", _) => ("outputs.bent_normals", "on".to_string()),
-            ("filter_2d", _) => ("filter_2d", "true".to_string()),
-            (key, None) => (key, "on".to_string()),
-            (key, Some(value)) => (key, value),
-        };
-        Error::NotInGrid { field, value, generated }
     }
 
     /// Checks every field's range and the rules between fields: what

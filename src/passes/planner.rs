@@ -5,6 +5,7 @@
 
 use super::plan::{Plan, PlannedPass, TargetSpec};
 use super::{Dispatch, Extent, Slot, Target};
+use crate::config::not_in_grid;
 use crate::registry::{Key, Registry, Variant};
 use crate::variant_key::{Signal, Upsampling};
 use crate::{Config, Error, Method, Shader};
@@ -38,7 +39,7 @@ impl Planner<'_> {
     /// The variant of `key`; if the grid did not generate it, an error that
     /// names the configuration's field whose value the grid lacks.
     pub fn variant(&self, key: Key) -> Result<&'static Variant, Error> {
-        self.registry.get(key).map_err(|e| self.config.not_generated(self.registry, key, e))
+        self.registry.get(key).map_err(|e| self.registry.grid.lacks(key).map_or(e, not_in_grid))
     }
 
     /// Appends a pass running the variant of `key`.
