@@ -424,8 +424,8 @@ impl Grid {
             }
             Some(Value::Numbers(n)) => list(n.iter().map(u32::to_string).collect()),
             Some(Value::Switch(_)) => format!("no {} (`{key}: true`)", switch_makes(key)),
-            Some(Value::Text(text)) => text,
-            None => String::new(),
+            // No grid key holds text; not a key: nothing.
+            Some(Value::Text(_)) | None => String::new(),
         }
     }
 

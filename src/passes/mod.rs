@@ -304,7 +304,7 @@ impl Plan {
             )?;
             let accumulated = match config.temporal {
                 Some(t) => {
-                    // Config::validate: no bent normal with temporal accumulation.
+                    // Config::check_ranges: no bent normal with temporal accumulation.
                     let to = StageTargets { signal: Target::Accumulated, bounce: Target::AccumulatedBounce, ..raw };
                     let gradient = config.runs_gradient();
                     if gradient {
