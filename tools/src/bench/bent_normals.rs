@@ -59,16 +59,24 @@ pub struct Options {
 impl Options {
     /// The four scenes at 512×384, a 2048-ray truth at one pixel in 2 × 2;
     /// SSAO at the paper's settings and at 20 samples, SSDO at the paper's
-    /// (timed too), and two probes of where the error comes from: SSAO 20
-    /// at full resolution (no upsampling), and converged (50 samples, full
-    /// resolution, unfiltered: the method's own error and its noise). The
-    /// cost on the dragon at 1024×768, 15 rounds.
+    /// (timed too), and four probes of where the error comes from: SSAO 20
+    /// at full resolution (no upsampling); converged (50 samples, full
+    /// resolution, unfiltered: the method's own error and its noise); the
+    /// same at half resolution (the reduced scale and the upsampling, no
+    /// filter); and the paper's SSAO with a 3 × 3 filter (the filter's
+    /// reach). The cost on the dragon at 1024×768, 15 rounds.
     pub fn full(cache: PathBuf) -> Self {
         let ssao = paper(Method::Ssao);
         let ssao20 = Case { samples: Samples::Uniform(20), ..ssao };
         let timed = vec![ssao, ssao20, paper(Method::Ssdo)];
         let mut cases = timed.clone();
-        cases.extend([Case { scale: 1, ..ssao20 }, converged(Method::Ssao)]);
+        let unfiltered = converged(Method::Ssao);
+        cases.extend([
+            Case { scale: 1, ..ssao20 },
+            unfiltered,
+            Case { scale: 2, ..unfiltered },
+            Case { filter: 3, ..ssao },
+        ]);
         Options {
             scenes: crate::scenes::NAMES.iter().map(|s| s.to_string()).collect(),
             width: 512,
