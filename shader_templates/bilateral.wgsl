@@ -9,6 +9,14 @@
 // neighbour, no division, no normalisation. With `bent`, the bent normal
 // is averaged relative to each neighbour's normal (onto_normal): packed
 // with SSAO's visibility (`packed`), or SSDO's third signal.
+//
+// The bent normal's direction is not the kernel's mean but its weighted
+// local linear fit at the centre (the mean plus the fitted slope's
+// correction, from the same weights and the neighbours' offsets). Near a
+// crease the bent normal turns steadily over the kernel, and the crease's
+// other face cuts the kernel on one side: the mean then leans towards the
+// less bent texels left on the other side, the fit does not. Where the
+// kernel leaves too few offsets to fit a slope, it is the mean.
 //#include common.wgsl
 
 //#if generic
@@ -100,6 +108,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#endif
     //#endif
     var weight_sum = 0.0;
+    //#if bent
+    // The fit's sums over the neighbours' offsets o = (x, y): Σ w x, Σ w y;
+    // Σ w x², Σ w x y, Σ w y²; Σ w x b and Σ w y b of the bent normal b.
+    // The separable passes' offsets lie along their axis, in x.
+    var s_o = vec2<f32>(0.0);
+    var s_oo = vec3<f32>(0.0);
+    var s_xb = vec4<f32>(0.0);
+    var s_yb = vec4<f32>(0.0);
+    //#endif
     let reach_y = select(half_kernel, 0, AXIS == 0u);
     let reach_x = select(half_kernel, 0, AXIS == 1u);
     // The kernel's loop stays behind the branch: a group of background
@@ -141,14 +158,30 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0).rgb;
                 //#endif
                 //#if packed
-                sum += w * onto_normal(textureSampleLevel(signal_in, point_sampler, quv, 0.0), nq, n0);
+                let b = onto_normal(textureSampleLevel(signal_in, point_sampler, quv, 0.0), nq, n0);
+                sum += w * b;
                 //#endif
                 //#if ssdo
                 sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
                 bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
                 //#if bent
-                bent_sum += w * onto_normal(textureSampleLevel(bent_in, point_sampler, quv, 0.0), nq, n0);
+                let b = onto_normal(textureSampleLevel(bent_in, point_sampler, quv, 0.0), nq, n0);
+                bent_sum += w * b;
                 //#endif
+                //#endif
+                //#if bent
+                if (AXIS == 2u) {
+                    let o = vec2<f32>(f32(dx), f32(dy));
+                    s_o += w * o;
+                    s_oo += w * vec3<f32>(o.x * o.x, o.x * o.y, o.y * o.y);
+                    s_xb += (w * o.x) * b;
+                    s_yb += (w * o.y) * b;
+                } else {
+                    let x = f32(dx + dy);
+                    s_o.x += w * x;
+                    s_oo.x += w * x * x;
+                    s_xb += (w * x) * b;
+                }
                 //#endif
                 weight_sum += w;
             }
@@ -162,14 +195,61 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if ambient
     textureStore(signal_out, pixel, select(vec4<f32>(sum * inv, 1.0), center_signal, background));
     //#endif
+    //#if bent
     //#if packed
-    textureStore(signal_out, pixel, select(sum * inv, center_signal, background));
+    let bent_sums = sum;
+    //#else
+    let bent_sums = bent_sum;
+    //#endif
+    let bent = vec4<f32>(bent_sums.r * inv, fitted(bent_sums, inv, weight_sum, s_o, s_oo, s_xb, s_yb));
+    //#endif
+    //#if packed
+    textureStore(signal_out, pixel, select(bent, center_signal, background));
     //#endif
     //#if ssdo
     textureStore(signal_out, pixel, select(sum * inv, center_signal, background));
     textureStore(bounce_out, pixel, select(bounce_sum * inv, center_bounce, background));
     //#if bent
-    textureStore(bent_out, pixel, select(bent_sum * inv, center_bent, background));
+    textureStore(bent_out, pixel, select(bent, center_bent, background));
     //#endif
     //#endif
 }
+
+//#if bent
+// The bent normal's direction at the centre (offset 0) by the weighted
+// least-squares fit b ≈ c + g·o over the kernel, from the sums above
+// (`sums` = Σ w b, `s` = Σ w, `inv` the mean's normalisation): c, by
+// Cramer's rule on the normal equations. The mean where the offsets do not
+// determine a slope (all on one point, or in 2D on one line). Its length
+// relative to the visibility is the fit's, at most 1, as a mean's is.
+fn fitted(
+    sums: vec4<f32>,
+    inv: f32,
+    s: f32,
+    s_o: vec2<f32>,
+    s_oo: vec3<f32>,
+    s_xb: vec4<f32>,
+    s_yb: vec4<f32>,
+) -> vec3<f32> {
+    var fit = sums * inv;
+    if (AXIS == 2u) {
+        let c0 = s_oo.x * s_oo.z - s_oo.y * s_oo.y;
+        let c1 = s_oo.y * s_o.y - s_o.x * s_oo.z;
+        let c2 = s_o.x * s_oo.y - s_oo.x * s_o.y;
+        let det = s * c0 + s_o.x * c1 + s_o.y * c2;
+        if (det > 1.0e-4 * s * s_oo.x * s_oo.z) {
+            fit = (c0 * sums + c1 * s_xb + c2 * s_yb) / det;
+        }
+    } else {
+        let det = s * s_oo.x - s_o.x * s_o.x;
+        if (det > 1.0e-4 * s * s_oo.x) {
+            fit = (s_oo.x * sums - s_o.x * s_xb) / det;
+        }
+    }
+    // The fit's own visibility is fit.r: the direction keeps its length
+    // relative to that, at the mean's visibility (the r that is stored).
+    let visibility = sums.r * inv;
+    let scale = max(fit.r, sqrt(dot(fit.gba, fit.gba)));
+    return select(vec3<f32>(0.0), fit.gba * (visibility / scale), scale > 0.0);
+}
+//#endif

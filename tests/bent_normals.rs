@@ -29,10 +29,10 @@ fn config(method: Method) -> Config {
 }
 
 /// |bent| ≤ the visibility in r at every texel, to f16 rounding: a mean of
-/// unit vectors over the open samples, and after the filter and the
-/// upsampling a weighted mean of such (their move onto each pixel's normal
-/// changes no length where the neighbours share a normal, as on cornell's
-/// walls and blocks).
+/// unit vectors over the open samples; after the filter a fit whose length
+/// is held to the visibility; after the upsampling a weighted mean of such
+/// (their move onto each pixel's normal changes no length where the
+/// neighbours share a normal, as on cornell's walls and blocks).
 fn assert_bounded(bent: &Image, what: &str) {
     for (t, v) in bent.data.chunks_exact(4).enumerate() {
         let b = Vec3::new(v[1], v[2], v[3]).length();
@@ -109,6 +109,27 @@ fn ssao_bent_normals_match_the_reference_at_every_stage() {
 #[test]
 fn ssdo_bent_normals_match_the_reference_at_every_stage() {
     check_cornell(Method::Ssdo);
+}
+
+/// The 2D kernel fits the bent normal over both offsets (its own branch of
+/// the fit), as the reference does.
+#[test]
+fn the_2d_filter_fits_the_bent_normal_as_the_reference_does() {
+    let gpu = common::gpu();
+    let scene = Scene::load("cornell").unwrap_or_else(|e| panic!("{e}"));
+    let config = Config { outputs: BENT, filter_2d: true, ..config(Method::Ssao) };
+    let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, 64, 48).unwrap_or_else(|e| panic!("{e}"));
+    frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    let p = &frame.pipeline;
+    let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
+    let f = Frame::new(&p.frame_uniforms(&frame.camera));
+    let (low_depth, low_normals, raw, filtered) =
+        (t(Target::LowDepth), t(Target::LowNormals), t(Target::Raw), t(Target::Filtered));
+    let cpu = reference::bilateral_bent(&f, &low_depth, &low_normals, &raw, 5, 2);
+    let d = diff(&cpu, &filtered, 4e-3);
+    eprintln!("2D filter bent: mean {:.2e} max {:.2e}", d.mean, d.max);
+    assert!(d.above == 0.0, "2D filter bent: max {} mean {}", d.max, d.mean);
+    assert_bounded(&filtered, "filtered in 2D");
 }
 
 /// The synthetic floor: where nothing is within the radius (1) the bent

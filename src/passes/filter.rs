@@ -59,17 +59,30 @@ pub mod reference {
     #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
     use crate::reference::*;
-    use glam::Vec4;
+    use glam::{Vec2, Vec3, Vec4, Vec4Swizzles};
 
     /// The bilateral filter of a bent normal (see [`bent_normals`]) relative to
-    /// each texel's normal, as bilateral.wgsl filters it with `bent`.
+    /// each texel's normal, as bilateral.wgsl filters it with `bent`: the
+    /// visibility (r) the kernel's mean, the direction (gba) its weighted
+    /// local linear fit at the centre, its length relative to the visibility
+    /// the fit's (at most 1).
     pub fn bilateral_bent(f: &Frame, depth: &Image, normals: &Image, bent: &Image, kernel: u32, axis: u32) -> Image {
-        along_own_normal(
-            bent,
-            normals,
-            |images| bilateral(f, depth, normals, images, kernel, axis),
-            |x, y| decode_normal(normals.load(x, y).truncate()),
-        )
+        let decoded = |x, y| decode_normal(normals.load(x, y).truncate());
+        let fit =
+            along_own_normal(bent, normals, |images| filter(f, depth, normals, images, kernel, axis, true), decoded);
+        let mean =
+            along_own_normal(bent, normals, |images| bilateral(f, depth, normals, images, kernel, axis), decoded);
+        let mut out = mean.clone();
+        for y in 0..out.height {
+            for x in 0..out.width {
+                let (visibility, lean) = (mean.load(x, y).x, fit.load(x, y));
+                let scale = lean.x.max(lean.yzw().length());
+                let g = if scale > 0.0 { lean.yzw() * (visibility / scale) } else { Vec3::ZERO };
+                let background = f.is_background(depth.load(x, y).x);
+                out.store(x, y, if background { bent.load(x, y) } else { Vec4::new(visibility, g.x, g.y, g.z) });
+            }
+        }
+        out
     }
 
     /// The geometry-aware bilateral filter of `signals` (one or two images) at
@@ -82,6 +95,21 @@ pub mod reference {
         signals: &[&Image],
         kernel: u32,
         axis: u32,
+    ) -> Vec<Image> {
+        filter(f, depth, normals, signals, kernel, axis, false)
+    }
+
+    /// The kernel's weighted mean of each signal, or with `fit` its weighted
+    /// least-squares fit c + g·o over the neighbours' offsets o, at the
+    /// centre (c; the mean where the offsets determine no slope).
+    fn filter(
+        f: &Frame,
+        depth: &Image,
+        normals: &Image,
+        signals: &[&Image],
+        kernel: u32,
+        axis: u32,
+        fit: bool,
     ) -> Vec<Image> {
         let mut out: Vec<Image> = signals.iter().map(|s| Image::new(s.width, s.height, s.channels)).collect();
         let half = kernel as i32 / 2;
@@ -100,8 +128,9 @@ pub mod reference {
                 }
                 let d0 = f.view_distance(d);
                 let n0 = decode_normal(normals.sample(uv).truncate());
-                let mut sums = vec![Vec4::ZERO; signals.len()];
-                let mut weight_sum = 0.0;
+                // Per signal: Σ w b, Σ w x b, Σ w y b; and Σ w, Σ w o, Σ w (x², xy, y²).
+                let mut sums = vec![[Vec4::ZERO; 3]; signals.len()];
+                let (mut weight_sum, mut s_o, mut s_oo) = (0.0, Vec2::ZERO, Vec3::ZERO);
                 let reach_y = if axis == 0 { 0 } else { half };
                 let reach_x = if axis == 1 { 0 } else { half };
                 for dy in -reach_y..=reach_y {
@@ -111,15 +140,38 @@ pub mod reference {
                         };
                         let spatial = (-((dx * dx + dy * dy) as f32) * inv_two_sigma2).exp();
                         let wgt = spatial * f.geometry_weight(d0, n0, qd, qn);
+                        // The separable passes' offsets lie along their axis, in x.
+                        let o =
+                            if axis == 2 { Vec2::new(dx as f32, dy as f32) } else { Vec2::new((dx + dy) as f32, 0.0) };
                         for (sum, s) in sums.iter_mut().zip(signals) {
-                            *sum += wgt * s.sample(quv);
+                            let b = s.sample(quv);
+                            sum[0] += wgt * b;
+                            sum[1] += wgt * o.x * b;
+                            sum[2] += wgt * o.y * b;
                         }
                         weight_sum += wgt;
+                        s_o += wgt * o;
+                        s_oo += wgt * Vec3::new(o.x * o.x, o.x * o.y, o.y * o.y);
                     }
                 }
                 let inv = 1.0 / weight_sum.max(1.0);
-                for (o, sum) in out.iter_mut().zip(sums) {
-                    o.store(x as u32, y as u32, sum * inv);
+                for (o, [sum, s_xb, s_yb]) in out.iter_mut().zip(sums) {
+                    let mut value = sum * inv;
+                    if fit && axis == 2 {
+                        let c0 = s_oo.x * s_oo.z - s_oo.y * s_oo.y;
+                        let c1 = s_oo.y * s_o.y - s_o.x * s_oo.z;
+                        let c2 = s_o.x * s_oo.y - s_oo.x * s_o.y;
+                        let det = weight_sum * c0 + s_o.x * c1 + s_o.y * c2;
+                        if det > 1.0e-4 * weight_sum * s_oo.x * s_oo.z {
+                            value = (c0 * sum + c1 * s_xb + c2 * s_yb) / det;
+                        }
+                    } else if fit {
+                        let det = weight_sum * s_oo.x - s_o.x * s_o.x;
+                        if det > 1.0e-4 * weight_sum * s_oo.x {
+                            value = (s_oo.x * sum - s_o.x * s_xb) / det;
+                        }
+                    }
+                    o.store(x as u32, y as u32, value);
                 }
             }
         }
