@@ -70,9 +70,9 @@ pub mod reference {
         let decoded = |x, y| decode_normal(normals.load(x, y).truncate());
         let fit =
             along_own_normal(bent, normals, |images| filter(f, depth, normals, images, kernel, axis, true), decoded);
-        let mean =
-            along_own_normal(bent, normals, |images| bilateral(f, depth, normals, images, kernel, axis), decoded);
-        let mut out = mean.clone();
+        // The visibility is the mean of r alone, which the move onto the normal leaves as it is.
+        let mean = bilateral(f, depth, normals, &[bent], kernel, axis).remove(0);
+        let mut out = Image::new(bent.width, bent.height, 4);
         for y in 0..out.height {
             for x in 0..out.width {
                 let (visibility, lean) = (mean.load(x, y).x, fit.load(x, y));
