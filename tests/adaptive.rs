@@ -9,7 +9,6 @@ use common::synthetic::{self, SyntheticGBuffer};
 use ssgi::reference::{self, Image};
 use ssgi::{Adaptive, AdaptiveBuffer, Config, Gpu, Method, SampleSet, Samples, Target};
 use ssgi_tools::frame::SceneFrame;
-use ssgi_tools::scenes::Scene;
 use ssgi_tools::DEFAULT_VARIANTS;
 
 struct Classified {
@@ -40,7 +39,7 @@ fn adaptive(counts: &[u32], budget: f32) -> Samples {
 }
 
 fn render(gpu: &common::TestGpu, scene: &str, config: Config, w: u32, h: u32) -> SceneFrame {
-    let scene = Scene::load(scene).unwrap_or_else(|e| panic!("{e}"));
+    let scene = common::scene(scene);
     let frame = SceneFrame::sharing(gpu, scene, config, (w, h), &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
     frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
     frame
@@ -78,8 +77,8 @@ fn check_classification(
         filter_kernel: 1,
         ..Config::default()
     };
-    let frame = render(&gpu, scene, config, w, h);
-    let c = classified(&gpu, &frame);
+    let frame = render(gpu, scene, config, w, h);
+    let c = classified(gpu, &frame);
     let tiles = frame.pipeline.tiles();
     let histogram = reference::importance_histogram(&c.importance);
     let table = reference::level_table(&histogram, counts, budget);
@@ -109,8 +108,8 @@ fn the_mean_sample_count_meets_the_budget() {
     let counts = [10, 20, 30, 40, 50];
     for budget in [15.0, 25.0, 40.0] {
         let config = Config { samples: adaptive(&counts, budget), scale: 2, ..Config::default() };
-        let frame = render(&gpu, "dragon", config, 256, 192);
-        let c = classified(&gpu, &frame);
+        let frame = render(gpu, "dragon", config, 256, 192);
+        let c = classified(gpu, &frame);
         let levels = gpu_levels(&c, frame.pipeline.tiles());
         let covered: Vec<u32> = levels
             .iter()
@@ -132,12 +131,12 @@ fn on_tiles_classified_k_the_adaptive_output_equals_the_uniform_k_output() {
     let (w, h) = (200, 150);
     for (method, tile_size) in [(Method::Ssao, 8), (Method::Ssdo, 8), (Method::Ssao, 16)] {
         let base = Config { method, scale: 2, tile_size, filter_kernel: 3, ..Config::default() };
-        let frame = render(&gpu, "boxes", Config { samples: adaptive(&counts, 30.0), ..base }, w, h);
-        let c = classified(&gpu, &frame);
+        let frame = render(gpu, "boxes", Config { samples: adaptive(&counts, 30.0), ..base }, w, h);
+        let c = classified(gpu, &frame);
         let (cw, ch) = frame.pipeline.compute_size();
         for (l, list) in c.lists.iter().enumerate() {
-            let uniform = render(&gpu, "boxes", Config { samples: Samples::Uniform(counts[l]), ..base }, w, h);
-            let u = common::read(&gpu, uniform.pipeline.target(Target::Raw).unwrap_or_else(|| panic!()));
+            let uniform = render(gpu, "boxes", Config { samples: Samples::Uniform(counts[l]), ..base }, w, h);
+            let u = common::read(gpu, uniform.pipeline.target(Target::Raw).unwrap_or_else(|| panic!()));
             for &t in list {
                 let (tx, ty) = ((t & 0xffff) * tile_size, (t >> 16) * tile_size);
                 for y in ty..(ty + tile_size).min(ch) {
@@ -165,8 +164,8 @@ fn a_budget_at_the_lowest_count_puts_every_tile_in_one_list_and_leaves_the_other
 fn a_budget_at_the_highest_count_puts_every_covered_tile_in_the_last_list() {
     let gpu = common::gpu();
     let config = Config { samples: adaptive(&[20, 50], 50.0), scale: 1, ..Config::default() };
-    let frame = render(&gpu, "cornell", config, 96, 64);
-    let c = classified(&gpu, &frame);
+    let frame = render(gpu, "cornell", config, 96, 64);
+    let c = classified(gpu, &frame);
     let levels = gpu_levels(&c, frame.pipeline.tiles());
     for (level, importance) in levels.iter().zip(&c.importance) {
         let expected = if *importance < 0.0 { 0 } else { 1 };
@@ -181,7 +180,7 @@ fn a_frame_that_is_not_a_multiple_of_the_tile_size_is_classified_and_covered() {
     let gpu = common::gpu();
     let g = SyntheticGBuffer::new(70, 45, synthetic::standard_camera(70, 45));
     let config = Config { samples: adaptive(&[10, 50], 30.0), scale: 1, radius: 0.5, ..Config::default() };
-    let out = synthetic::run(&gpu, &DEFAULT_VARIANTS, config, &g);
+    let out = synthetic::run(gpu, &DEFAULT_VARIANTS, config, &g);
     synthetic::assert_defined(&out, "70x45 adaptive");
 }
 
@@ -219,7 +218,7 @@ fn every_pass_run_twice_on_its_own_gives_the_frame_it_gave_once() {
         filter_kernel: 1,
         ..Config::default()
     };
-    let frame = render(&gpu, "dragon", config, 128, 96);
+    let frame = render(gpu, "dragon", config, 128, 96);
     let p = &frame.pipeline;
     let buffers = [AdaptiveBuffer::Histogram, AdaptiveBuffer::TileLists, AdaptiveBuffer::DispatchArgs];
     let state = || -> (Vec<Vec<u32>>, Vec<f32>) {
@@ -227,7 +226,7 @@ fn every_pass_run_twice_on_its_own_gives_the_frame_it_gave_once() {
             gpu.read_buffer(p.adaptive_buffer(b).unwrap_or_else(|| panic!("no {b:?}")))
                 .unwrap_or_else(|e| panic!("{e}"))
         });
-        (words.into(), classified(&gpu, &frame).raw.data)
+        (words.into(), classified(gpu, &frame).raw.data)
     };
     let once = state();
     let inputs = frame.inputs();

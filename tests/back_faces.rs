@@ -9,7 +9,6 @@ use common::read;
 use ssgi::reference::{self, Frame};
 use ssgi::{Config, Error, Estimator, Method, Outputs, Samples, Target};
 use ssgi_tools::frame::SceneFrame;
-use ssgi_tools::scenes::Scene;
 use ssgi_tools::DEFAULT_VARIANTS;
 
 const W: u32 = 64;
@@ -20,7 +19,7 @@ const H: u32 = 48;
 /// At scale 2 the downsampled layer is checked against the reference's first.
 fn raw_outputs(name: &str, method: Method, estimator: Estimator, scale: u32) -> Vec<(String, f32, f32)> {
     let gpu = common::gpu();
-    let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
+    let scene = common::scene(name);
     let config = Config {
         method,
         estimator,
@@ -31,14 +30,14 @@ fn raw_outputs(name: &str, method: Method, estimator: Estimator, scale: u32) -> 
         outputs: Outputs::OCCLUSION,
         ..Config::default()
     };
-    let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
-    frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    let frame = SceneFrame::sharing(gpu, scene, config, (W, H), &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
+    frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
     let p = &frame.pipeline;
     let f = Frame::new(&p.frame_uniforms(&frame.camera)).with_estimator(estimator).with_back_faces(true);
-    let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
+    let t = |target: Target| read(gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
     let g = &frame.renderer.gbuffer;
     let back = g.back_depth.as_ref().unwrap_or_else(|| panic!("the renderer drew no back-face layer"));
-    let (full_depth, full_back) = (read(&gpu, &g.depth), read(&gpu, &back.0));
+    let (full_depth, full_back) = (read(gpu, &g.depth), read(gpu, &back.0));
     // The layer lies behind the visible surface where it shows a back, but
     // for a mesh's holes: through the dragon's, the G-buffer (back faces
     // culled) shows what lies behind, the layer the inside (2 texels of 812
@@ -49,19 +48,19 @@ fn raw_outputs(name: &str, method: Method, estimator: Estimator, scale: u32) -> 
     assert!(shown > 0 && behind * 100 >= shown * 99, "{name}: {behind} of {shown} back-face texels behind the front");
     // The depth and each texel's thickness, as the occlusion pass reads them.
     let full = reference::back_layer(&full_depth, &full_back);
-    let (low_depth, _) = reference::downsample(&f, &full, &read(&gpu, &g.normals), scale);
+    let (low_depth, _) = reference::downsample(&f, &full, &read(gpu, &g.normals), scale);
     let depth = t(Target::LowDepth);
     assert_eq!((depth.width, depth.height, depth.channels), (low_depth.width, low_depth.height, 2));
     let off = low_depth.data.iter().zip(&depth.data).filter(|(c, g)| (*c - *g).abs() > 1e-5 * c.abs().max(1.0)).count();
     assert_eq!(off, 0, "{name} 1/{scale}: {off} packed values differ from the reference's");
-    let normals = if scale > 1 { t(Target::LowNormals) } else { read(&gpu, &g.normals) };
+    let normals = if scale > 1 { t(Target::LowNormals) } else { read(gpu, &g.normals) };
     // Unfiltered: at full resolution the occlusion pass writes the outputs themselves.
     let (raw, raw_bounce) =
         if scale > 1 { (Target::Raw, Target::RawBounce) } else { (Target::Occlusion, Target::Bounce) };
     let pairs = match method {
         Method::Ssao => vec![("visibility", reference::ssao(&f, &depth, &normals, 20), t(raw))],
         _ => {
-            let direct = read(&gpu, &g.direct);
+            let direct = read(gpu, &g.direct);
             let (vis, bounce) = reference::ssdo(&f, &depth, &normals, &direct, 20);
             vec![("visibility", vis, t(raw)), ("bounce", bounce, t(raw_bounce))]
         }

@@ -85,7 +85,7 @@ fn each_field_the_grid_lacks_is_named_with_what_to_add() {
 #[test]
 fn size_zero_is_a_frame_size_error() {
     let gpu = common::gpu();
-    let mut p = pipeline(&gpu, Config::default(), (8, 8)).unwrap_or_else(|e| panic!("{e}"));
+    let mut p = pipeline(gpu, Config::default(), (8, 8)).unwrap_or_else(|e| panic!("{e}"));
     for (w, h) in [(0, 10), (10, 0)] {
         match p.resize(w, h) {
             Err(Error::FrameSize { .. }) => {}
@@ -124,7 +124,7 @@ fn ssdo_without_direct_light_is_a_missing_input_error_at_new() {
 
 #[test]
 fn a_lost_device_is_a_typed_error_not_a_panic() {
-    let gpu = common::gpu();
+    let gpu = common::own_gpu();
     let g = common::synthetic::SyntheticGBuffer::new(16, 16, common::synthetic::standard_camera(16, 16));
     let config = Config { radius: 0.5, ..Config::default() };
     let _ = common::synthetic::run(&gpu, &DEFAULT_VARIANTS, config, &g);
@@ -135,7 +135,7 @@ fn a_lost_device_is_a_typed_error_not_a_panic() {
     }
 }
 
-fn pipeline(gpu: &ssgi::Gpu, config: Config, size: (u32, u32)) -> Result<ssgi::Pipeline, Error> {
+fn pipeline(gpu: &common::TestGpu, config: Config, size: (u32, u32)) -> Result<ssgi::Pipeline, Error> {
     common::pipeline(gpu, &DEFAULT_VARIANTS, config, size)
 }
 
@@ -143,10 +143,10 @@ fn pipeline(gpu: &ssgi::Gpu, config: Config, size: (u32, u32)) -> Result<ssgi::P
 fn a_frame_over_the_memory_budget_is_out_of_memory_before_allocating() {
     let gpu = common::gpu();
     for config in [Config::default(), Config { samples: Samples::Adaptive(Default::default()), ..Config::default() }] {
-        let needed = pipeline(&gpu, config, (256, 192)).unwrap_or_else(|e| panic!("{e}")).allocated_bytes();
+        let needed = pipeline(gpu, config, (256, 192)).unwrap_or_else(|e| panic!("{e}")).allocated_bytes();
         // The estimate made before allocating is exact: the budget it names admits it, one byte less does not.
-        assert!(pipeline(&gpu, Config { memory_budget: Some(needed), ..config }, (256, 192)).is_ok());
-        match pipeline(&gpu, Config { memory_budget: Some(needed - 1), ..config }, (256, 192)) {
+        assert!(pipeline(gpu, Config { memory_budget: Some(needed), ..config }, (256, 192)).is_ok());
+        match pipeline(gpu, Config { memory_budget: Some(needed - 1), ..config }, (256, 192)) {
             Err(Error::OutOfMemory { needed: n, width: 256, height: 192, .. }) => assert_eq!(n, needed),
             other => panic!("expected OutOfMemory, got {:?}", other.map(|p| p.allocated_bytes())),
         }
@@ -173,13 +173,13 @@ fn a_frame_over_the_memory_budget_is_out_of_memory_before_allocating() {
 fn a_resize_over_the_memory_budget_keeps_the_previous_frame() {
     let gpu = common::gpu();
     let g = common::synthetic::SyntheticGBuffer::new(64, 48, common::synthetic::standard_camera(64, 48));
-    let mut p = pipeline(&gpu, Config { radius: 0.5, memory_budget: Some(64 << 20), ..Config::default() }, (64, 48))
+    let mut p = pipeline(gpu, Config { radius: 0.5, memory_budget: Some(64 << 20), ..Config::default() }, (64, 48))
         .unwrap_or_else(|e| panic!("{e}"));
     let bytes = p.allocated_bytes();
     assert!(matches!(p.resize(8192, 8192), Err(Error::OutOfMemory { .. })));
     assert_eq!((p.size(), p.allocated_bytes()), ((64, 48), bytes));
     // Still a working pipeline at its old size.
-    let textures = g.upload(&gpu);
+    let textures = g.upload(gpu);
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     p.encode(&mut encoder, &textures.inputs(g.camera)).unwrap_or_else(|e| panic!("{e}"));
     gpu.queue.submit([encoder.finish()]);
@@ -213,7 +213,7 @@ fn outputs_parse_from_the_cli_list_and_unknown_names_are_errors() {
 fn the_lighting_alone_still_needs_albedo_and_direct_light() {
     let gpu = common::gpu();
     let g = common::synthetic::SyntheticGBuffer::new(16, 16, common::synthetic::standard_camera(16, 16));
-    let textures = g.upload(&gpu);
+    let textures = g.upload(gpu);
     let config = Config { outputs: ssgi::Outputs::LIGHTING, ..Config::default() };
     let mut inputs = textures.inputs(g.camera);
     inputs.albedo = None;

@@ -12,7 +12,6 @@ use glam::Vec3;
 use ssgi::reference::{self, Frame, Image};
 use ssgi::{Config, Method, Outputs, Samples, Target};
 use ssgi_tools::frame::SceneFrame;
-use ssgi_tools::scenes::Scene;
 use ssgi_tools::DEFAULT_VARIANTS;
 
 const BENT: Outputs = Outputs { occlusion: true, bent_normals: true, ..Outputs::NONE };
@@ -42,17 +41,16 @@ fn assert_bounded(bent: &Image, what: &str) {
 
 fn check_cornell(method: Method) {
     let gpu = common::gpu();
-    let scene = || Scene::load("cornell").unwrap_or_else(|e| panic!("{e}"));
+    let scene = || common::scene("cornell");
     let frame = |outputs| {
         let config = Config { outputs, ..config(method) };
-        let f =
-            SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene(), config, true, 64, 48).unwrap_or_else(|e| panic!("{e}"));
-        f.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+        let f = SceneFrame::sharing(gpu, scene(), config, (64, 48), &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
+        f.render(gpu).unwrap_or_else(|e| panic!("{e}"));
         f
     };
     let (with, without) = (frame(BENT), frame(Outputs::OCCLUSION));
     let p = &with.pipeline;
-    let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
+    let t = |target: Target| read(gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
     // SSAO packs the bent normal with its visibility; SSDO keeps it apart.
     let (raw_target, x_target, y_target) = match method {
         Method::Ssao => (Target::Raw, Target::FilteredX, Target::Filtered),
@@ -64,7 +62,7 @@ fn check_cornell(method: Method) {
     // the occlusion pass, both filter passes and the upsampling: four
     // roundings of at most 2^-11 below 1).
     let occlusion = t(Target::Occlusion);
-    let plain = read(&gpu, without.pipeline.occlusion().unwrap_or_else(|| panic!("no occlusion")));
+    let plain = read(gpu, without.pipeline.occlusion().unwrap_or_else(|| panic!("no occlusion")));
     if method == Method::Ssdo {
         assert_eq!(occlusion, plain, "the occlusion changed with bent normals asked for");
     } else {
@@ -87,8 +85,8 @@ fn check_cornell(method: Method) {
     let (between, filtered) = (t(x_target), t(y_target));
     let x = reference::bilateral_bent(&f, &low_depth, &low_normals, &raw, 5, 0);
     let y = reference::bilateral_bent(&f, &low_depth, &low_normals, &between, 5, 1);
-    let (depth, normals) = (read(&gpu, &with.renderer.gbuffer.depth), read(&gpu, &with.renderer.gbuffer.normals));
-    let full = read(&gpu, p.bent_normals().unwrap_or_else(|| panic!("no bent normals")));
+    let (depth, normals) = (read(gpu, &with.renderer.gbuffer.depth), read(gpu, &with.renderer.gbuffer.normals));
+    let full = read(gpu, p.bent_normals().unwrap_or_else(|| panic!("no bent normals")));
     let up = reference::upsample_bent(&f, &low_depth, &low_normals, &depth, &normals, &filtered, 3, 2);
     for (stage, cpu, gpu_out) in [("filter x", &x, &between), ("filter y", &y, &filtered), ("upsample", &up, &full)] {
         let d = diff(cpu, gpu_out, 4e-3);
@@ -116,12 +114,12 @@ fn ssdo_bent_normals_match_the_reference_at_every_stage() {
 #[test]
 fn the_2d_filter_fits_the_bent_normal_as_the_reference_does() {
     let gpu = common::gpu();
-    let scene = Scene::load("cornell").unwrap_or_else(|e| panic!("{e}"));
+    let scene = common::scene("cornell");
     let config = Config { outputs: BENT, filter_2d: true, ..config(Method::Ssao) };
-    let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, 64, 48).unwrap_or_else(|e| panic!("{e}"));
-    frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    let frame = SceneFrame::sharing(gpu, scene, config, (64, 48), &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
+    frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
     let p = &frame.pipeline;
-    let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
+    let t = |target: Target| read(gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
     let f = Frame::new(&p.frame_uniforms(&frame.camera));
     let (low_depth, low_normals, raw, filtered) =
         (t(Target::LowDepth), t(Target::LowNormals), t(Target::Raw), t(Target::Filtered));
@@ -141,7 +139,7 @@ fn the_bent_normal_is_the_normal_on_open_floor_and_leans_away_from_a_wall() {
     let (w, h) = (160, 120);
     let g = SyntheticGBuffer::new(w, h, synthetic::standard_camera(w, h));
     let config = Config { outputs: BENT, ..config(Method::Ssao) };
-    let out = run(&gpu, &DEFAULT_VARIANTS, config, &g);
+    let out = run(gpu, &DEFAULT_VARIANTS, config, &g);
     let bent = out.bent_normals.unwrap_or_else(|| panic!("no bent normals"));
     let (mut open, mut front) = (Vec::new(), Vec::new());
     for (i, texel) in g.texels.iter().enumerate() {

@@ -9,7 +9,6 @@ use common::read;
 use ssgi::reference::{self, Frame};
 use ssgi::{Config, Error, Estimator, Method, Samples, Target};
 use ssgi_tools::frame::SceneFrame;
-use ssgi_tools::scenes::Scene;
 use ssgi_tools::DEFAULT_VARIANTS;
 
 const W: u32 = 64;
@@ -43,7 +42,7 @@ impl Setting {
 /// visibility or SSDO's visibility and bounce.
 fn raw_outputs(name: &str, method: Method, s: Setting) -> Vec<(String, f32, f32)> {
     let gpu = common::gpu();
-    let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
+    let scene = common::scene(name);
     let Setting { estimator, thickness, bias, march_steps, bitmask_steps } = s;
     let config = Config {
         method,
@@ -56,19 +55,19 @@ fn raw_outputs(name: &str, method: Method, s: Setting) -> Vec<(String, f32, f32)
         scale: 2,
         ..Config::default()
     };
-    let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
-    frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    let frame = SceneFrame::sharing(gpu, scene, config, (W, H), &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
+    frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
     let p = &frame.pipeline;
     let f = Frame::new(&p.frame_uniforms(&frame.camera))
         .with_estimator(estimator)
         .with_march_steps(march_steps)
         .with_bitmask_steps(bitmask_steps);
-    let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
+    let t = |target: Target| read(gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
     let (low_depth, low_normals) = (t(Target::LowDepth), t(Target::LowNormals));
     let pairs = match method {
         Method::Ssao => vec![("visibility", reference::ssao(&f, &low_depth, &low_normals, 20), t(Target::Raw))],
         _ => {
-            let direct = read(&gpu, &frame.renderer.gbuffer.direct);
+            let direct = read(gpu, &frame.renderer.gbuffer.direct);
             let (vis, bounce) = reference::ssdo(&f, &low_depth, &low_normals, &direct, 20);
             vec![("visibility", vis, t(Target::Raw)), ("bounce", bounce, t(Target::RawBounce))]
         }

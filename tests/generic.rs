@@ -54,7 +54,7 @@ fn same_outputs(method: Method) {
             radius: 0.5,
             ..Config::default()
         };
-        let d = largest_difference(&gpu, &g, config);
+        let d = largest_difference(gpu, &g, config);
         // Same operations in the same order; only the compiler's freedom with
         // an unrolled body against a loop remains, which may round an f16
         // output the other way: at most one f16 ulp.
@@ -78,7 +78,7 @@ fn generic_with_the_2d_filter_matches() {
     let gpu = common::gpu();
     let g = SyntheticGBuffer::new(W, H, synthetic::standard_camera(W, H));
     let config = Config { method: Method::Ssao, filter_2d: true, filter_kernel: 5, radius: 0.5, ..Config::default() };
-    let d = largest_difference(&gpu, &g, config);
+    let d = largest_difference(gpu, &g, config);
     assert!(d <= 1.0, "differs by {d} f16 ulp");
 }
 

@@ -9,15 +9,13 @@ use glam::Vec4;
 use ssgi::reference::{self, Ambient, Frame};
 use ssgi::{Config, Method, Outputs, Samples, Target};
 use ssgi_tools::frame::SceneFrame;
-use ssgi_tools::scenes::Scene;
-use ssgi_tools::DEFAULT_VARIANTS;
 
 const W: u32 = 64;
 const H: u32 = 48;
 
 fn check_scene(name: &str, method: Method, filter_2d: bool, upsample_kernel: u32) {
     let gpu = common::gpu();
-    let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
+    let scene = common::scene(name);
     let config = Config {
         method,
         samples: Samples::Uniform(20),
@@ -27,14 +25,14 @@ fn check_scene(name: &str, method: Method, filter_2d: bool, upsample_kernel: u32
         filter_2d,
         ..Config::default()
     };
-    let frame = SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
-    frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    let frame = SceneFrame::sharing(gpu, scene, config, (W, H), &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
+    frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
     let p = &frame.pipeline;
     let f = Frame::new(&p.frame_uniforms(&frame.camera));
-    let t = |target: Target| read(&gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
+    let t = |target: Target| read(gpu, p.target(target).unwrap_or_else(|| panic!("no {target:?}")));
     let g = &frame.renderer.gbuffer;
-    let (depth, normals, direct) = (read(&gpu, &g.depth), read(&gpu, &g.normals), read(&gpu, &g.direct));
-    let albedo = read(&gpu, &g.albedo);
+    let (depth, normals, direct) = (read(gpu, &g.depth), read(gpu, &g.normals), read(gpu, &g.direct));
+    let albedo = read(gpu, &g.albedo);
     let (low_depth, low_normals) = (t(Target::LowDepth), t(Target::LowNormals));
     let covered = low_depth.data.iter().filter(|&&d| d < 1.0).count();
     assert!(covered > 100, "{name}: only {covered} covered texels");
@@ -130,21 +128,19 @@ fn check_scene(name: &str, method: Method, filter_2d: bool, upsample_kernel: u32
     eprintln!("{name} {method:?} composite: max relative {d:.2e}");
     assert!(d <= 4e-3, "{name} {method:?} composite: max relative difference {d}");
 
-    let fused_frame = SceneFrame::new(
-        &gpu,
-        &DEFAULT_VARIANTS,
-        Scene::load(name).unwrap_or_else(|e| panic!("{e}")),
+    let fused_frame = SceneFrame::sharing(
+        gpu,
+        common::scene(name),
         Config { outputs: Outputs::LIGHTING, ..config },
-        true,
-        W,
-        H,
+        (W, H),
+        &gpu.compiled,
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    fused_frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    fused_frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
     let fp = &fused_frame.pipeline;
     assert!(fp.pass_names().contains(&"resolve") && fp.occlusion().is_none(), "{:?}", fp.pass_names());
     // The fused frame keeps SSDO's environment and bounce summed in one signal.
-    let fused_signal = read(&gpu, fp.signal().unwrap_or_else(|| panic!("no signal")));
+    let fused_signal = read(gpu, fp.signal().unwrap_or_else(|| panic!("no signal")));
     assert!(fp.signal_bounce().is_none(), "the lighting alone keeps no separate bounce");
     let up_cpu = reference::upsample(
         &f,
@@ -163,7 +159,7 @@ fn check_scene(name: &str, method: Method, filter_2d: bool, upsample_kernel: u32
         }
         _ => {
             // Its occlusion pass: the two-signal pass's outputs summed.
-            let summed_gpu = read(&gpu, fp.target(Target::Raw).unwrap_or_else(|| panic!("no raw signal")));
+            let summed_gpu = read(gpu, fp.target(Target::Raw).unwrap_or_else(|| panic!("no raw signal")));
             let (vis, bounce) = (&raw[0].0, &raw[1].0);
             let mut summed_cpu = vis.clone();
             for (i, v) in summed_cpu.data.iter_mut().enumerate() {
@@ -177,19 +173,19 @@ fn check_scene(name: &str, method: Method, filter_2d: bool, upsample_kernel: u32
             reference::composite(&f, &depth, &normals, &albedo, &direct, Ambient::SsdoSummed { ambient: &up_cpu[0] })
         }
     };
-    let fused = read(&gpu, fp.lighting().unwrap_or_else(|| panic!("no lighting")));
+    let fused = read(gpu, fp.lighting().unwrap_or_else(|| panic!("no lighting")));
     let d = max_relative_diff(&fused_cpu, &fused);
     eprintln!("{name} {method:?} fused resolve: max relative {d:.2e}");
     assert!(d <= 4e-3, "{name} {method:?} fused resolve: max relative difference {d}");
 
     // The in-app resolve of the same frame: the app's lighting pass with the
     // module (tools/src/lighting), against the same CPU lighting.
-    let scene = Scene::load(name).unwrap_or_else(|e| panic!("{e}"));
+    let scene = common::scene(name);
     let app_config = Config { outputs: Outputs::AMBIENT, ..config };
     let app_frame =
-        SceneFrame::new(&gpu, &DEFAULT_VARIANTS, scene, app_config, true, W, H).unwrap_or_else(|e| panic!("{e}"));
-    app_frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
-    let in_app = read(&gpu, app_frame.app_lighting().unwrap_or_else(|| panic!("no app lighting")));
+        SceneFrame::sharing(gpu, scene, app_config, (W, H), &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
+    app_frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
+    let in_app = read(gpu, app_frame.app_lighting().unwrap_or_else(|| panic!("no app lighting")));
     let d = max_relative_diff(&fused_cpu, &in_app);
     eprintln!("{name} {method:?} in-app resolve: max relative {d:.2e}");
     assert!(d <= 4e-3, "{name} {method:?} in-app resolve: max relative difference {d}");

@@ -10,7 +10,7 @@ use ssgi::registry::{PassKind, Stage};
 use ssgi::{Config, Method, Outputs};
 use ssgi_tools::frame::SceneFrame;
 use ssgi_tools::output::{tonemap, PREVIEW_EXPOSURE};
-use ssgi_tools::scenes::{Scene, NAMES};
+use ssgi_tools::scenes::NAMES;
 use ssgi_tools::DEFAULT_VARIANTS;
 
 /// 8-bit display values of a lighting read-back, as final.png holds them.
@@ -42,13 +42,13 @@ fn the_apps_lighting_pass_with_the_module_gives_the_standalone_resolves_final_im
     }
     cases.extend([("cornell", Method::Ssdo, 1, 3), ("dragon", Method::Ssao, 1, 3), ("boxes", Method::Ssdo, 4, 5)]);
     for (name, method, scale, upsample_kernel) in cases {
-        let scene = Scene::load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let scene = common::scene(name);
         let config = Config { method, scale, upsample_kernel, ..Config::default() };
         let lit = |outputs| {
             let config = Config { outputs, ..config };
-            let frame = SceneFrame::sharing(&gpu, scene.clone(), config, (w, h), &gpu.compiled)
+            let frame = SceneFrame::sharing(gpu, scene.clone(), config, (w, h), &gpu.compiled)
                 .unwrap_or_else(|e| panic!("{name} {method:?} x{scale}: {e}"));
-            frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+            frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
             let texture = frame.pipeline.lighting().or(frame.app_lighting());
             let texture = texture.unwrap_or_else(|| panic!("{name}: no lighting with {outputs:?}"));
             (gpu.read_texture(texture).unwrap_or_else(|e| panic!("{e}")), frame.pipeline.pass_names())
@@ -135,12 +135,12 @@ fn the_apps_pass_without_gi_gives_ssgis_image_without_gi() {
     use ssgi_tools::lighting::{self, Ambient, AppLighting};
     let gpu = common::gpu();
     let (w, h) = (128, 96);
-    let scene = Scene::load("dragon").unwrap_or_else(|e| panic!("{e}"));
+    let scene = common::scene("dragon");
     let frame = |method, outputs| {
         let config = Config { method, outputs, ..Config::default() };
-        let frame = SceneFrame::sharing(&gpu, scene.clone(), config, (w, h), &gpu.compiled)
+        let frame = SceneFrame::sharing(gpu, scene.clone(), config, (w, h), &gpu.compiled)
             .unwrap_or_else(|e| panic!("{method:?}: {e}"));
-        frame.render(&gpu).unwrap_or_else(|e| panic!("{e}"));
+        frame.render(gpu).unwrap_or_else(|e| panic!("{e}"));
         frame
     };
     let none = frame(Method::None, Outputs::LIGHTING);

@@ -39,7 +39,7 @@ fn matrix(method: Method, scale: u32) {
                     outputs,
                     ..base(method)
                 };
-                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
+                assert_defined(&run(gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
             }
         }
     }
@@ -77,7 +77,7 @@ fn frame_size(w: u32, h: u32) {
         for scale in [1, 2, 4] {
             for outputs in OUTPUTS {
                 let config = Config { scale, outputs, ..base(method) };
-                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{w}x{h} {config:?}"));
+                assert_defined(&run(gpu, &DEFAULT_VARIANTS, config, &g), &format!("{w}x{h} {config:?}"));
             }
         }
     }
@@ -108,10 +108,10 @@ fn frame_of_the_largest_side_the_adapter_allows() {
     let g = SyntheticGBuffer::new(max, 8, synthetic::standard_camera(max, 8));
     for outputs in OUTPUTS {
         let config = Config { scale: 2, outputs, ..base(Method::Ssdo) };
-        assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{max}x8 {outputs:?}"));
+        assert_defined(&run(gpu, &DEFAULT_VARIANTS, config, &g), &format!("{max}x8 {outputs:?}"));
     }
     let config = Config { scale: 2, ..base(Method::Ssdo) };
-    let mut p = common::pipeline(&gpu, &DEFAULT_VARIANTS, config, (8, 8)).unwrap_or_else(|e| panic!("{e}"));
+    let mut p = common::pipeline(gpu, &DEFAULT_VARIANTS, config, (8, 8)).unwrap_or_else(|e| panic!("{e}"));
     let too_big = p.resize(max + 1, 8);
     assert!(matches!(too_big, Err(ssgi::Error::FrameSize { .. })), "a side above the limit is a FrameSize error");
 }
@@ -122,7 +122,7 @@ fn projection(proj: Mat4, what: &str) {
     let covered = (0..g.texels.len()).filter(|&i| !g.is_background(i)).count();
     assert!(covered > 100, "{what}: the scene is in view ({covered} pixels)");
     for method in [Method::Ssao, Method::Ssdo] {
-        let out = run(&gpu, &DEFAULT_VARIANTS, base(method), &g);
+        let out = run(gpu, &DEFAULT_VARIANTS, base(method), &g);
         assert_defined(&out, what);
         // The occlusion found in the crease under the sphere and beside the box.
         let occ = out.occlusion.as_ref().map(|o| {
@@ -161,7 +161,7 @@ fn radius_far_below_a_pixel_gives_exactly_no_occlusion() {
     let g = SyntheticGBuffer::new(W, H, synthetic::standard_camera(W, H));
     for method in [Method::Ssao, Method::Ssdo] {
         let config = Config { radius: 1e-6, scale: 1, filter_kernel: 1, ..base(method) };
-        let out = run(&gpu, &DEFAULT_VARIANTS, config, &g);
+        let out = run(gpu, &DEFAULT_VARIANTS, config, &g);
         assert_defined(&out, "radius 1e-6");
         let occ = out.occlusion.unwrap_or_else(|| panic!("no occlusion output"));
         let channel = if occ.channels == 1 { 0 } else { 3 };
@@ -178,7 +178,7 @@ fn radius_covering_the_whole_screen_is_defined() {
     for method in [Method::Ssao, Method::Ssdo] {
         for radius in [50.0, 1e6] {
             let config = Config { radius, ..base(method) };
-            assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("radius {radius}"));
+            assert_defined(&run(gpu, &DEFAULT_VARIANTS, config, &g), &format!("radius {radius}"));
         }
     }
 }
@@ -190,13 +190,13 @@ fn background_has_occlusion_one_and_no_bounce() {
     let background: Vec<usize> = (0..g.texels.len()).filter(|&i| g.is_background(i)).collect();
     assert!(!background.is_empty(), "the frame shows some background");
     for scale in [1, 2, 4] {
-        let out = run(&gpu, &DEFAULT_VARIANTS, Config { scale, ..base(Method::Ssdo) }, &g);
+        let out = run(gpu, &DEFAULT_VARIANTS, Config { scale, ..base(Method::Ssdo) }, &g);
         let (occ, bounce) = (out.occlusion.unwrap_or_else(|| panic!()), out.bounce.unwrap_or_else(|| panic!()));
         for &i in &background {
             assert_eq!(occ.data[4 * i + 3], 1.0, "scale {scale}: background texel {i}");
             assert_eq!(&bounce.data[4 * i..4 * i + 3], &[0.0; 3], "scale {scale}: background texel {i} has a bounce");
         }
-        let ssao = run(&gpu, &DEFAULT_VARIANTS, Config { scale, ..base(Method::Ssao) }, &g);
+        let ssao = run(gpu, &DEFAULT_VARIANTS, Config { scale, ..base(Method::Ssao) }, &g);
         let occ = ssao.occlusion.unwrap_or_else(|| panic!());
         for &i in &background {
             assert_eq!(occ.data[i], 1.0, "SSAO scale {scale}: background texel {i}");
@@ -211,7 +211,7 @@ fn grazing_view_is_defined() {
     let proj = Mat4::perspective_rh(0.9, W as f32 / H as f32, 0.1, 100.0);
     let g = SyntheticGBuffer::new(W, H, synthetic::camera(Vec3::new(0.0, 0.01, 5.5), Vec3::new(0.0, 0.0, -5.0), proj));
     for method in [Method::Ssao, Method::Ssdo] {
-        assert_defined(&run(&gpu, &DEFAULT_VARIANTS, base(method), &g), "grazing view");
+        assert_defined(&run(gpu, &DEFAULT_VARIANTS, base(method), &g), "grazing view");
     }
 }
 
@@ -231,7 +231,7 @@ fn zero_nan_and_back_facing_normals_give_defined_output() {
         for scale in [1, 2] {
             for outputs in OUTPUTS {
                 let config = Config { scale, outputs, ..base(method) };
-                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), "bad normals");
+                assert_defined(&run(gpu, &DEFAULT_VARIANTS, config, &g), "bad normals");
             }
         }
     }
@@ -255,7 +255,7 @@ fn nan_and_inf_depth_and_light_give_defined_output() {
         for scale in [1, 2] {
             for outputs in OUTPUTS {
                 let config = Config { scale, outputs, ..base(method) };
-                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), "bad depth");
+                assert_defined(&run(gpu, &DEFAULT_VARIANTS, config, &g), "bad depth");
             }
         }
     }
@@ -284,7 +284,7 @@ fn bad_and_degenerate_back_face_layers_give_defined_output() {
         for estimator in [Estimator::Thickness, Estimator::March, Estimator::Bitmask] {
             for scale in [1, 2] {
                 let config = Config { scale, estimator, back_faces: true, outputs: Outputs::ALL, ..base(method) };
-                assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
+                assert_defined(&run(gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
             }
         }
     }
@@ -310,7 +310,7 @@ fn isolated_pixel_keeps_its_own_value_through_filter_and_upsampling() {
             }
         }
         let out =
-            run(&gpu, &DEFAULT_VARIANTS, Config { scale: scale as u32, filter_kernel: 9, ..base(Method::Ssao) }, &g);
+            run(gpu, &DEFAULT_VARIANTS, Config { scale: scale as u32, filter_kernel: 9, ..base(Method::Ssao) }, &g);
         assert_defined(&out, "isolated pixel");
         let (raw, occ) = (out.raw.unwrap_or_else(|| panic!()), out.occlusion.unwrap_or_else(|| panic!()));
         let low = 16 / scale;
@@ -341,7 +341,7 @@ fn filter_does_not_bleed_across_a_depth_step() {
         t.normal = [0.0, 0.0, 1.0, 0.0];
     }
     let config = Config { scale: 1, filter_kernel: 9, radius: 1.0, estimator: Estimator::Point, ..base(Method::Ssao) };
-    let out = run(&gpu, &DEFAULT_VARIANTS, config, &g);
+    let out = run(gpu, &DEFAULT_VARIANTS, config, &g);
     let (raw, filtered) = (out.raw.unwrap_or_else(|| panic!()), out.occlusion.unwrap_or_else(|| panic!()));
     let far_side_min = (0..h).map(|y| raw.data[y * w + w / 2]).fold(1.0f32, f32::min);
     assert!(far_side_min < 0.9, "the far side by the step is shaded (raw {far_side_min})");
@@ -364,7 +364,7 @@ fn adaptive_extreme(budget: f32) {
         for scale in [1, 2, 4] {
             let samples = Samples::Adaptive(ssgi::Adaptive { counts, budget, ..ssgi::Adaptive::default() });
             let config = Config { samples, scale, ..base(method) };
-            assert_defined(&run(&gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
+            assert_defined(&run(gpu, &DEFAULT_VARIANTS, config, &g), &format!("{config:?}"));
         }
     }
 }
@@ -391,7 +391,7 @@ fn fused_resolve_matches_the_separate_upsampling_and_composite() {
             for (scale, upsample_kernel) in [(2, 3), (2, 5), (4, 3)] {
                 let config = |outputs| Config { scale, upsample_kernel, outputs, ..base(method) };
                 let lit = |outputs| {
-                    let out = run(&gpu, &DEFAULT_VARIANTS, config(outputs), &g);
+                    let out = run(gpu, &DEFAULT_VARIANTS, config(outputs), &g);
                     out.lighting.unwrap_or_else(|| panic!("no lighting"))
                 };
                 let (separate, fused) = (lit(Outputs::ALL), lit(Outputs::LIGHTING));
@@ -409,7 +409,7 @@ fn only_the_requested_outputs_are_built() {
     let gpu = common::gpu();
     let build = |method, scale, outputs| {
         let config = Config { method, scale, outputs, ..base(method) };
-        common::pipeline(&gpu, &DEFAULT_VARIANTS, config, (W, H)).unwrap_or_else(|e| panic!("{e}"))
+        common::pipeline(gpu, &DEFAULT_VARIANTS, config, (W, H)).unwrap_or_else(|e| panic!("{e}"))
     };
     let tail =
         |p: &ssgi::Pipeline| p.pass_names().into_iter().skip_while(|n| *n != "filter_y").skip(1).collect::<Vec<_>>();

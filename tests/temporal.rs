@@ -6,7 +6,7 @@
 use crate::common;
 
 use common::synthetic::{self, SyntheticGBuffer, Uploaded};
-use common::{diff, gpu, read};
+use common::{diff, gpu, read, TestGpu};
 use glam::Vec3;
 use ssgi::passes::temporal_uniforms;
 use ssgi::reference::{self, Frame, Geometry, History, Image};
@@ -52,17 +52,22 @@ struct Sequence {
 }
 
 impl Sequence {
-    fn new(gpu: &Gpu, config: Config, cameras: &[Camera]) -> Sequence {
+    fn new(gpu: &TestGpu, config: Config, cameras: &[Camera]) -> Sequence {
         Self::with_motion(gpu, config, cameras, None)
     }
 
-    fn with_motion(gpu: &Gpu, config: Config, cameras: &[Camera], motion: Option<&wgpu::TextureView>) -> Sequence {
+    fn with_motion(gpu: &TestGpu, config: Config, cameras: &[Camera], motion: Option<&wgpu::TextureView>) -> Sequence {
         let gbuffers = cameras.iter().map(|&c| SyntheticGBuffer::new(W, H, c)).collect();
         Self::of(gpu, config, gbuffers, motion)
     }
 
     /// A sequence of the G-buffers `gbuffers`, each with its own camera.
-    fn of(gpu: &Gpu, config: Config, gbuffers: Vec<SyntheticGBuffer>, motion: Option<&wgpu::TextureView>) -> Sequence {
+    fn of(
+        gpu: &TestGpu,
+        config: Config,
+        gbuffers: Vec<SyntheticGBuffer>,
+        motion: Option<&wgpu::TextureView>,
+    ) -> Sequence {
         let frames: Vec<_> = gbuffers
             .into_iter()
             .map(|g| {
@@ -71,7 +76,9 @@ impl Sequence {
             })
             .collect();
         let inputs = Inputs { motion, ..frames[0].1.inputs(frames[0].0.camera) };
-        let pipeline = Pipeline::new(&gpu.device, &gpu.queue, &GRID, config, &inputs).unwrap_or_else(|e| panic!("{e}"));
+        let plan = ssgi::passes::Plan::new(&GRID, &config).unwrap_or_else(|e| panic!("{e}"));
+        let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &inputs, &gpu.compiled)
+            .unwrap_or_else(|e| panic!("{e}"));
         Sequence { frames, pipeline }
     }
 
@@ -113,12 +120,12 @@ fn five_static_frames_of_10_samples_are_the_50_sample_estimate() {
     let gpu = gpu();
     let camera = synthetic::standard_camera(W, H);
     // Scale 1 without a filter: the accumulation writes the occlusion output.
-    let seq = Sequence::new(&gpu, config(Method::Ssao, 10, 1, 1), &[camera]);
+    let seq = Sequence::new(gpu, config(Method::Ssao, 10, 1, 1), &[camera]);
     let mut raws: Vec<Image> = Vec::new();
     for frame in 0..5u32 {
-        seq.render(&gpu, 0, frame);
-        raws.push(seq.current(&gpu, Target::Raw));
-        let accumulated = seq.current(&gpu, Target::Occlusion);
+        seq.render(gpu, 0, frame);
+        raws.push(seq.current(gpu, Target::Raw));
+        let accumulated = seq.current(gpu, Target::Occlusion);
         // The identity reprojection reads each pixel's own history texel with
         // weight 1: the output is the exact mean of the frames so far.
         let mut mean = raws[0].clone();
@@ -127,7 +134,7 @@ fn five_static_frames_of_10_samples_are_the_50_sample_estimate() {
         }
         let d = diff(&mean, &accumulated, 1e-6);
         assert!(d.max < 2e-6, "frame {frame}: accumulation differs from the mean of the frames by {}", d.max);
-        let lengths = seq.lengths(&gpu);
+        let lengths = seq.lengths(gpu);
         for (i, &l) in lengths.iter().enumerate() {
             let g = &seq.frames[0].0;
             let expected = if g.is_background(i) { 0.0 } else { (frame + 1) as f32 };
@@ -136,13 +143,13 @@ fn five_static_frames_of_10_samples_are_the_50_sample_estimate() {
     }
     // The five subsets together are the first 50 Halton samples.
     let uniform50 = common::synthetic::run(
-        &gpu,
+        gpu,
         &GRID,
         Config { samples: Samples::Uniform(50), temporal: None, ..config(Method::Ssao, 10, 1, 1) },
         &seq.frames[0].0,
     );
     let converged = uniform50.occlusion.unwrap_or_else(|| panic!("no occlusion"));
-    let d = diff(&converged, &seq.current(&gpu, Target::Occlusion), 1e-5);
+    let d = diff(&converged, &seq.current(gpu, Target::Occlusion), 1e-5);
     assert!(d.max < 1e-5, "5 × 10 samples vs 50 samples: max difference {}", d.max);
     // and differ from one frame of 10 (the test would pass vacuously otherwise).
     assert!(diff(&converged, &raws[0], 1e-3).above > 0.1, "10 and 50 samples agree: a vacuous scene");
@@ -159,21 +166,21 @@ fn a_static_view_at_half_resolution_reprojects_each_texel_onto_itself_through_th
         let temporal =
             common::plan(&GRID, &config).passes().iter().find(|p| p.name == "temporal").map(|p| p.variant.name);
         assert!(temporal.is_some_and(|k| k.ends_with("_guides")), "{method:?}: temporal pass {temporal:?}");
-        let seq = Sequence::new(&gpu, config, &[camera]);
+        let seq = Sequence::new(gpu, config, &[camera]);
         let mut raws: Vec<Image> = Vec::new();
         for frame in 0..5u32 {
-            seq.render(&gpu, 0, frame);
-            raws.push(seq.current(&gpu, Target::Raw));
+            seq.render(gpu, 0, frame);
+            raws.push(seq.current(gpu, Target::Raw));
             let mut mean = raws[0].clone();
             for (i, v) in mean.data.iter_mut().enumerate() {
                 *v = raws.iter().map(|r| r.data[i]).sum::<f32>() / raws.len() as f32;
             }
-            let d = diff(&mean, &seq.current(&gpu, Target::Accumulated), 1e-6);
+            let d = diff(&mean, &seq.current(gpu, Target::Accumulated), 1e-6);
             assert!(d.max < 4e-6, "{method:?} frame {frame}: accumulation differs from the mean by {}", d.max);
-            let guides = seq.current(&gpu, Target::LowGuides);
+            let guides = seq.current(gpu, Target::LowGuides);
             let surfaces = guides.data.chunks_exact(4).filter(|g| g[0] > 0.0).count();
             assert!(surfaces * 2 > guides.data.len() / 4, "{method:?}: a scene of mostly background");
-            for (i, &l) in seq.lengths(&gpu).iter().enumerate() {
+            for (i, &l) in seq.lengths(gpu).iter().enumerate() {
                 let expected = if guides.data[i * 4] > 0.0 { (frame + 1) as f32 } else { 0.0 };
                 assert_eq!(l, expected, "{method:?} frame {frame}, texel {i}: history length");
             }
@@ -185,13 +192,13 @@ fn a_static_view_at_half_resolution_reprojects_each_texel_onto_itself_through_th
 fn the_generic_shader_takes_the_same_subsets() {
     let gpu = gpu();
     let camera = synthetic::standard_camera(W, H);
-    let specialised = Sequence::new(&gpu, config(Method::Ssao, 10, 1, 1), &[camera]);
+    let specialised = Sequence::new(gpu, config(Method::Ssao, 10, 1, 1), &[camera]);
     let generic =
-        Sequence::new(&gpu, Config { shader: ssgi::Shader::Generic, ..config(Method::Ssao, 10, 1, 1) }, &[camera]);
+        Sequence::new(gpu, Config { shader: ssgi::Shader::Generic, ..config(Method::Ssao, 10, 1, 1) }, &[camera]);
     for frame in 0..3 {
-        specialised.render(&gpu, 0, frame);
-        generic.render(&gpu, 0, frame);
-        let d = diff(&specialised.current(&gpu, Target::Occlusion), &generic.current(&gpu, Target::Occlusion), 1e-5);
+        specialised.render(gpu, 0, frame);
+        generic.render(gpu, 0, frame);
+        let d = diff(&specialised.current(gpu, Target::Occlusion), &generic.current(gpu, Target::Occlusion), 1e-5);
         assert!(d.max < 1e-5, "frame {frame}: generic vs specialised {}", d.max);
     }
 }
@@ -261,7 +268,7 @@ fn a_depth_step_uncovered_by_a_moving_camera_is_rejected() {
     for method in [Method::Ssao, Method::Ssdo] {
         // The view's turn would cap the history too: this test is of the rejection alone.
         let unlimited = Temporal { view_angle: f32::INFINITY, ..Temporal::default() };
-        let seq = Sequence::new(&gpu, Config { temporal: Some(unlimited), ..config(method, 10, 1, 5) }, &[base, moved]);
+        let seq = Sequence::new(gpu, Config { temporal: Some(unlimited), ..config(method, 10, 1, 5) }, &[base, moved]);
         let (disoccluded, stable) = classify(&seq.frames[0].0, &seq.frames[1].0);
         assert!(
             disoccluded.len() > 100 && stable.len() > 5000,
@@ -269,9 +276,9 @@ fn a_depth_step_uncovered_by_a_moving_camera_is_rejected() {
             disoccluded.len(),
             stable.len()
         );
-        seq.render(&gpu, 0, 0);
-        seq.render(&gpu, 1, 1);
-        let lengths = seq.lengths(&gpu);
+        seq.render(gpu, 0, 0);
+        seq.render(gpu, 1, 1);
+        let lengths = seq.lengths(gpu);
         let kept: Vec<_> = disoccluded.iter().filter(|&&i| lengths[i] != 1.0).collect();
         assert!(
             kept.is_empty(),
@@ -332,12 +339,12 @@ fn the_gpu_pass_matches_the_cpu_reference_on_an_orbit() {
     let cases = [(Method::Ssdo, 2, 0.0), (Method::Ssao, 1, 0.0), (Method::Ssdo, 2, 2.0), (Method::Ssao, 1, 2.0)];
     for (method, scale, gradient) in cases {
         let temporal = Some(Temporal { gradient, ..turning });
-        let seq = Sequence::new(&gpu, Config { temporal, ..config(method, 10, scale, 5) }, &cameras);
+        let seq = Sequence::new(gpu, Config { temporal, ..config(method, 10, scale, 5) }, &cameras);
         for frame in 0..3u32 {
-            seq.render(&gpu, frame as usize, frame);
+            seq.render(gpu, frame as usize, frame);
         }
-        let (signals, geometry) = reference_of(&gpu, &seq, &cameras[1], 2, None);
-        let gpu_geometry = seq.current(&gpu, Target::HistoryGeometry);
+        let (signals, geometry) = reference_of(gpu, &seq, &cameras[1], 2, None);
+        let gpu_geometry = seq.current(gpu, Target::HistoryGeometry);
         // A rejection on the edge of a threshold may fall either way in f32.
         let lengths = |g: &Image| g.data.chunks_exact(4).map(|v| v[0]).collect::<Vec<_>>();
         let (a, b) = (lengths(&geometry), lengths(&gpu_geometry));
@@ -356,7 +363,7 @@ fn the_gpu_pass_matches_the_cpu_reference_on_an_orbit() {
             targets.push(Target::AccumulatedBounce);
         }
         for (reference, target) in signals.iter().zip(targets) {
-            let got = seq.current(&gpu, target);
+            let got = seq.current(gpu, target);
             let channels = got.channels;
             // The reprojected position is quantised to 1/256 texel; where f32
             // rounding differs across a step, a tap's weight moves by 1/256,
@@ -392,11 +399,11 @@ fn a_turning_view_caps_the_history_and_a_still_one_does_not() {
     // The view angle's cap alone: no temporal gradient.
     let lengths_at = |view_angle: f32| {
         let temporal = Temporal { view_angle, gradient: 0.0, ..Temporal::default() };
-        let seq = Sequence::new(&gpu, Config { temporal: Some(temporal), ..config(Method::Ssao, 10, 1, 5) }, &cameras);
+        let seq = Sequence::new(gpu, Config { temporal: Some(temporal), ..config(Method::Ssao, 10, 1, 5) }, &cameras);
         for frame in 0..6u32 {
-            seq.render(&gpu, frame as usize, frame);
+            seq.render(gpu, frame as usize, frame);
         }
-        seq.lengths(&gpu)
+        seq.lengths(gpu)
     };
     // Without a cap, a history whose footprint survived whole at every frame
     // holds all 6 frames; one resampled across an edge (part of its
@@ -438,18 +445,18 @@ fn a_turning_view_caps_the_history_and_a_still_one_does_not() {
     }
     // The floor of 2 frames does not lift a cap of 1 (no accumulation).
     let none = Temporal { max_history: 1, ..Temporal::default() };
-    let seq = Sequence::new(&gpu, Config { temporal: Some(none), ..config(Method::Ssao, 10, 1, 5) }, &cameras);
+    let seq = Sequence::new(gpu, Config { temporal: Some(none), ..config(Method::Ssao, 10, 1, 5) }, &cameras);
     for frame in 0..3u32 {
-        seq.render(&gpu, frame as usize, frame);
+        seq.render(gpu, frame as usize, frame);
     }
-    assert!(seq.lengths(&gpu).iter().all(|&l| l <= 1.0), "max_history 1 accumulated");
+    assert!(seq.lengths(gpu).iter().all(|&l| l <= 1.0), "max_history 1 accumulated");
     // A still camera keeps the whole history whatever the view angle.
     let tight = Temporal { view_angle: 1e-3, ..Temporal::default() };
-    let seq = Sequence::new(&gpu, Config { temporal: Some(tight), ..config(Method::Ssao, 10, 1, 5) }, &[cameras[0]]);
+    let seq = Sequence::new(gpu, Config { temporal: Some(tight), ..config(Method::Ssao, 10, 1, 5) }, &[cameras[0]]);
     for frame in 0..4u32 {
-        seq.render(&gpu, 0, frame);
+        seq.render(gpu, 0, frame);
     }
-    let lengths = seq.lengths(&gpu);
+    let lengths = seq.lengths(gpu);
     assert!(lengths.iter().all(|&l| l == 0.0 || l == 4.0), "a still camera's history was cut short");
 }
 
@@ -485,28 +492,28 @@ fn motion_vectors_of_the_camera_motion_reproject_as_the_cameras_do() {
     // Both reproject; the view's turn, the cameras' in both, would only shorten the histories compared.
     let unlimited = Temporal { view_angle: f32::INFINITY, ..Temporal::default() };
     let camera_config = Config { temporal: Some(unlimited), ..config(Method::Ssao, 10, 1, 5) };
-    let by_cameras = Sequence::new(&gpu, camera_config, &cameras);
+    let by_cameras = Sequence::new(gpu, camera_config, &cameras);
     let with_motion = Temporal { motion_vectors: true, ..unlimited };
     let motion_config = Config { temporal: Some(with_motion), ..camera_config };
-    let by_motion = Sequence::with_motion(&gpu, motion_config, &cameras, Some(&view));
+    let by_motion = Sequence::with_motion(gpu, motion_config, &cameras, Some(&view));
     // Without the motion input the pipeline says what it needs.
     let missing =
         by_motion.pipeline.encode(&mut gpu.device.create_command_encoder(&Default::default()), &by_motion.inputs(0, 0));
     let message = missing.err().map(|e| e.to_string()).unwrap_or_default();
     assert!(message.contains("motion"), "{message}");
     for (frame, i) in [(0u32, 0usize), (1, 1)] {
-        by_cameras.render(&gpu, i, frame);
+        by_cameras.render(gpu, i, frame);
         let inputs = Inputs { motion: Some(&view), ..by_motion.inputs(i, frame) };
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         by_motion.pipeline.encode(&mut encoder, &inputs).unwrap_or_else(|e| panic!("{e}"));
         gpu.queue.submit([encoder.finish()]);
         gpu.finish().unwrap_or_else(|e| panic!("{e}"));
     }
-    let d = diff(&by_cameras.current(&gpu, Target::Accumulated), &by_motion.current(&gpu, Target::Accumulated), 1e-4);
+    let d = diff(&by_cameras.current(gpu, Target::Accumulated), &by_motion.current(gpu, Target::Accumulated), 1e-4);
     // Within one 1/256-texel step of the quantised reprojection (see the
     // reference test), and closer than 1e-4 almost everywhere.
     assert!(d.max < 1.0 / 256.0 && d.above < 0.01, "motion vs cameras: {} of pixels differ (max {})", d.above, d.max);
-    let (a, b) = (by_cameras.lengths(&gpu), by_motion.lengths(&gpu));
+    let (a, b) = (by_cameras.lengths(gpu), by_motion.lengths(gpu));
     assert!(a.iter().zip(&b).filter(|(x, y)| x != y).count() * 500 < a.len(), "history lengths differ");
 }
 
@@ -517,14 +524,14 @@ fn extreme_frame_indices_and_non_finite_cameras_start_afresh_and_stay_finite() {
     let nan = Camera { view: glam::Mat4::from_cols_array(&[f32::NAN; 16]), ..camera };
     let inf = Camera { proj: glam::Mat4::from_cols_array(&[f32::INFINITY; 16]), ..camera };
     for method in [Method::Ssao, Method::Ssdo] {
-        let seq = Sequence::new(&gpu, config(method, 10, 2, 5), &[camera]);
+        let seq = Sequence::new(gpu, config(method, 10, 2, 5), &[camera]);
         let (g, up) = &seq.frames[0];
         // Frame indices at the ends of u32, wrapping.
         for frame in [u32::MAX - 1, u32::MAX, 0] {
-            seq.render(&gpu, 0, frame);
-            assert_finite(&seq.current(&gpu, Target::Accumulated), "accumulated");
+            seq.render(gpu, 0, frame);
+            assert_finite(&seq.current(gpu, Target::Accumulated), "accumulated");
         }
-        assert!(seq.lengths(&gpu).contains(&3.0), "{method:?}: the history survives the wrap");
+        assert!(seq.lengths(gpu).contains(&3.0), "{method:?}: the history survives the wrap");
         // A frame with a non-finite camera, then a good one: its history is
         // not read (the camera it was made with cannot reproject).
         for bad in [nan, inf] {
@@ -534,9 +541,9 @@ fn extreme_frame_indices_and_non_finite_cameras_start_afresh_and_stay_finite() {
                 gpu.queue.submit([encoder.finish()]);
                 gpu.finish().unwrap_or_else(|e| panic!("{e}"));
             }
-            assert_finite(&seq.current(&gpu, Target::Accumulated), "after a non-finite camera");
+            assert_finite(&seq.current(gpu, Target::Accumulated), "after a non-finite camera");
             assert!(
-                seq.lengths(&gpu).iter().all(|&l| l <= 1.0),
+                seq.lengths(gpu).iter().all(|&l| l <= 1.0),
                 "{method:?}: a history behind a non-finite camera was read"
             );
         }
@@ -562,13 +569,13 @@ fn extreme_frame_indices_and_non_finite_cameras_start_afresh_and_stay_finite() {
 fn a_resize_starts_the_history_afresh() {
     let gpu = gpu();
     let camera = synthetic::standard_camera(W, H);
-    let mut seq = Sequence::new(&gpu, config(Method::Ssdo, 10, 2, 5), &[camera]);
-    seq.render(&gpu, 0, 0);
-    seq.render(&gpu, 0, 1);
-    assert!(seq.lengths(&gpu).contains(&2.0));
+    let mut seq = Sequence::new(gpu, config(Method::Ssdo, 10, 2, 5), &[camera]);
+    seq.render(gpu, 0, 0);
+    seq.render(gpu, 0, 1);
+    assert!(seq.lengths(gpu).contains(&2.0));
     // Resize to a smaller size and back (the G-buffer must match the pipeline).
     let small = SyntheticGBuffer::new(W / 2, H / 2, synthetic::standard_camera(W / 2, H / 2));
-    let small_up = small.upload(&gpu);
+    let small_up = small.upload(gpu);
     seq.pipeline.resize(W / 2, H / 2).unwrap_or_else(|e| panic!("{e}"));
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     seq.pipeline
@@ -576,13 +583,13 @@ fn a_resize_starts_the_history_afresh() {
         .unwrap_or_else(|e| panic!("{e}"));
     gpu.queue.submit([encoder.finish()]);
     gpu.finish().unwrap_or_else(|e| panic!("{e}"));
-    assert_finite(&seq.current(&gpu, Target::Accumulated), "after the resize");
-    assert!(seq.lengths(&gpu).iter().all(|&l| l <= 1.0), "history read across a resize");
+    assert_finite(&seq.current(gpu, Target::Accumulated), "after the resize");
+    assert!(seq.lengths(gpu).iter().all(|&l| l <= 1.0), "history read across a resize");
     seq.pipeline.resize(W, H).unwrap_or_else(|e| panic!("{e}"));
-    seq.render(&gpu, 0, 3);
-    seq.render(&gpu, 0, 4);
-    assert!(seq.lengths(&gpu).iter().all(|&l| l <= 2.0) && seq.lengths(&gpu).contains(&2.0));
-    assert_finite(&seq.current(&gpu, Target::Accumulated), "after resizing back");
+    seq.render(gpu, 0, 3);
+    seq.render(gpu, 0, 4);
+    assert!(seq.lengths(gpu).iter().all(|&l| l <= 2.0) && seq.lengths(gpu).contains(&2.0));
+    assert_finite(&seq.current(gpu, Target::Accumulated), "after resizing back");
 }
 
 #[test]
@@ -594,13 +601,13 @@ fn adaptive_sampling_accumulates_every_levels_subsets() {
         budget: 15.0,
         ..Default::default()
     });
-    let seq = Sequence::new(&gpu, Config { samples: adaptive, ..config(Method::Ssdo, 10, 2, 5) }, &[camera]);
+    let seq = Sequence::new(gpu, Config { samples: adaptive, ..config(Method::Ssdo, 10, 2, 5) }, &[camera]);
     for frame in 0..4 {
-        seq.render(&gpu, 0, frame);
+        seq.render(gpu, 0, frame);
     }
-    let out = seq.current(&gpu, Target::Accumulated);
+    let out = seq.current(gpu, Target::Accumulated);
     assert_finite(&out, "adaptive");
-    let covered = seq.lengths(&gpu).iter().filter(|&&l| l == 4.0).count();
+    let covered = seq.lengths(gpu).iter().filter(|&&l| l == 4.0).count();
     assert!(covered * 2 > (W * H / 4) as usize, "{covered} pixels kept four frames");
     // Its tiles change sample counts between frames: no temporal gradient.
     let temporal = Some(Temporal { gradient: 2.0, ..Temporal::default() });
@@ -621,7 +628,7 @@ fn depth_and_normals(g: &SyntheticGBuffer) -> (Image, Image) {
 /// Five frames of a still camera and scene, then the box moved by 0.15
 /// (about 5 texels), with the temporal gradient at `gain` (0: off), filtered
 /// by `filter_kernel` (1: the accumulation is the output).
-fn moving_box(gpu: &Gpu, gain: f32, filter_kernel: u32) -> Sequence {
+fn moving_box(gpu: &TestGpu, gain: f32, filter_kernel: u32) -> Sequence {
     let camera = synthetic::standard_camera(W, H);
     let gbuffers = vec![SyntheticGBuffer::new(W, H, camera), SyntheticGBuffer::with_box_shift(W, H, camera, 0.15)];
     let temporal = Some(Temporal { gradient: gain, ..Temporal::default() });
@@ -631,23 +638,23 @@ fn moving_box(gpu: &Gpu, gain: f32, filter_kernel: u32) -> Sequence {
 #[test]
 fn the_temporal_gradient_is_zero_where_nothing_moved_and_matches_the_cpu_reference_where_the_box_did() {
     let gpu = gpu();
-    let seq = moving_box(&gpu, 2.0, 5);
+    let seq = moving_box(gpu, 2.0, 5);
     let names: Vec<_> = seq.pipeline.pass_names();
     assert!(names.windows(2).any(|w| w == ["gradient", "temporal"]), "passes {names:?}");
     for frame in 0..5u32 {
-        seq.render(&gpu, 0, frame);
+        seq.render(gpu, 0, frame);
         // The previous frame's samples at the previous frame's texels: the
         // same values, to the rounding of the generic variant against the
         // specialised one that ran them.
-        let lambda = seq.current(&gpu, Target::Gradient);
+        let lambda = seq.current(gpu, Target::Gradient);
         let worst = lambda.data.iter().fold(0.0f32, |m, &l| m.max(l));
         assert!(worst < 1e-3, "frame {frame}: λ up to {worst} on a still scene");
-        assert!(seq.lengths(&gpu).iter().all(|&l| l == 0.0 || l == (frame + 1) as f32), "frame {frame}: a history cut");
+        assert!(seq.lengths(gpu).iter().all(|&l| l == 0.0 || l == (frame + 1) as f32), "frame {frame}: a history cut");
     }
-    let raw = seq.current(&gpu, Target::Raw);
-    let geometry = seq.current(&gpu, Target::HistoryGeometry);
-    seq.render(&gpu, 1, 5);
-    let gpu_lambda = seq.current(&gpu, Target::Gradient);
+    let raw = seq.current(gpu, Target::Raw);
+    let geometry = seq.current(gpu, Target::HistoryGeometry);
+    seq.render(gpu, 1, 5);
+    let gpu_lambda = seq.current(gpu, Target::Gradient);
 
     let p = &seq.pipeline;
     let camera = seq.frames[1].0.camera;
@@ -668,40 +675,40 @@ fn the_temporal_gradient_is_zero_where_nothing_moved_and_matches_the_cpu_referen
 
     // The temporal pass caps each history by the largest λ around it, as
     // the reference does.
-    let (signals, reference_geometry) = reference_of(&gpu, &seq, &camera, 1, None);
+    let (signals, reference_geometry) = reference_of(gpu, &seq, &camera, 1, None);
     let lengths = |g: &Image| g.data.chunks_exact(4).map(|v| v[0]).collect::<Vec<_>>();
-    let (a, b) = (lengths(&reference_geometry), lengths(&seq.current(&gpu, Target::HistoryGeometry)));
+    let (a, b) = (lengths(&reference_geometry), lengths(&seq.current(gpu, Target::HistoryGeometry)));
     let differing = (0..a.len()).filter(|&i| (a[i] - b[i]).abs() > 1e-3).count();
     assert!(differing * 100 < a.len(), "{differing} of {} history lengths differ from the reference", a.len());
     let cut = a.iter().filter(|&&l| l > 0.0 && l < 6.0).count();
     assert!(cut * 100 > a.len(), "only {cut} of {} histories were cut by the gradient", a.len());
-    let d = diff(&signals[0], &seq.current(&gpu, Target::Accumulated), 1e-4);
+    let d = diff(&signals[0], &seq.current(gpu, Target::Accumulated), 1e-4);
     assert!(d.above < 0.01, "{} of the accumulation's pixels differ from the reference", d.above);
 }
 
 #[test]
 fn the_temporal_gradient_cuts_the_ghost_of_a_moving_box_and_changes_nothing_elsewhere() {
     let gpu = gpu();
-    let (off, on) = (moving_box(&gpu, 0.0, 1), moving_box(&gpu, 2.0, 1));
+    let (off, on) = (moving_box(gpu, 0.0, 1), moving_box(gpu, 2.0, 1));
     for seq in [&off, &on] {
         for frame in 0..5u32 {
-            seq.render(&gpu, 0, frame);
+            seq.render(gpu, 0, frame);
         }
-        seq.render(&gpu, 1, 5);
+        seq.render(gpu, 1, 5);
     }
     // What each should converge to: the moved scene's 50-sample estimate.
     let fifty = |i: usize| {
         let config = Config { samples: Samples::Uniform(50), temporal: None, ..config(Method::Ssao, 10, 1, 1) };
-        let out = common::synthetic::run(&gpu, &GRID, config, &on.frames[i].0);
+        let out = common::synthetic::run(gpu, &GRID, config, &on.frames[i].0);
         out.occlusion.unwrap_or_else(|| panic!("no occlusion"))
     };
     let (before, after) = (fifty(0), fifty(1));
-    let (off_out, on_out) = (off.current(&gpu, Target::Occlusion), on.current(&gpu, Target::Occlusion));
-    let lambda = on.current(&gpu, Target::Gradient);
+    let (off_out, on_out) = (off.current(gpu, Target::Occlusion), on.current(gpu, Target::Occlusion));
+    let lambda = on.current(gpu, Target::Gradient);
     let n = before.data.len();
     // Where the converged signal changed by more than 0.1 and the surface
     // did not (the history was kept): the floor beside the box.
-    let off_lengths = off.lengths(&gpu);
+    let off_lengths = off.lengths(gpu);
     let changed: Vec<usize> =
         (0..n).filter(|&i| (after.data[i] - before.data[i]).abs() > 0.1 && off_lengths[i] > 1.0).collect();
     assert!(changed.len() > 50, "only {} texels changed under a kept history", changed.len());
@@ -712,7 +719,7 @@ fn the_temporal_gradient_cuts_the_ghost_of_a_moving_box_and_changes_nothing_else
     // There the gradient cuts the six-frame history to its floor of 2
     // frames, or a little above where λ < ½ (the old scene's share ½ to
     // ⅔, against 5/6 without it), on most texels ...
-    let on_lengths = on.lengths(&gpu);
+    let on_lengths = on.lengths(gpu);
     let cut = changed.iter().filter(|&&i| on_lengths[i] < 3.0 && off_lengths[i] == 6.0).count();
     assert!(cut * 10 > changed.len() * 8, "{cut} of {} changed texels cut below 3 frames", changed.len());
     // ... so the ghost's part of the error is 0.6 to 0.8 of it (the 10-sample

@@ -21,7 +21,7 @@ fn a_switch_back_compiles_nothing_and_computes_the_same() {
     let gpu = gpu();
     let (w, h) = (96, 64);
     let g = SyntheticGBuffer::new(w, h, common::synthetic::standard_camera(w, h));
-    let textures = g.upload(&gpu);
+    let textures = g.upload(gpu);
     let inputs = textures.inputs(g.camera);
     let ten = Config { method: Method::Ssdo, samples: Samples::Uniform(10), ..GRID.config() };
     let twenty = Config { samples: Samples::Uniform(20), ..ten };
@@ -55,6 +55,6 @@ fn a_switch_back_compiles_nothing_and_computes_the_same() {
     gpu.finish().unwrap_or_else(|e| panic!("{e}"));
     for (a, b) in [(back.lighting(), fresh.lighting()), (back.occlusion(), fresh.occlusion())] {
         let (Some(a), Some(b)) = (a, b) else { panic!("an output is missing") };
-        assert_eq!(read(&gpu, a).data, read(&gpu, b).data);
+        assert_eq!(read(gpu, a).data, read(gpu, b).data);
     }
 }

@@ -13,7 +13,7 @@ use std::sync::Arc;
 /// size with every input given (as an app with a whole G-buffer would); the
 /// inputs are the app's and are dropped here, the pipeline keeps none.
 pub fn pipeline(
-    gpu: &Gpu,
+    gpu: &TestGpu,
     registry: &ssgi::Registry,
     config: ssgi::Config,
     (w, h): (u32, u32),
@@ -34,7 +34,8 @@ pub fn pipeline(
         camera: synthetic::standard_camera(w, h),
         frame: 0,
     };
-    ssgi::Pipeline::new(&gpu.device, &gpu.queue, registry, config, &inputs)
+    let plan = ssgi::passes::Plan::new(registry, &config)?;
+    ssgi::Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &inputs, &gpu.compiled)
 }
 
 /// The plan of `config`: its pass and variant names, no device needed.
@@ -42,11 +43,12 @@ pub fn plan(registry: &ssgi::Registry, config: &ssgi::Config) -> ssgi::passes::P
     ssgi::passes::Plan::new(registry, config).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// A test's device, and the variants compiled on it: a test's pipelines
-/// share their variants as an app's do ([`VariantCache`]), so a matrix of
-/// configurations compiles each variant once, where lavapipe spends most of
-/// a small frame compiling. Each pipeline still has its own textures,
-/// buffers and bind groups.
+/// The test binary's device, and the variants compiled on it: the tests'
+/// pipelines share their variants as an app's do ([`VariantCache`]), so the
+/// binary compiles each variant once, where lavapipe spends most of a small
+/// frame compiling (its translation and LLVM's, at the first dispatch of a
+/// pipeline object). Each pipeline still has its own textures, buffers and
+/// bind groups, and wgpu's error scopes are per thread.
 pub struct TestGpu {
     pub gpu: Gpu,
     pub compiled: Arc<VariantCache>,
@@ -76,11 +78,35 @@ impl std::ops::Deref for TestGpu {
     }
 }
 
-pub fn gpu() -> TestGpu {
+/// The device every GPU test of the binary shares. Without an adapter each
+/// test that asks fails with the error (a panic leaves it unset: the next
+/// test tries again), never skips.
+pub fn gpu() -> &'static TestGpu {
+    static GPU: std::sync::OnceLock<TestGpu> = std::sync::OnceLock::new();
+    GPU.get_or_init(own_gpu)
+}
+
+/// A device of the test's own, for a test that ends it (a lost device).
+pub fn own_gpu() -> TestGpu {
     match Gpu::new() {
         Ok(gpu) => TestGpu { gpu, compiled: Arc::default(), app_lighting: Default::default() },
         Err(e) => panic!("{e}"),
     }
+}
+
+/// The scene `name`, loaded once per test binary and cloned for each test:
+/// a debug build parses the dragon's OBJ in about a second, and a dozen
+/// tests draw it.
+pub fn scene(name: &str) -> ssgi_tools::scenes::Scene {
+    static LOADED: std::sync::Mutex<Vec<ssgi_tools::scenes::Scene>> = std::sync::Mutex::new(Vec::new());
+    // Held while loading: a second test that wants the same scene waits for it.
+    let mut loaded = LOADED.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(scene) = loaded.iter().find(|s| s.name == name) {
+        return scene.clone();
+    }
+    let scene = ssgi_tools::scenes::Scene::load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+    loaded.push(scene.clone());
+    scene
 }
 
 /// Reads `texture` back as an [`Image`].
