@@ -1,5 +1,6 @@
-//! Shared test helpers. Every GPU test opens its own device and fails (never
-//! skips) when no adapter is found: CI installs lavapipe.
+//! Shared test helpers. The GPU tests of a binary share one device
+//! ([`gpu`]) and fail (never skip) when no adapter is found: CI installs
+//! lavapipe.
 
 #![allow(dead_code)]
 
