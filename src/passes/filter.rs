@@ -99,6 +99,23 @@ pub mod reference {
         filter(f, depth, normals, signals, kernel, axis, false)
     }
 
+    /// The weighted least-squares fit b ≈ c + g·o at the centre (c), from
+    /// the kernel's sums (`s` = Σ w, `s_o` = Σ w o, `s_oo` = Σ w (x², xy, y²),
+    /// and Σ w b, Σ w x b, Σ w y b), by Cramer's rule as bilateral.wgsl's
+    /// `fitted` solves it; `None` where the offsets determine no slope.
+    fn fit_at_centre(axis: u32, s: f32, s_o: Vec2, s_oo: Vec3, [sum, s_xb, s_yb]: [Vec4; 3]) -> Option<Vec4> {
+        if axis == 2 {
+            let c0 = s_oo.x * s_oo.z - s_oo.y * s_oo.y;
+            let c1 = s_oo.y * s_o.y - s_o.x * s_oo.z;
+            let c2 = s_o.x * s_oo.y - s_oo.x * s_o.y;
+            let det = s * c0 + s_o.x * c1 + s_o.y * c2;
+            (det > 1.0e-4 * s * s_oo.x * s_oo.z).then(|| (c0 * sum + c1 * s_xb + c2 * s_yb) / det)
+        } else {
+            let det = s * s_oo.x - s_o.x * s_o.x;
+            (det > 1.0e-4 * s * s_oo.x).then(|| (s_oo.x * sum - s_o.x * s_xb) / det)
+        }
+    }
+
     /// The kernel's weighted mean of each signal, or with `fit` its weighted
     /// least-squares fit c + g·o over the neighbours' offsets o, at the
     /// centre (c; the mean where the offsets determine no slope).
@@ -156,22 +173,8 @@ pub mod reference {
                 }
                 let inv = 1.0 / weight_sum.max(1.0);
                 for (o, [sum, s_xb, s_yb]) in out.iter_mut().zip(sums) {
-                    let mut value = sum * inv;
-                    if fit && axis == 2 {
-                        let c0 = s_oo.x * s_oo.z - s_oo.y * s_oo.y;
-                        let c1 = s_oo.y * s_o.y - s_o.x * s_oo.z;
-                        let c2 = s_o.x * s_oo.y - s_oo.x * s_o.y;
-                        let det = weight_sum * c0 + s_o.x * c1 + s_o.y * c2;
-                        if det > 1.0e-4 * weight_sum * s_oo.x * s_oo.z {
-                            value = (c0 * sum + c1 * s_xb + c2 * s_yb) / det;
-                        }
-                    } else if fit {
-                        let det = weight_sum * s_oo.x - s_o.x * s_o.x;
-                        if det > 1.0e-4 * weight_sum * s_oo.x {
-                            value = (s_oo.x * sum - s_o.x * s_xb) / det;
-                        }
-                    }
-                    o.store(x as u32, y as u32, value);
+                    let centre = fit.then(|| fit_at_centre(axis, weight_sum, s_o, s_oo, [sum, s_xb, s_yb])).flatten();
+                    o.store(x as u32, y as u32, centre.unwrap_or(sum * inv));
                 }
             }
         }
