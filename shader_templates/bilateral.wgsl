@@ -29,6 +29,7 @@ const AXIS: u32 = 2u; //#param
 const TILE_SIZE: u32 = 8u; //#param
 
 //#include neighbourhood.wgsl
+//#include surface.wgsl
 //#if guides
 @group(0) @binding(15) var guides_tex: texture_2d<f32>;
 //#endif
@@ -66,23 +67,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let center_bent = textureSampleLevel(bent_in, point_sampler, uv, 0.0);
     //#endif
     //#endif
-    //#if guides
-    let guide = textureSampleLevel(guides_tex, point_sampler, uv, 0.0);
-    let background = !(guide.x > 0.0);
-    //#else
-    let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
-    let background = is_background(frame, depth);
-    //#endif
+    let surface = surface_at(uv);
     // A background texel keeps its signal: selected at the one store of each
     // output, not stored in a branch of its own, since llvmpipe runs both
     // sides of a branch under a mask.
-    //#if guides
-    let d0 = guide.x;
-    let n0 = guide.yzw;
-    //#else
-    let d0 = view_distance(frame, depth);
-    let n0 = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
-    //#endif
+    let background = surface.background;
+    let d0 = surface.distance;
+    let n0 = surface.normal;
     let scale0 = depth_scale(frame, d0);
 
     let half_kernel = KERNEL / 2;

@@ -6,9 +6,7 @@
 // after 5 frames, at the cost of one subset a frame.
 //
 // The geometry: at a reduced scale (flag `guides`) the downsampling's packed
-// guides, view distance and decoded normal in one texel, so the pass reads
-// one geometry texel where it would read two and decode one; at full
-// resolution the depth and normals.
+// guides, at full resolution the depth and normals (surface.wgsl).
 //
 // The reprojection: this pixel's world position through the previous camera
 // (static geometry), or the app's motion vectors (flag `motion`). The history
@@ -27,6 +25,7 @@
 // length in frames, view distance, octahedral normal).
 //#include common.wgsl
 //#include reproject.wgsl
+//#include surface.wgsl
 
 const TILE_SIZE: u32 = 8u; //#param
 const STRATUM: u32 = 4u; //#param
@@ -95,26 +94,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#if ssdo
     let current_bounce = textureSampleLevel(bounce_in, point_sampler, uv, 0.0);
     //#endif
-    //#if guides
-    let guide = textureSampleLevel(guides_tex, point_sampler, uv, 0.0);
-    let background = !(guide.x > 0.0);
-    //#else
-    let depth = textureSampleLevel(depth_tex, point_sampler, uv, 0.0).r;
-    let background = is_background(frame, depth);
-    //#endif
+    let surface = surface_at(uv);
     // A background pixel (no surface, no history) passes its signal through:
     // its history is rejected and its geometry zeroed at the one set of
     // stores at the end. llvmpipe runs both sides of a branch under a mask,
     // so stores of its own here would cost every pixel.
-    //#if guides
-    let distance = guide.x;
-    let n = guide.yzw;
-    let p = world_position(frame, uv, depth_at_distance(frame, distance));
-    //#else
-    let distance = view_distance(frame, depth);
-    let n = decode_normal(textureSampleLevel(normal_tex, point_sampler, uv, 0.0).xyz);
-    let p = world_position(frame, uv, depth);
-    //#endif
+    let background = surface.background;
+    let distance = surface.distance;
+    let n = surface.normal;
+    let p = world_position(frame, uv, surface.depth);
 
     // Where the surface was in the previous frame, and its view distance then.
     let clip = temporal.previous_view_proj * vec4<f32>(p, 1.0);
