@@ -8,7 +8,9 @@
 // guides, view distance and decoded normal in one texel: one fetch a
 // neighbour, no division, no normalisation. With `bent`, the bent normal
 // is averaged relative to each neighbour's normal (onto_normal): packed
-// with SSAO's visibility (`packed`), or SSDO's third signal.
+// with SSAO's visibility (`packed`), or SSDO's third signal, which at a
+// reduced scale is kept along and across its texel's normal, so that it is
+// summed as it is (`tangent_bent`, common.wgsl).
 //
 // The bent normal's direction is not the kernel's mean but its weighted
 // local linear fit at the centre (the mean plus the fitted slope's
@@ -107,6 +109,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     var s_oo = vec3<f32>(0.0);
     var s_xb = vec4<f32>(0.0);
     var s_yb = vec4<f32>(0.0);
+    //#if ssdo
+    //#if guides
+    // Σ w x a and Σ w y a of SSDO's visibility (the signal's a): the fit's own.
+    var s_xa = 0.0;
+    var s_ya = 0.0;
+    //#endif
+    //#endif
     //#endif
     let reach_y = select(half_kernel, 0, AXIS == 0u);
     let reach_x = select(half_kernel, 0, AXIS == 1u);
@@ -153,10 +162,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 sum += w * b;
                 //#endif
                 //#if ssdo
-                sum += w * textureSampleLevel(signal_in, point_sampler, quv, 0.0);
+                let s = textureSampleLevel(signal_in, point_sampler, quv, 0.0);
+                sum += w * s;
                 bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
                 //#if bent
+                //#if guides
+                let b = textureSampleLevel(bent_in, point_sampler, quv, 0.0);
+                //#else
                 let b = onto_normal(textureSampleLevel(bent_in, point_sampler, quv, 0.0), nq, n0);
+                //#endif
                 bent_sum += w * b;
                 //#endif
                 //#endif
@@ -167,11 +181,22 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                     s_oo += w * vec3<f32>(o.x * o.x, o.x * o.y, o.y * o.y);
                     s_xb += (w * o.x) * b;
                     s_yb += (w * o.y) * b;
+                    //#if ssdo
+                    //#if guides
+                    s_xa += (w * o.x) * s.a;
+                    s_ya += (w * o.y) * s.a;
+                    //#endif
+                    //#endif
                 } else {
                     let x = f32(dx + dy);
                     s_o.x += w * x;
                     s_oo.x += w * x * x;
                     s_xb += (w * x) * b;
+                    //#if ssdo
+                    //#if guides
+                    s_xa += (w * x) * s.a;
+                    //#endif
+                    //#endif
                 }
                 //#endif
                 weight_sum += w;
@@ -192,7 +217,23 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     //#else
     let bent_sums = bent_sum;
     //#endif
-    let bent = vec4<f32>(bent_sums.r * inv, fitted(bent_sums, inv, weight_sum, s_o, s_oo, s_xb, s_yb));
+    let fit = fit_at_centre(bent_sums, inv, weight_sum, s_o, s_oo, s_xb, s_yb);
+    //#if ssdo
+    //#if guides
+    // Along and across the texels' normals: the fitted vector on this
+    // texel's normal, its own visibility the fit of the signal's a.
+    let visibility = sum.a * inv;
+    let a = vec4<f32>(sum.a, 0.0, 0.0, 0.0);
+    let fit_visibility = fit_at_centre(a, inv, weight_sum, s_o, s_oo, vec4<f32>(s_xa, 0.0, 0.0, 0.0), vec4<f32>(s_ya, 0.0, 0.0, 0.0)).r;
+    let bent = tangent_bent(held_to(visibility, fit_visibility, from_tangent(fit, n0)), n0);
+    //#else
+    let visibility = bent_sums.r * inv;
+    let bent = vec4<f32>(visibility, held_to(visibility, fit.r, fit.gba));
+    //#endif
+    //#else
+    let visibility = bent_sums.r * inv;
+    let bent = vec4<f32>(visibility, held_to(visibility, fit.r, fit.gba));
+    //#endif
     //#endif
     //#if packed
     textureStore(signal_out, pixel, select(bent, center_signal, background));
@@ -207,13 +248,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 
 //#if bent
-// The bent normal's direction at the centre (offset 0) by the weighted
-// least-squares fit b ≈ c + g·o over the kernel, from the sums above
-// (`sums` = Σ w b, `s` = Σ w, `inv` the mean's normalisation): c, by
-// Cramer's rule on the normal equations. The mean where the offsets do not
-// determine a slope (all on one point, or in 2D on one line). Its length
-// relative to the visibility is the fit's, at most 1, as a mean's is.
-fn fitted(
+// The bent normal at the centre (offset 0) by the weighted least-squares fit
+// b ≈ c + g·o over the kernel, from the sums above (`sums` = Σ w b, `s` =
+// Σ w, `inv` the mean's normalisation): c, by Cramer's rule on the normal
+// equations. The mean where the offsets do not determine a slope (all on
+// one point, or in 2D on one line).
+fn fit_at_centre(
     sums: vec4<f32>,
     inv: f32,
     s: f32,
@@ -221,7 +261,7 @@ fn fitted(
     s_oo: vec3<f32>,
     s_xb: vec4<f32>,
     s_yb: vec4<f32>,
-) -> vec3<f32> {
+) -> vec4<f32> {
     var fit = sums * inv;
     if (AXIS == 2u) {
         let c0 = s_oo.x * s_oo.z - s_oo.y * s_oo.y;
@@ -237,10 +277,14 @@ fn fitted(
             fit = (s_oo.x * sums - s_o.x * s_xb) / det;
         }
     }
-    // The fit's own visibility is fit.r: the direction keeps its length
-    // relative to that, at the mean's visibility (the r that is stored).
-    let visibility = sums.r * inv;
-    let scale = max(fit.r, sqrt(dot(fit.gba, fit.gba)));
-    return select(vec3<f32>(0.0), fit.gba * (visibility / scale), scale > 0.0);
+    return fit;
+}
+
+// The fitted direction at the mean's `visibility` (the one that is stored):
+// it keeps its length relative to the fit's own visibility, at most 1, as a
+// mean's is.
+fn held_to(visibility: f32, fit_visibility: f32, direction: vec3<f32>) -> vec3<f32> {
+    let scale = max(fit_visibility, sqrt(dot(direction, direction)));
+    return select(vec3<f32>(0.0), direction * (visibility / scale), scale > 0.0);
 }
 //#endif

@@ -155,3 +155,23 @@ const HISTOGRAM_BINS: u32 = 64u; //#param
 fn importance_bin(importance: f32) -> u32 {
     return min(u32(max(importance, 0.0) * f32(HISTOGRAM_BINS)), HISTOGRAM_BINS - 1u);
 }
+
+//#if bent
+// SSDO's bent normal at a reduced scale, between its passes (the occlusion
+// pass, the filter and the upsampling): a vector `b` kept as its component c
+// along its texel's normal `n` and its tangential part t (r c, gba t). The
+// filter and the upsampling average each neighbour's bent normal moved onto
+// their own pixel's normal n0 (onto_normal in neighbourhood.wgsl), which in
+// this form is t + n0 c: a plain weighted sum of the texels, recombined once
+// a pixel (`from_tangent`), not a move at every neighbour. The visibility is
+// the signal's (SSDO's environment term's a); at full resolution, and for
+// SSAO, the bent normal is stored as the output is (r the visibility).
+fn tangent_bent(b: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
+    let c = dot(b, n);
+    return vec4<f32>(c, b - n * c);
+}
+
+fn from_tangent(t: vec4<f32>, n0: vec3<f32>) -> vec3<f32> {
+    return t.gba + n0 * t.r;
+}
+//#endif

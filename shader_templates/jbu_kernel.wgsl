@@ -35,7 +35,8 @@ struct Upsampled {
     bounce: vec4<f32>,
     //#if ssdo
     //#if bent
-    // SSDO's bent normal: r the open fraction, gba the mean open direction.
+    // SSDO's bent normal: r the open fraction, gba the mean open direction
+    // (its input along and across the texels' normals: tangent_bent).
     bent: vec4<f32>,
     //#endif
     //#endif
@@ -126,7 +127,8 @@ fn jbu_upsample(pixel: vec2<i32>, depth: f32, n0: vec3<f32>) -> Upsampled {
             //#endif
             //#if ssdo
             //#if bent
-            bent_sum += w * onto_normal(textureSampleLevel(bent_in, point_sampler, quv, 0.0), guide.yzw, n0);
+            // Along and across each texel's normal (tangent_bent): summed as it is.
+            bent_sum += w * textureSampleLevel(bent_in, point_sampler, quv, 0.0);
             //#endif
             //#endif
             weight_sum += w;
@@ -158,22 +160,20 @@ fn jbu_upsample(pixel: vec2<i32>, depth: f32, n0: vec3<f32>) -> Upsampled {
         //#if ssdo
         up.bounce = bounce_sum * inv;
         //#if bent
-        up.bent = bent_sum * inv;
+        up.bent = vec4<f32>(up.signal.a, from_tangent(bent_sum * inv, n0));
         //#endif
         //#endif
     } else {
         let nearest_uv = (vec2<f32>(nearest) + 0.5) * texel;
         up.signal = textureSampleLevel(signal_in, point_sampler, nearest_uv, 0.0);
-        //#if bent
-        let nearest_normal = textureSampleLevel(guides_tex, point_sampler, nearest_uv, 0.0).yzw;
-        //#endif
         //#if packed
+        let nearest_normal = textureSampleLevel(guides_tex, point_sampler, nearest_uv, 0.0).yzw;
         up.signal = onto_normal(up.signal, nearest_normal, n0);
         //#endif
         //#if ssdo
         up.bounce = textureSampleLevel(bounce_in, point_sampler, nearest_uv, 0.0);
         //#if bent
-        up.bent = onto_normal(textureSampleLevel(bent_in, point_sampler, nearest_uv, 0.0), nearest_normal, n0);
+        up.bent = vec4<f32>(up.signal.a, from_tangent(textureSampleLevel(bent_in, point_sampler, nearest_uv, 0.0), n0));
         //#endif
         //#endif
     }

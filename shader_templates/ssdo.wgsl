@@ -7,8 +7,9 @@
 // their sum in one signal: the lighting needs only environment + bounce, and
 // the filter and resolve are linear in it, so one texture is filtered and
 // read where the two-signal layout has two. With `bent`, also the bent
-// normal, as ssao.wgsl computes it, as a third signal (r the open fraction,
-// gba the bent normal).
+// normal, as ssao.wgsl computes it, as a third signal: at full resolution as
+// the output (r the open fraction, gba the bent normal), at a reduced scale
+// along and across the texel's normal (`tangent_bent`, common.wgsl).
 //#include common.wgsl
 
 //#include occlusion_inputs.wgsl
@@ -71,7 +72,7 @@ fn main(
         textureStore(bounce_out, pixel, vec4<f32>(0.0));
         //#endif
         //#if bent
-        textureStore(bent_out, pixel, vec4<f32>(1.0, 0.0, 0.0, 0.0));
+        textureStore(bent_out, pixel, select(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0), frame.scale > 1.0));
         //#endif
         return;
     }
@@ -132,7 +133,8 @@ fn main(
     let inv_n = 1.0 / f32(SAMPLE_COUNT);
     let visibility = vec4<f32>(environment * (3.14159265 * inv_n), clamp(open * inv_n, 0.0, 1.0));
     //#if bent
-    textureStore(bent_out, pixel, vec4<f32>(visibility.a, bent * inv_n));
+    let b = bent * inv_n;
+    textureStore(bent_out, pixel, select(vec4<f32>(visibility.a, b), tangent_bent(b, n), frame.scale > 1.0));
     //#endif
     //#endif
     //#if gradient

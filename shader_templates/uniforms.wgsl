@@ -31,7 +31,8 @@ struct FrameUniforms {
     // The thickness and march estimators' assumed surface thickness, a
     // fraction of the radius.
     thickness: f32,
-    pad0: f32,
+    // The compute resolution's reduction: 1 at full resolution, 2 at half.
+    scale: f32,
     pad1: f32,
     pad2: f32,
 }

@@ -39,6 +39,20 @@ fn assert_bounded(bent: &Image, what: &str) {
     }
 }
 
+/// SSDO's bent normal between its passes at a reduced scale, kept along and
+/// across its texel's normal (common.wgsl's `tangent_bent`: r the component c
+/// along the normal n, gba the tangential part t), as the output and the
+/// reference keep it: r the visibility (the signal's a), gba t + n c. `normal`
+/// is each texel's n: the one the pass that wrote it split along.
+fn as_output(tangent: &Image, signal: &Image, normal: impl Fn(usize) -> Vec3) -> Image {
+    let mut data = Vec::with_capacity(tangent.data.len());
+    for (t, (v, s)) in tangent.data.chunks_exact(4).zip(signal.data.chunks_exact(4)).enumerate() {
+        let b = Vec3::new(v[1], v[2], v[3]) + normal(t) * v[0];
+        data.extend([s[3], b.x, b.y, b.z]);
+    }
+    Image { data, ..tangent.clone() }
+}
+
 fn check_cornell(method: Method) {
     let gpu = common::gpu();
     let scene = || common::scene("cornell");
@@ -76,13 +90,32 @@ fn check_cornell(method: Method) {
     // in gpu_matches_cpu.rs.
     let f = Frame::new(&p.frame_uniforms(&with.camera));
     let (low_depth, low_normals) = (t(Target::LowDepth), t(Target::LowNormals));
-    let raw = t(raw_target);
+    // SSDO's, at this reduced scale, as the output keeps it: the occlusion
+    // pass splits along the decoded normals, the filter along the guides'.
+    let output_form = |target: Target, signal: Target, guides: bool| {
+        let image = t(target);
+        if method == Method::Ssao {
+            return image;
+        }
+        let normals = if guides { t(Target::LowGuides) } else { low_normals.clone() };
+        let normal = |texel: usize| {
+            let v = &normals.data[4 * texel..4 * texel + 4];
+            if guides {
+                Vec3::new(v[1], v[2], v[3])
+            } else {
+                Vec3::new(v[0], v[1], v[2]).try_normalize().unwrap_or(Vec3::Y)
+            }
+        };
+        as_output(&image, &t(signal), normal)
+    };
+    let raw = output_form(raw_target, Target::Raw, false);
     let d = diff(&reference::bent_normals(&f, &low_depth, &low_normals, 20), &raw, 1e-2);
     eprintln!("{method:?} raw bent: mean {:.2e} max {:.2e} above {:.4}", d.mean, d.max, d.above);
     assert!(d.mean <= 2e-3 && d.above <= 0.02, "{method:?} raw bent: mean {} max {} above {}", d.mean, d.max, d.above);
 
     // Filter and upsampling: each on the GPU's own input, continuous in it.
-    let (between, filtered) = (t(x_target), t(y_target));
+    let (between, filtered) =
+        (output_form(x_target, Target::FilteredX, true), output_form(y_target, Target::Filtered, true));
     let x = reference::bilateral_bent(&f, &low_depth, &low_normals, &raw, 5, 0);
     let y = reference::bilateral_bent(&f, &low_depth, &low_normals, &between, 5, 1);
     let (depth, normals) = (read(gpu, &with.renderer.gbuffer.depth), read(gpu, &with.renderer.gbuffer.normals));

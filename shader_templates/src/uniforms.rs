@@ -42,9 +42,10 @@ pub struct FrameUniforms {
     /// The `thickness` and `march` estimators' assumed thickness of a
     /// surface, a fraction of the radius.
     pub thickness: f32,
+    /// The compute resolution's reduction (`Config::scale`): 1 at full
+    /// resolution, 2 at half.
+    pub scale: f32,
     /// Padding to the struct's 16-byte alignment.
-    pub pad0: f32,
-    /// Padding.
     pub pad1: f32,
     /// Padding.
     pub pad2: f32,
@@ -157,7 +158,7 @@ pub const LAYOUTS: [Layout; 4] = [
         background_depth,
         bounce_strength,
         thickness,
-        pad0,
+        scale,
         pad1,
         pad2,
     }),

@@ -61,7 +61,9 @@ pub enum Signal {
     /// signal: r the visibility, gba the bent normal (see [`Signal::bent`]).
     SsaoBent,
     /// SSDO's environment and bounce apart, and the bent normal as a third
-    /// signal (rgba16float: r the open fraction, gba the bent normal).
+    /// signal (rgba16float: r the open fraction, gba the bent normal; at a
+    /// reduced scale, between the passes, r its component along the texel's
+    /// normal and gba its tangential part, summed as they are).
     SsdoBent,
 }
 

@@ -102,7 +102,7 @@ pub mod reference {
     /// The weighted least-squares fit b ≈ c + g·o at the centre (c), from
     /// the kernel's sums (`s` = Σ w, `s_o` = Σ w o, `s_oo` = Σ w (x², xy, y²),
     /// and Σ w b, Σ w x b, Σ w y b), by Cramer's rule as bilateral.wgsl's
-    /// `fitted` solves it; `None` where the offsets determine no slope.
+    /// `fit_at_centre` solves it; `None` where the offsets determine no slope.
     fn fit_at_centre(axis: u32, s: f32, s_o: Vec2, s_oo: Vec3, [sum, s_xb, s_yb]: [Vec4; 3]) -> Option<Vec4> {
         if axis == 2 {
             let c0 = s_oo.x * s_oo.z - s_oo.y * s_oo.y;

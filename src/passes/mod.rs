@@ -135,6 +135,9 @@ pub enum Target {
     /// Full-resolution bounce (SSDO).
     Bounce,
     /// SSDO's bent normal from the occlusion pass (SSAO packs its own into [`Target::Raw`]).
+    /// At a reduced scale this and the filter's bent normals are kept along
+    /// and across each texel's normal: r the component c along it, gba the
+    /// tangential part t (the vector is t + n c; the visibility is the signal's a).
     RawBent,
     /// The bent normal between the two passes of the separable filter.
     FilteredXBent,

@@ -66,7 +66,7 @@ pub fn frame_uniforms(config: &Config, camera: &Camera, full: (u32, u32), comput
         background_depth: camera.far_depth(),
         bounce_strength: config.bounce_strength,
         thickness: config.thickness,
-        pad0: 0.0,
+        scale: config.scale as f32,
         pad1: 0.0,
         pad2: 0.0,
     }

@@ -28,7 +28,7 @@ struct FrameUniforms {
     // Strength of SSDO's bounce.
     bounce_strength: f32,
     thickness: f32,
-    pad0: f32,
+    scale: f32,
     pad1: f32,
     pad2: f32,
 }
