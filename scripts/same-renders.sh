@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Renders nine configurations (SSDO, SSAO at full resolution, adaptive, the
-# lighting alone, the generic shader, three temporal orbits, bent normals)
+# Renders eleven configurations (SSDO, SSAO at full resolution, adaptive, the
+# lighting alone, the generic shader, three temporal orbits, bent normals of
+# SSAO and of SSDO at half and full resolution)
 # with the `ssgi` of BASELINE and of HEAD, and compares their EXR and PNG
 # outputs byte for byte: a refactor that should change nothing must print no
 # DIFFERS.
@@ -44,3 +45,6 @@ run cornell-orbit --scene cornell --size 333x251 --frames 6 --camera-path orbit 
 run dragon-orbit-ssao --scene dragon --method ssao --size 400x300 --frames 6 --camera-path orbit --orbit-degrees 3 --gradient 0
 run moving-block --scene cornell-moving --size 320x240 --frames 6
 run dragon-bent --scene dragon --method ssao --outputs final,occlusion,bent_normals --size 301x203
+# SSDO's bent normal: its third texture at half resolution, and at full.
+run dragon-bent-ssdo --scene dragon --method ssdo --outputs final,occlusion,bounce,bent_normals --size 301x203
+run cornell-bent-ssdo-full --scene cornell --method ssdo --scale 1 --outputs occlusion,bent_normals --size 160x120
