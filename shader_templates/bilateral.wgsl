@@ -9,8 +9,8 @@
 // neighbour, no division, no normalisation. With `bent`, the bent normal
 // is averaged relative to each neighbour's normal (onto_normal): packed
 // with SSAO's visibility (`packed`), or SSDO's third signal, which at a
-// reduced scale is kept along and across its texel's normal, so that it is
-// summed as it is (`tangent_bent`, common.wgsl).
+// reduced scale (`tangent`) is kept along and across its texel's normal, so
+// that it is summed as it is (`tangent_bent`, common.wgsl).
 //
 // The bent normal's direction is not the kernel's mean but its weighted
 // local linear fit at the centre (the mean plus the fitted slope's
@@ -109,12 +109,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     var s_oo = vec3<f32>(0.0);
     var s_xb = vec4<f32>(0.0);
     var s_yb = vec4<f32>(0.0);
-    //#if ssdo
-    //#if guides
+    //#if tangent
     // Σ w x a and Σ w y a of SSDO's visibility (the signal's a): the fit's own.
     var s_xa = 0.0;
     var s_ya = 0.0;
-    //#endif
     //#endif
     //#endif
     let reach_y = select(half_kernel, 0, AXIS == 0u);
@@ -166,7 +164,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 sum += w * s;
                 bounce_sum += w * textureSampleLevel(bounce_in, point_sampler, quv, 0.0);
                 //#if bent
-                //#if guides
+                //#if tangent
                 let b = textureSampleLevel(bent_in, point_sampler, quv, 0.0);
                 //#else
                 let b = onto_normal(textureSampleLevel(bent_in, point_sampler, quv, 0.0), nq, n0);
@@ -181,21 +179,17 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                     s_oo += w * vec3<f32>(o.x * o.x, o.x * o.y, o.y * o.y);
                     s_xb += (w * o.x) * b;
                     s_yb += (w * o.y) * b;
-                    //#if ssdo
-                    //#if guides
+                    //#if tangent
                     s_xa += (w * o.x) * s.a;
                     s_ya += (w * o.y) * s.a;
-                    //#endif
                     //#endif
                 } else {
                     let x = f32(dx + dy);
                     s_o.x += w * x;
                     s_oo.x += w * x * x;
                     s_xb += (w * x) * b;
-                    //#if ssdo
-                    //#if guides
+                    //#if tangent
                     s_xa += (w * x) * s.a;
-                    //#endif
                     //#endif
                 }
                 //#endif
@@ -218,18 +212,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let bent_sums = bent_sum;
     //#endif
     let fit = fit_at_centre(bent_sums, inv, weight_sum, s_o, s_oo, s_xb, s_yb);
-    //#if ssdo
-    //#if guides
+    //#if tangent
     // Along and across the texels' normals: the fitted vector on this
     // texel's normal, its own visibility the fit of the signal's a.
     let visibility = sum.a * inv;
     let a = vec4<f32>(sum.a, 0.0, 0.0, 0.0);
     let fit_visibility = fit_at_centre(a, inv, weight_sum, s_o, s_oo, vec4<f32>(s_xa, 0.0, 0.0, 0.0), vec4<f32>(s_ya, 0.0, 0.0, 0.0)).r;
     let bent = tangent_bent(held_to(visibility, fit_visibility, from_tangent(fit, n0)), n0);
-    //#else
-    let visibility = bent_sums.r * inv;
-    let bent = vec4<f32>(visibility, held_to(visibility, fit.r, fit.gba));
-    //#endif
     //#else
     let visibility = bent_sums.r * inv;
     let bent = vec4<f32>(visibility, held_to(visibility, fit.r, fit.gba));

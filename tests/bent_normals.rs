@@ -92,12 +92,13 @@ fn check_cornell(method: Method) {
     let (low_depth, low_normals) = (t(Target::LowDepth), t(Target::LowNormals));
     // SSDO's, at this reduced scale, as the output keeps it: the occlusion
     // pass splits along the decoded normals, the filter along the guides'.
+    let low_guides = t(Target::LowGuides);
     let output_form = |target: Target, signal: Target, guides: bool| {
         let image = t(target);
         if method == Method::Ssao {
             return image;
         }
-        let normals = if guides { t(Target::LowGuides) } else { low_normals.clone() };
+        let normals = if guides { &low_guides } else { &low_normals };
         let normal = |texel: usize| {
             let v = &normals.data[4 * texel..4 * texel + 4];
             if guides {

@@ -76,9 +76,7 @@ impl Sequence {
             })
             .collect();
         let inputs = Inputs { motion, ..frames[0].1.inputs(frames[0].0.camera) };
-        let plan = ssgi::passes::Plan::new(&GRID, &config).unwrap_or_else(|e| panic!("{e}"));
-        let pipeline = Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &inputs, &gpu.compiled)
-            .unwrap_or_else(|e| panic!("{e}"));
+        let pipeline = gpu.pipeline(&GRID, config, &inputs).unwrap_or_else(|e| panic!("{e}"));
         Sequence { frames, pipeline }
     }
 

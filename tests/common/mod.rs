@@ -35,8 +35,7 @@ pub fn pipeline(
         camera: synthetic::standard_camera(w, h),
         frame: 0,
     };
-    let plan = ssgi::passes::Plan::new(registry, &config)?;
-    ssgi::Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &inputs, &gpu.compiled)
+    gpu.pipeline(registry, config, &inputs)
 }
 
 /// The plan of `config`: its pass and variant names, no device needed.
@@ -69,6 +68,20 @@ impl TestGpu {
             Arc::new(ssgi_tools::lighting::AppLighting::new(&self.device, ambient, ssgi_tools::lighting::FORMAT));
         built.push((module.name(), lighting.clone()));
         lighting
+    }
+}
+
+impl TestGpu {
+    /// The pipeline of `config` on this device, its variants from the
+    /// binary's shared cache.
+    pub fn pipeline(
+        &self,
+        registry: &ssgi::Registry,
+        config: ssgi::Config,
+        inputs: &ssgi::Inputs,
+    ) -> Result<ssgi::Pipeline, ssgi::Error> {
+        let plan = ssgi::passes::Plan::new(registry, &config)?;
+        ssgi::Pipeline::with_cache(&self.device, &self.queue, plan, inputs, &self.compiled)
     }
 }
 

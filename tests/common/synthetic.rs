@@ -4,9 +4,8 @@
 //! normals, albedo and direct light).
 
 use glam::{Mat4, Vec3, Vec4};
-use ssgi::passes::Plan;
 use ssgi::reference::Image;
-use ssgi::{Camera, Config, Gpu, Inputs, Pipeline, Registry};
+use ssgi::{Camera, Config, Gpu, Inputs, Registry};
 
 pub struct Texel {
     pub depth: f32,
@@ -211,9 +210,7 @@ pub fn run(gpu: &super::TestGpu, registry: &Registry, config: Config, g: &Synthe
     let (w, h) = (g.width, g.height);
     let textures = g.upload(gpu);
     let inputs = textures.inputs(g.camera);
-    let plan = Plan::new(registry, &config).unwrap_or_else(|e| panic!("{e}"));
-    let pipeline =
-        Pipeline::with_cache(&gpu.device, &gpu.queue, plan, &inputs, &gpu.compiled).unwrap_or_else(|e| panic!("{e}"));
+    let pipeline = gpu.pipeline(registry, config, &inputs).unwrap_or_else(|e| panic!("{e}"));
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     pipeline.encode(&mut encoder, &inputs).unwrap_or_else(|e| panic!("{e}"));
     // The in-app resolve: the app's own lighting pass, after ssgi's.

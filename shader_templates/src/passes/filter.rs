@@ -1,11 +1,12 @@
 //! The geometry-aware bilateral filter (bilateral.wgsl): the separable x and
 //! y passes, and the 2D kernel on request, one variant per kernel; at a
 //! reduced scale reading the downsampling's packed guides, at full
-//! resolution the depth and normals.
+//! resolution the depth and normals. SSDO's bent normal at a reduced scale
+//! is kept along and across each texel's normal (flag `tangent`).
 
 use super::{Pass, Spec};
 use crate::constants::TILE_SIZE;
-use crate::variant_key::{Axis, Key};
+use crate::variant_key::{Axis, Key, Signal};
 
 pub(super) const PASS: Pass = Pass {
     name: "filter",
@@ -24,7 +25,8 @@ pub(super) const PASS: Pass = Pass {
                             .param("TILE_SIZE", format!("{TILE_SIZE}u"))
                             .param("AXIS", format!("{}u", axis.index()))
                             .flags(signal.stage_flags())
-                            .flags(if guides { &["guides"] } else { &[] });
+                            .flags(if guides { &["guides"] } else { &[] })
+                            .flags(if guides && signal == Signal::SsdoBent { &["tangent"] } else { &[] });
                         out.push(match kernel {
                             Some(k) => s.param("KERNEL", k),
                             None => s,
